@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(ddmr VERSION 0.1.0 LANGUAGES CXX)
+
+# ddmr: real-time trajectory-tracking controller for a differential-drive robot.
+# Layers point one way, and each target links only the layer below it:
+#   trajectory, kinematics -> control, plant, estimation -> sim      (Eigen only)
+#   config (yaml-cpp)       -> app (CLI11) wires everything
+# tests/layering_test.cmake checks the #include lines against this picture.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DDMR_BUILD_TESTS "Build the unit and integration tests" ON)
+option(DDMR_WERROR "Treat warnings as errors" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for our own targets only (not for system headers).
+add_library(ddmr_warnings INTERFACE)
+target_compile_options(ddmr_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Wno-sign-conversion)
+if(DDMR_WERROR)
+  target_compile_options(ddmr_warnings INTERFACE -Werror)
+endif()
+
+# ddmr_add_library(NAME DIR DEPS...): lib/DIR/{include,src}, namespace ddmr::DIR.
+function(ddmr_add_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/src/*.cpp)
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/include)
+    target_link_libraries(${name} PUBLIC ${ARGN} PRIVATE ddmr_warnings)
+  else()
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/include)
+    target_link_libraries(${name} INTERFACE ${ARGN})
+  endif()
+  add_library(ddmr::${dir} ALIAS ${name})
+endfunction()
+
+add_subdirectory(lib)
+add_subdirectory(app)
+
+if(DDMR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

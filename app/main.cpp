@@ -1,0 +1,23 @@
+// ddmr: trajectory-tracking controller for a differential-drive mobile robot.
+
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "path_command.hpp"
+#include "sim_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ddmr: real-time trajectory-tracking controller for a differential-drive robot"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "ddmr 0.1.0");
+  int exit_code = ddmr::app::kExitOk;
+  ddmr::app::add_sim_command(app, exit_code);
+  ddmr::app::add_path_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : ddmr::app::kExitConfig;
+  }
+  return exit_code;
+}

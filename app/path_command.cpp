@@ -1,0 +1,73 @@
+#include "path_command.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "ddmr/sim/scenario_builder.hpp"
+#include "exit_codes.hpp"
+#include "scenario_overrides.hpp"
+
+namespace ddmr::app {
+namespace {
+
+struct PathOptions {
+  ScenarioOverrides scenario;
+  std::string csv_path;
+  double period_s = 0.01;
+};
+
+int run_path(const PathOptions& opt) {
+  sim::Scenario scenario = opt.scenario.load();
+  std::vector<std::string> warnings;
+  const auto curve = sim::build_curve(scenario.trajectory, warnings);
+  for (const auto& w : warnings) {
+    std::cerr << "ddmr path: warning: " << opt.scenario.config_path << ": " << w << "\n";
+  }
+  const auto reference = sim::build_reference(curve, scenario.profile, scenario.robot);
+  std::ofstream csv(opt.csv_path);
+  if (!csv) {
+    std::cerr << "ddmr path: cannot write " << opt.csv_path << "\n";
+    return kExitRuntime;
+  }
+  csv << "t,x,y,theta,v,omega,kappa,s\n";
+  const auto steps = static_cast<long>(reference.duration_s() / opt.period_s + 1e-9);
+  char line[256];
+  for (long k = 0; k <= steps + 1; ++k) {
+    const double t = std::min(static_cast<double>(k) * opt.period_s, reference.duration_s());
+    const auto s = reference.sample(t);
+    const int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t,
+                                s.x_m, s.y_m, s.theta_rad, s.v_m_s, s.omega_rad_s, s.kappa_1_m,
+                                s.s_m);
+    csv.write(line, n);
+    if (t >= reference.duration_s()) {
+      break;
+    }
+  }
+  csv.close();
+  if (!csv) {
+    std::cerr << "ddmr path: error writing " << opt.csv_path << "\n";
+    return kExitRuntime;
+  }
+  std::cout << "path: " << reference.length_m() << " m in " << reference.duration_s()
+            << " s, written to " << opt.csv_path << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_path_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<PathOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("path", "Sample the desired trajectory in time (paper Fig. 4 and 5)");
+  opt->scenario.add_to(*cmd, false);
+  cmd->add_option("--profile", opt->scenario.profile, "Override profile.kind")
+      ->check(CLI::IsMember({"paper", "limited"}));
+  cmd->add_option("--csv", opt->csv_path, "Output CSV: t,x,y,theta,v,omega,kappa,s")->required();
+  cmd->add_option("--period-s", opt->period_s, "Sample period")->check(CLI::Range(1e-4, 1.0));
+  cmd->callback(
+      [opt, &exit_code] { exit_code = guarded("ddmr path", [&] { return run_path(*opt); }); });
+}
+
+}  // namespace ddmr::app

@@ -1,0 +1,77 @@
+#include "sim_command.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "ddmr/sim/simulation.hpp"
+#include "exit_codes.hpp"
+#include "scenario_overrides.hpp"
+
+namespace ddmr::app {
+namespace {
+
+struct SimOptions {
+  ScenarioOverrides scenario;
+  std::string csv_path;
+  std::string summary_json_path;
+  bool quiet = false;
+};
+
+int run_sim(const SimOptions& opt) {
+  const sim::Scenario scenario = opt.scenario.load();
+  std::ofstream csv;
+  if (!opt.csv_path.empty()) {
+    csv.open(opt.csv_path);
+    if (!csv) {
+      std::cerr << "ddmr sim: cannot write " << opt.csv_path << "\n";
+      return kExitRuntime;
+    }
+    csv << sim::csv_header() << '\n';
+  }
+  std::function<void(const sim::StepRecord&)> on_step;
+  if (csv.is_open()) {
+    on_step = [&csv](const sim::StepRecord& r) {
+      sim::write_csv_row(csv, r);
+      csv << '\n';
+    };
+  }
+  const sim::SimulationResult result = sim::run_simulation(scenario, on_step);
+  for (const auto& w : result.warnings) {
+    std::cerr << "ddmr sim: warning: " << opt.scenario.config_path << ": " << w << "\n";
+  }
+  if (csv.is_open()) {
+    csv.close();
+    if (!csv) {
+      std::cerr << "ddmr sim: error writing " << opt.csv_path << "\n";
+      return kExitRuntime;
+    }
+  }
+  if (!opt.quiet) {
+    sim::print_summary(std::cout, result.summary);
+  }
+  if (!opt.summary_json_path.empty()) {
+    std::ofstream json(opt.summary_json_path);
+    sim::write_summary_json(json, result.summary);
+    if (!json) {
+      std::cerr << "ddmr sim: cannot write " << opt.summary_json_path << "\n";
+      return kExitRuntime;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<SimOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim", "Offline simulation: deterministic, single-threaded, faster than real time");
+  opt->scenario.add_to(*cmd, true);
+  cmd->add_option("--csv", opt->csv_path, "Write one row per control step");
+  cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
+  cmd->add_flag("--quiet", opt->quiet, "Do not print the summary");
+  cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr sim", [&] { return run_sim(*opt); }); });
+}
+
+}  // namespace ddmr::app

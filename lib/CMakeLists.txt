@@ -1,0 +1,10 @@
+# Control math: Eigen only.
+ddmr_add_library(ddmr_kinematics kinematics Eigen3::Eigen)
+ddmr_add_library(ddmr_trajectory trajectory ddmr_kinematics Eigen3::Eigen)
+ddmr_add_library(ddmr_control control ddmr_kinematics ddmr_trajectory)
+ddmr_add_library(ddmr_plant plant ddmr_kinematics)
+ddmr_add_library(ddmr_estimation estimation ddmr_kinematics)
+ddmr_add_library(ddmr_loop loop ddmr_control ddmr_estimation ddmr_trajectory)
+ddmr_add_library(ddmr_sim sim ddmr_loop ddmr_plant)
+# Edge: the YAML schema.
+ddmr_add_library(ddmr_config config ddmr_sim yaml-cpp)

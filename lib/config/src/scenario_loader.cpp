@@ -1,0 +1,239 @@
+#include "ddmr/config/scenario_loader.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "yaml_map_reader.hpp"
+
+namespace ddmr::config {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+void read_robot(YamlMapReader r, sim::RobotConfig& robot) {
+  robot.geometry.wheel_radius_m = r.number("wheel_radius_m", std::nullopt, {0.0, 1.0, true});
+  robot.geometry.wheel_separation_m =
+      r.number("wheel_separation_m", std::nullopt, {0.0, 5.0, true});
+  robot.wheel_speed_max_rad_s = r.number("wheel_speed_max_rad_s", 10.0, kPositive);
+  robot.wheel_accel_max_rad_s2 = r.number("wheel_accel_max_rad_s2", 40.0, kPositive);
+  robot.encoder_counts_per_rev = r.number("encoder_counts_per_rev", 28000.0, kPositive);
+  r.finish();
+}
+
+std::vector<Eigen::Vector2d> read_points(YamlMapReader& r) {
+  const YAML::Node n = r.node("points", false);
+  if (!n.IsSequence()) {
+    r.fail(n, r.key_path("points"), "expected a sequence of [x, y] pairs");
+  }
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node p = n[i];
+    const std::string key = r.key_path("points") + "[" + std::to_string(i) + "]";
+    double x = 0.0;
+    double y = 0.0;
+    if (!p.IsSequence() || p.size() != 2 || !YAML::convert<double>::decode(p[0], x) ||
+        !YAML::convert<double>::decode(p[1], y) || !std::isfinite(x) || !std::isfinite(y)) {
+      r.fail(p, key, "expected a pair of finite numbers [x, y] in metres");
+    }
+    points.emplace_back(x, y);
+  }
+  return points;
+}
+
+void read_trajectory(YamlMapReader r, sim::TrajectoryConfig& t) {
+  const std::string mode = r.choice("mode", "control_points", {"control_points", "interpolate"});
+  t.mode = mode == "interpolate" ? sim::TrajectoryConfig::Mode::kInterpolate
+                                 : sim::TrajectoryConfig::Mode::kControlPoints;
+  t.degree = static_cast<int>(r.integer("degree", 3, 1, 9));
+  const std::string param =
+      r.choice("parametrization", "chord_length", {"chord_length", "centripetal"});
+  t.parametrization = param == "centripetal" ? trajectory::Parametrization::kCentripetal
+                                             : trajectory::Parametrization::kChordLength;
+  t.points = read_points(r);
+  if (r.has("weights")) {
+    const YAML::Node w = r.node("weights", true);
+    if (!w.IsSequence() || w.size() != t.points.size()) {
+      r.fail(w, r.key_path("weights"),
+             "expected a sequence of " + std::to_string(t.points.size()) +
+                 " weights, one per point");
+    }
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      double v = 0.0;
+      if (!YAML::convert<double>::decode(w[i], v) || !std::isfinite(v) || v <= 0.0) {
+        r.fail(w[i], r.key_path("weights") + "[" + std::to_string(i) + "]",
+               "weights must be finite numbers > 0");
+      }
+      t.weights.push_back(v);
+    }
+    if (t.mode == sim::TrajectoryConfig::Mode::kInterpolate) {
+      r.fail(w, r.key_path("weights"), "weights apply to mode control_points only");
+    }
+  }
+  r.finish();
+}
+
+void read_profile(YamlMapReader r, sim::ProfileConfig& p) {
+  const std::string kind = r.choice("kind", "paper", {"paper", "limited"});
+  p.kind = kind == "limited" ? sim::ProfileConfig::Kind::kLimited : sim::ProfileConfig::Kind::kPaper;
+  p.limits.v_max_m_s = r.number("v_max_m_s", 0.3, {0.0, 10.0, true});
+  p.limits.a_max_m_s2 = r.number("a_max_m_s2", 0.5, kPositive);
+  p.limits.a_lat_max_m_s2 = r.number("a_lat_max_m_s2", 1.0, kPositive);
+  p.limits.omega_max_rad_s = r.number("omega_max_rad_s", 2.0, kPositive);
+  p.limits.ds_m = r.number("ds_m", 0.001, {0.0, 0.1, true});
+  p.table_period_s = r.number("table_period_s", 0.001, {0.0, 0.1, true});
+  r.finish();
+}
+
+void read_schedule(YamlMapReader r, control::GainSchedule& g) {
+  g.a1 = r.number("a1", g.a1, kNonNegative);
+  g.a2 = r.number("a2", g.a2, kNonNegative);
+  g.b1 = r.number("b1", g.b1, kNonNegative);
+  g.b2 = r.number("b2", g.b2, kNonNegative);
+  g.c1 = r.number("c1", g.c1, kNonNegative);
+  g.c2 = r.number("c2", g.c2, kNonNegative);
+  r.finish();
+}
+
+void read_limits(YamlMapReader r, control::PidChannelLimits& l) {
+  l.output_limit = r.number("output_limit", l.output_limit, kPositive);
+  l.integral_limit = r.number("integral_limit", l.integral_limit, kNonNegative);
+  l.anti_windup_time_s = r.number("anti_windup_time_s", l.anti_windup_time_s, kNonNegative);
+  l.derivative_filter_tau_s =
+      r.number("derivative_filter_tau_s", l.derivative_filter_tau_s, kNonNegative);
+  r.finish();
+}
+
+void read_gains(YamlMapReader r, control::PidGains& g) {
+  g.kp = r.number("kp", g.kp, kNonNegative);
+  g.ki = r.number("ki", g.ki, kNonNegative);
+  g.kd = r.number("kd", g.kd, kNonNegative);
+  r.finish();
+}
+
+void read_controller(YamlMapReader r, control::ControllerConfig& c) {
+  c.kind = r.choice("kind", "variable_pid", control::controller_kinds());
+  const std::string sign = r.choice("sign", "stable", {"stable", "paper_literal"});
+  c.variable_pid.sign = sign == "paper_literal" ? control::SignConvention::kPaperLiteral
+                                                : control::SignConvention::kStable;
+  {
+    YamlMapReader v = r.map("variable_pid", true);
+    read_schedule(v.map("x", true), c.variable_pid.x);
+    read_schedule(v.map("y", true), c.variable_pid.y);
+    read_schedule(v.map("theta", true), c.variable_pid.theta);
+    read_limits(v.map("x_limits", true), c.variable_pid.x_limits);
+    read_limits(v.map("y_limits", true), c.variable_pid.y_limits);
+    read_limits(v.map("theta_limits", true), c.variable_pid.theta_limits);
+    c.variable_pid.omega_correction_limit_rad_s = v.number(
+        "omega_correction_limit_rad_s", c.variable_pid.omega_correction_limit_rad_s, kPositive);
+    v.finish();
+  }
+  {
+    YamlMapReader f = r.map("fixed_pid", true);
+    read_gains(f.map("x", true), c.fixed_x);
+    read_gains(f.map("y", true), c.fixed_y);
+    read_gains(f.map("theta", true), c.fixed_theta);
+    f.finish();
+  }
+  {
+    YamlMapReader k = r.map("kanayama", true);
+    c.kanayama.kx_1_s = k.number("kx_1_s", c.kanayama.kx_1_s, kNonNegative);
+    c.kanayama.ky_1_m2 = k.number("ky_1_m2", c.kanayama.ky_1_m2, kNonNegative);
+    c.kanayama.ktheta_1_m = k.number("ktheta_1_m", c.kanayama.ktheta_1_m, kNonNegative);
+    k.finish();
+  }
+  r.finish();
+}
+
+void read_plant(YamlMapReader r, sim::Scenario& s) {
+  const std::string kind = r.choice("kind", "ideal", {"ideal", "realistic"});
+  s.plant = kind == "realistic" ? sim::PlantKind::kRealistic : sim::PlantKind::kIdeal;
+  auto& p = s.realistic;
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 1LL << 62));
+  p.motor_time_constant_s = r.number("motor_time_constant_s", p.motor_time_constant_s, {0.0, 10.0});
+  p.command_latency_steps = static_cast<int>(r.integer("command_latency_steps", 1, 0, 8));
+  p.imu_yaw_noise_rad = r.number("imu_yaw_noise_rad", p.imu_yaw_noise_rad, kNonNegative);
+  p.imu_yaw_drift_rad_s = r.number("imu_yaw_drift_rad_s", p.imu_yaw_drift_rad_s);
+  p.imu_yaw_rate_noise_rad_s =
+      r.number("imu_yaw_rate_noise_rad_s", p.imu_yaw_rate_noise_rad_s, kNonNegative);
+  p.slip_std = r.number("slip_std", p.slip_std, {0.0, 0.5});
+  p.wheel_radius_scale_left = r.number("wheel_radius_scale_left", 1.0, {0.5, 1.5});
+  p.wheel_radius_scale_right = r.number("wheel_radius_scale_right", 1.0, {0.5, 1.5});
+  p.integration_step_s = r.number("integration_step_s", p.integration_step_s, {0.0, 0.01, true});
+  r.finish();
+}
+
+void read_estimator(YamlMapReader r, sim::Scenario& s) {
+  s.estimator.yaw_fusion_time_constant_s =
+      r.number("yaw_fusion_time_constant_s", s.estimator.yaw_fusion_time_constant_s, {-1.0, 1e6});
+  const std::string source =
+      r.choice("state_source", "auto", {"auto", "ground_truth", "odometry"});
+  s.sim.state_source = source == "ground_truth" ? sim::StateSource::kGroundTruth
+                       : source == "odometry"   ? sim::StateSource::kOdometry
+                                                : sim::StateSource::kAuto;
+  r.finish();
+}
+
+void read_sim(YamlMapReader r, sim::SimConfig& s) {
+  s.rate_hz = r.number("rate_hz", s.rate_hz, {1.0, 100000.0});
+  s.settle_s = r.number("settle_s", s.settle_s, {0.0, 3600.0});
+  YamlMapReader o = r.map("initial_offset", true);
+  s.initial_offset.x_m = o.number("x_m", 0.0, {-100.0, 100.0});
+  s.initial_offset.y_m = o.number("y_m", 0.0, {-100.0, 100.0});
+  s.initial_offset.theta_rad = o.number("theta_deg", 0.0, {-180.0, 180.0}) * kDegToRad;
+  o.finish();
+  r.finish();
+}
+
+}  // namespace
+
+sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    std::ostringstream out;
+    out << source_name << ':' << e.mark.line + 1 << ':' << e.mark.column + 1
+        << ": YAML syntax error: " << e.msg;
+    throw ConfigError(out.str());
+  }
+  sim::Scenario s;
+  s.source = source_name;
+  try {
+    if (!root.IsDefined() || root.IsNull()) {
+      throw ConfigError(source_name + ": the file is empty");
+    }
+    YamlMapReader top(root, "", source_name);
+    read_robot(top.map("robot", false), s.robot);
+    read_trajectory(top.map("trajectory", false), s.trajectory);
+    read_profile(top.map("profile", true), s.profile);
+    read_controller(top.map("controller", true), s.controller);
+    read_plant(top.map("plant", true), s);
+    read_estimator(top.map("estimator", true), s);
+    read_sim(top.map("sim", true), s.sim);
+    top.finish();
+  } catch (const YAML::Exception& e) {
+    std::ostringstream out;
+    out << source_name << ':' << e.mark.line + 1 << ':' << e.mark.column + 1 << ": " << e.msg;
+    throw ConfigError(out.str());
+  }
+  return s;
+}
+
+sim::Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(path + ": cannot open config file: " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    throw ConfigError(path + ": cannot read config file: " + std::strerror(errno));
+  }
+  return parse_scenario(text.str(), path);
+}
+
+}  // namespace ddmr::config

@@ -1,0 +1,59 @@
+#pragma once
+
+// The robot's state from what it really measures: odometry from encoder-count deltas
+// (exact arc integration), with the heading pulled towards the IMU yaw by a
+// complementary filter. Real-time safe after construction.
+
+#include <cstdint>
+
+#include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/kinematics/pose.hpp"
+
+namespace ddmr::estimation {
+
+struct EstimatorConfig {
+  double counts_per_rev = 28000.0;
+  /// Time constant of the yaw fusion: the odometry heading converges to the IMU's with this
+  /// time constant. 0 trusts the IMU alone; a negative value ignores it (pure odometry).
+  double yaw_fusion_time_constant_s = 0.5;
+};
+
+struct EstimatorInput {
+  double t_s = 0.0;
+  std::int64_t left_counts = 0;
+  std::int64_t right_counts = 0;
+  double imu_yaw_rad = 0.0;
+  bool imu_valid = true;
+};
+
+struct EstimatedState {
+  kinematics::Pose2 pose;
+  kinematics::Twist twist;             ///< from the last count deltas
+  kinematics::WheelSpeeds wheel_speeds;  ///< measured, from the last count deltas
+};
+
+class OdometryEstimator {
+ public:
+  OdometryEstimator(const kinematics::DiffDriveGeometry& geometry,
+                    const EstimatorConfig& config) noexcept
+      : geometry_(geometry), config_(config) {}
+
+  /// Start at a known pose. The first reading's counts and IMU yaw become the zero
+  /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
+  void reset(const kinematics::Pose2& pose, const EstimatorInput& first) noexcept;
+
+  /// Fold in one reading. A reading with t_s not after the previous one only updates
+  /// the counts (no speed estimate). Real-time safe.
+  const EstimatedState& update(const EstimatorInput& in) noexcept;
+
+  [[nodiscard]] const EstimatedState& state() const noexcept { return state_; }
+
+ private:
+  kinematics::DiffDriveGeometry geometry_;
+  EstimatorConfig config_;
+  EstimatedState state_;
+  EstimatorInput last_;
+  double imu_offset_rad_ = 0.0;
+};
+
+}  // namespace ddmr::estimation

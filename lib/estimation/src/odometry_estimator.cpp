@@ -1,0 +1,42 @@
+#include "ddmr/estimation/odometry_estimator.hpp"
+
+#include <numbers>
+
+#include "ddmr/kinematics/angle.hpp"
+#include "ddmr/kinematics/unicycle.hpp"
+
+namespace ddmr::estimation {
+
+void OdometryEstimator::reset(const kinematics::Pose2& pose, const EstimatorInput& first) noexcept {
+  state_ = {};
+  state_.pose = pose;
+  last_ = first;
+  imu_offset_rad_ = kinematics::wrap_angle(pose.theta_rad - first.imu_yaw_rad);
+}
+
+const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexcept {
+  const double rad_per_count = 2.0 * std::numbers::pi / config_.counts_per_rev;
+  const double d_left = static_cast<double>(in.left_counts - last_.left_counts) * rad_per_count;
+  const double d_right = static_cast<double>(in.right_counts - last_.right_counts) * rad_per_count;
+  const double r = geometry_.wheel_radius_m;
+  const double distance = 0.5 * r * (d_left + d_right);
+  const double turn = r * (d_right - d_left) / geometry_.wheel_separation_m;
+  state_.pose = kinematics::integrate_displacement(state_.pose, distance, turn);
+
+  const double dt = in.t_s - last_.t_s;
+  if (dt > 0.0) {
+    state_.wheel_speeds = {d_left / dt, d_right / dt};
+    state_.twist = {distance / dt, turn / dt};
+    const double tau = config_.yaw_fusion_time_constant_s;
+    if (in.imu_valid && tau >= 0.0) {
+      const double gain = dt / (tau + dt);
+      const double imu_yaw = kinematics::wrap_angle(in.imu_yaw_rad + imu_offset_rad_);
+      state_.pose.theta_rad = kinematics::wrap_angle(
+          state_.pose.theta_rad + gain * kinematics::wrap_angle(imu_yaw - state_.pose.theta_rad));
+    }
+  }
+  last_ = in;
+  return state_;
+}
+
+}  // namespace ddmr::estimation

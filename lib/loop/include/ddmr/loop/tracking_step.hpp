@@ -1,0 +1,54 @@
+#pragma once
+
+// One control period, the same in `ddmr sim` and in `ddmr run`'s control thread:
+// estimate the state from the sensor reading, sample the reference, run the controller,
+// and turn the twist into saturated wheel speeds. Real-time safe after start().
+
+#include "ddmr/control/controller.hpp"
+#include "ddmr/estimation/odometry_estimator.hpp"
+#include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/trajectory/reference_table.hpp"
+
+namespace ddmr::loop {
+
+struct TrackingStepConfig {
+  kinematics::DiffDriveGeometry geometry;
+  double wheel_speed_max_rad_s = 10.0;
+};
+
+struct TrackingResult {
+  trajectory::ReferenceSample reference;
+  estimation::EstimatedState estimate;
+  control::ControllerOutput control;
+  kinematics::WheelSpeeds wheel_command;
+  bool saturated = false;  ///< the wheel command was scaled down to the wheel limit
+  bool finished = false;   ///< t is past the end of the reference
+};
+
+class TrackingStep {
+ public:
+  /// References are kept: all three must outlive this object.
+  TrackingStep(const trajectory::ReferenceTable& reference, control::Controller& controller,
+               estimation::OdometryEstimator& estimator, const TrackingStepConfig& config) noexcept
+      : reference_(reference), controller_(controller), estimator_(estimator), config_(config) {}
+
+  /// Reset the controller and align the estimator to `initial`. Real-time safe.
+  void start(const kinematics::Pose2& initial, const estimation::EstimatorInput& first) noexcept;
+
+  /// One period at time t_s (since the start of the trajectory) with the measured period
+  /// dt_s. With `ground_truth` non-null the estimator is bypassed (the ideal plant of the
+  /// paper's simulation); otherwise the state comes from `reading`. Real-time safe.
+  [[nodiscard]] TrackingResult step(double t_s, double dt_s,
+                                    const estimation::EstimatorInput& reading,
+                                    const kinematics::Pose2* ground_truth = nullptr) noexcept;
+
+  [[nodiscard]] const trajectory::ReferenceTable& reference() const noexcept { return reference_; }
+
+ private:
+  const trajectory::ReferenceTable& reference_;
+  control::Controller& controller_;
+  estimation::OdometryEstimator& estimator_;
+  TrackingStepConfig config_;
+};
+
+}  // namespace ddmr::loop

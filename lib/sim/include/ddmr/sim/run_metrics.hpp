@@ -1,0 +1,55 @@
+#pragma once
+
+// The summary of a run: errors against ground truth over the motion (from the start of
+// the reference to its end), peak wheel speed and distances. Shared by `sim` and `run`.
+
+#include <ostream>
+#include <string>
+
+#include "ddmr/sim/step_record.hpp"
+#include "ddmr/trajectory/nurbs_curve.hpp"
+
+namespace ddmr::sim {
+
+struct RunSummary {
+  std::string controller;
+  std::string plant;
+  double rate_hz = 0.0;
+  double e_max_m = 0.0;
+  double e_rms_m = 0.0;
+  double heading_err_max_rad = 0.0;
+  double contour_err_max_m = 0.0;
+  double wheel_speed_max_rad_s = 0.0;
+  double path_length_m = 0.0;       ///< distance the robot travelled (ground truth)
+  double reference_length_m = 0.0;  ///< arc length of the desired path
+  double duration_s = 0.0;          ///< of the reference motion
+  double final_error_m = 0.0;       ///< position error at the last step
+  long steps = 0;
+  long saturated_steps = 0;
+};
+
+/// Accumulates RunSummary from StepRecords. Keeps no per-step storage, so it is
+/// real-time safe per add().
+class RunMetrics {
+ public:
+  RunMetrics(const trajectory::NurbsCurve& curve, double reference_duration_s,
+             double reference_length_m) noexcept;
+  void add(const StepRecord& r, bool saturated) noexcept;
+  [[nodiscard]] RunSummary summary() const;
+
+ private:
+  const trajectory::NurbsCurve& curve_;
+  RunSummary s_;
+  double sum_e2_ = 0.0;
+  long in_motion_ = 0;
+  bool have_last_ = false;
+  kinematics::Pose2 last_truth_;
+};
+
+/// Human-readable block, one metric per line.
+void print_summary(std::ostream& out, const RunSummary& s);
+/// A flat JSON object with the keys e_max_m, e_rms_m, heading_err_max_rad,
+/// contour_err_max_m, wheel_speed_max_rad_s, path_length_m, duration_s and the rest.
+void write_summary_json(std::ostream& out, const RunSummary& s);
+
+}  // namespace ddmr::sim

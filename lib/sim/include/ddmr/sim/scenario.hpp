@@ -1,0 +1,70 @@
+#pragma once
+
+// Everything one YAML file configures, for `ddmr sim` and `ddmr run` alike.
+// docs/config.md documents every field; ddmr::config::load_scenario fills it.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "ddmr/control/controller_factory.hpp"
+#include "ddmr/estimation/odometry_estimator.hpp"
+#include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/kinematics/pose.hpp"
+#include "ddmr/plant/realistic_plant.hpp"
+#include "ddmr/trajectory/curve_builder.hpp"
+#include "ddmr/trajectory/limited_profile.hpp"
+
+namespace ddmr::sim {
+
+struct RobotConfig {
+  kinematics::DiffDriveGeometry geometry;
+  double wheel_speed_max_rad_s = 10.0;
+  double wheel_accel_max_rad_s2 = 40.0;
+  double encoder_counts_per_rev = 28000.0;  ///< 500 CPR x 4 edges x 14:1 gearbox
+};
+
+struct TrajectoryConfig {
+  enum class Mode { kControlPoints, kInterpolate };
+  Mode mode = Mode::kControlPoints;
+  int degree = 3;
+  trajectory::Parametrization parametrization = trajectory::Parametrization::kChordLength;
+  std::vector<Eigen::Vector2d> points;
+  std::vector<double> weights;  ///< control_points mode only; empty = all 1
+};
+
+struct ProfileConfig {
+  enum class Kind { kPaper, kLimited };
+  Kind kind = Kind::kPaper;
+  /// v_max applies to both kinds; the rest to `limited` (the wheel limit and geometry come
+  /// from RobotConfig).
+  trajectory::SpeedLimits limits;
+  double table_period_s = 0.001;
+};
+
+enum class PlantKind { kIdeal, kRealistic };
+
+/// Where the controller's state comes from. kAuto: the ground truth on the ideal plant
+/// (the paper's simulation), odometry + IMU on every other plant.
+enum class StateSource { kAuto, kGroundTruth, kOdometry };
+
+struct SimConfig {
+  double rate_hz = 1000.0;
+  kinematics::Pose2 initial_offset;  ///< start pose minus the reference's first pose (world)
+  double settle_s = 0.0;             ///< extra time simulated after the reference ends
+  StateSource state_source = StateSource::kAuto;
+};
+
+struct Scenario {
+  std::string source;  ///< the file it came from, for messages
+  RobotConfig robot;
+  TrajectoryConfig trajectory;
+  ProfileConfig profile;
+  control::ControllerConfig controller;
+  PlantKind plant = PlantKind::kIdeal;
+  plant::RealisticPlantParams realistic;
+  estimation::EstimatorConfig estimator;
+  SimConfig sim;
+};
+
+}  // namespace ddmr::sim

@@ -1,0 +1,29 @@
+#pragma once
+
+// Turns a Scenario into the objects a run needs. Start-up only: allocates, and throws
+// trajectory::CurveError or std::invalid_argument with a one-line message on bad input.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ddmr/plant/plant.hpp"
+#include "ddmr/sim/scenario.hpp"
+#include "ddmr/trajectory/nurbs_curve.hpp"
+#include "ddmr/trajectory/reference_table.hpp"
+
+namespace ddmr::sim {
+
+[[nodiscard]] trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
+                                                 std::vector<std::string>& warnings);
+
+[[nodiscard]] trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
+                                                         const ProfileConfig& profile,
+                                                         const RobotConfig& robot);
+
+/// The plant the scenario names; the realistic plant takes the robot's wheel limits.
+[[nodiscard]] std::unique_ptr<plant::Plant> make_plant(const Scenario& scenario);
+
+[[nodiscard]] bool uses_ground_truth(const Scenario& scenario) noexcept;
+
+}  // namespace ddmr::sim

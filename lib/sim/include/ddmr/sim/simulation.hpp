@@ -1,0 +1,27 @@
+#pragma once
+
+// `ddmr sim`: a deterministic, single-threaded, faster-than-real-time run of one
+// scenario. The control code is the same TrackingStep that `ddmr run` uses.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ddmr/sim/run_metrics.hpp"
+#include "ddmr/sim/scenario.hpp"
+#include "ddmr/sim/step_record.hpp"
+
+namespace ddmr::sim {
+
+struct SimulationResult {
+  RunSummary summary;
+  std::vector<std::string> warnings;  ///< from building the curve
+};
+
+/// Builds the curve, reference, controller and plant from the scenario and runs it at
+/// scenario.sim.rate_hz until the reference ends (plus settle_s). `on_step`, when set,
+/// sees every record (for the CSV). Throws on bad scenario input (see scenario_builder).
+[[nodiscard]] SimulationResult run_simulation(
+    const Scenario& scenario, const std::function<void(const StepRecord&)>& on_step = {});
+
+}  // namespace ddmr::sim

@@ -1,0 +1,36 @@
+#pragma once
+
+// One row of the run log: the same columns for `ddmr sim` and `ddmr run`.
+
+#include <array>
+#include <ostream>
+#include <string_view>
+
+#include "ddmr/loop/tracking_step.hpp"
+
+namespace ddmr::sim {
+
+struct StepRecord {
+  double t_s = 0.0;
+  trajectory::ReferenceSample reference;
+  kinematics::Pose2 estimate;
+  kinematics::Pose2 truth;
+  kinematics::TrackingError error;  ///< robot frame, as the controller saw it
+  double position_error_m = 0.0;    ///< |reference - truth|
+  double heading_error_rad = 0.0;   ///< reference - truth, wrapped
+  control::PidGains gains;
+  kinematics::Twist command;
+  kinematics::WheelSpeeds wheel_command;
+  kinematics::WheelSpeeds wheel_measured;
+};
+
+/// Fills a record from one tracking step and the plant's ground truth.
+[[nodiscard]] StepRecord make_record(double t_s, const loop::TrackingResult& r,
+                                     const kinematics::Pose2& truth,
+                                     const kinematics::WheelSpeeds& wheel_measured) noexcept;
+
+/// The CSV header line (no newline) and one row (no newline).
+[[nodiscard]] std::string_view csv_header() noexcept;
+void write_csv_row(std::ostream& out, const StepRecord& r);
+
+}  // namespace ddmr::sim

@@ -1,0 +1,90 @@
+#include "ddmr/sim/run_metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "ddmr/trajectory/closest_point.hpp"
+
+namespace ddmr::sim {
+
+RunMetrics::RunMetrics(const trajectory::NurbsCurve& curve, double reference_duration_s,
+                       double reference_length_m) noexcept
+    : curve_(curve) {
+  s_.duration_s = reference_duration_s;
+  s_.reference_length_m = reference_length_m;
+}
+
+void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
+  ++s_.steps;
+  if (saturated) {
+    ++s_.saturated_steps;
+  }
+  if (have_last_) {
+    s_.path_length_m += std::hypot(r.truth.x_m - last_truth_.x_m, r.truth.y_m - last_truth_.y_m);
+  }
+  last_truth_ = r.truth;
+  have_last_ = true;
+  s_.final_error_m = r.position_error_m;
+  s_.wheel_speed_max_rad_s =
+      std::max({s_.wheel_speed_max_rad_s, std::abs(r.wheel_measured.left_rad_s),
+                std::abs(r.wheel_measured.right_rad_s)});
+  if (r.t_s > s_.duration_s + 1e-9) {
+    return;  // errors count over the motion only
+  }
+  ++in_motion_;
+  s_.e_max_m = std::max(s_.e_max_m, r.position_error_m);
+  sum_e2_ += r.position_error_m * r.position_error_m;
+  s_.heading_err_max_rad = std::max(s_.heading_err_max_rad, std::abs(r.heading_error_rad));
+  // Contour error: distance to the curve near the reference's own parameter.
+  const double window = 0.05 * (curve_.u_max() - curve_.u_min());
+  const auto proj = trajectory::closest_point(curve_, {r.truth.x_m, r.truth.y_m},
+                                              r.reference.u - window, r.reference.u + window, 24,
+                                              r.reference.u);
+  s_.contour_err_max_m = std::max(s_.contour_err_max_m, proj.distance_m);
+}
+
+RunSummary RunMetrics::summary() const {
+  RunSummary out = s_;
+  out.e_rms_m = in_motion_ > 0 ? std::sqrt(sum_e2_ / static_cast<double>(in_motion_)) : 0.0;
+  return out;
+}
+
+void print_summary(std::ostream& out, const RunSummary& s) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "controller            %s\n"
+                "plant                 %s at %.0f Hz\n"
+                "max position error    %.4f mm\n"
+                "rms position error    %.4f mm\n"
+                "max heading error     %.4f deg\n"
+                "max contour error     %.4f mm\n"
+                "final position error  %.4f mm\n"
+                "peak wheel speed      %.3f rad/s\n"
+                "path length           %.3f m travelled, %.3f m desired\n"
+                "duration              %.2f s (%ld steps, %ld wheel-saturated)\n",
+                s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m * 1e3, s.e_rms_m * 1e3,
+                s.heading_err_max_rad * 180.0 / std::numbers::pi, s.contour_err_max_m * 1e3,
+                s.final_error_m * 1e3, s.wheel_speed_max_rad_s, s.path_length_m,
+                s.reference_length_m, s.duration_s, s.steps, s.saturated_steps);
+  out << buf;
+}
+
+void write_summary_json(std::ostream& out, const RunSummary& s) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "{\n  \"controller\": \"%s\",\n  \"plant\": \"%s\",\n  \"rate_hz\": %.17g,\n"
+                "  \"e_max_m\": %.17g,\n  \"e_rms_m\": %.17g,\n  \"heading_err_max_rad\": %.17g,\n"
+                "  \"contour_err_max_m\": %.17g,\n  \"wheel_speed_max_rad_s\": %.17g,\n"
+                "  \"path_length_m\": %.17g,\n  \"reference_length_m\": %.17g,\n"
+                "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n  \"steps\": %ld,\n"
+                "  \"saturated_steps\": %ld\n}\n",
+                s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m, s.e_rms_m,
+                s.heading_err_max_rad, s.contour_err_max_m, s.wheel_speed_max_rad_s,
+                s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m, s.steps,
+                s.saturated_steps);
+  out << buf;
+}
+
+}  // namespace ddmr::sim

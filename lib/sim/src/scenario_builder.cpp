@@ -1,0 +1,57 @@
+#include "ddmr/sim/scenario_builder.hpp"
+
+#include "ddmr/plant/ideal_plant.hpp"
+#include "ddmr/plant/realistic_plant.hpp"
+#include "ddmr/trajectory/curve_builder.hpp"
+#include "ddmr/trajectory/limited_profile.hpp"
+#include "ddmr/trajectory/paper_profile.hpp"
+
+namespace ddmr::sim {
+
+trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
+                                   std::vector<std::string>& warnings) {
+  if (config.mode == TrajectoryConfig::Mode::kInterpolate) {
+    return trajectory::interpolate_points(config.points, config.degree, config.parametrization,
+                                          warnings);
+  }
+  return trajectory::curve_from_control_points(config.points, config.degree, config.weights);
+}
+
+trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
+                                           const ProfileConfig& profile,
+                                           const RobotConfig& robot) {
+  if (profile.kind == ProfileConfig::Kind::kPaper) {
+    return trajectory::make_paper_profile(curve, profile.limits.v_max_m_s, profile.table_period_s);
+  }
+  trajectory::SpeedLimits limits = profile.limits;
+  limits.wheel_speed_max_rad_s = robot.wheel_speed_max_rad_s;
+  limits.wheel_radius_m = robot.geometry.wheel_radius_m;
+  limits.half_track_m = robot.geometry.half_track_m();
+  return trajectory::make_limited_profile(curve, limits, profile.table_period_s);
+}
+
+std::unique_ptr<plant::Plant> make_plant(const Scenario& scenario) {
+  if (scenario.plant == PlantKind::kIdeal) {
+    return std::make_unique<plant::IdealPlant>(scenario.robot.geometry,
+                                               scenario.robot.encoder_counts_per_rev);
+  }
+  plant::RealisticPlantParams params = scenario.realistic;
+  params.wheel_speed_max_rad_s = scenario.robot.wheel_speed_max_rad_s;
+  params.wheel_accel_max_rad_s2 = scenario.robot.wheel_accel_max_rad_s2;
+  params.counts_per_rev = scenario.robot.encoder_counts_per_rev;
+  return std::make_unique<plant::RealisticPlant>(scenario.robot.geometry, params);
+}
+
+bool uses_ground_truth(const Scenario& scenario) noexcept {
+  switch (scenario.sim.state_source) {
+    case StateSource::kGroundTruth:
+      return true;
+    case StateSource::kOdometry:
+      return false;
+    case StateSource::kAuto:
+      break;
+  }
+  return scenario.plant == PlantKind::kIdeal;
+}
+
+}  // namespace ddmr::sim

@@ -1,0 +1,70 @@
+#include "ddmr/sim/simulation.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ddmr/control/controller_factory.hpp"
+#include "ddmr/estimation/odometry_estimator.hpp"
+#include "ddmr/kinematics/angle.hpp"
+#include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/sim/scenario_builder.hpp"
+
+namespace ddmr::sim {
+namespace {
+
+estimation::EstimatorInput to_input(const plant::SensorReading& r) noexcept {
+  return {r.t_s, r.left_counts, r.right_counts, r.imu_yaw_rad, true};
+}
+
+}  // namespace
+
+SimulationResult run_simulation(const Scenario& scenario,
+                                const std::function<void(const StepRecord&)>& on_step) {
+  if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
+    throw std::invalid_argument("sim.rate_hz must be > 0");
+  }
+  SimulationResult result;
+  const trajectory::NurbsCurve curve = build_curve(scenario.trajectory, result.warnings);
+  const trajectory::ReferenceTable reference =
+      build_reference(curve, scenario.profile, scenario.robot);
+  const auto controller = control::make_controller(scenario.controller);
+  const auto robot = make_plant(scenario);
+  estimation::EstimatorConfig est_config = scenario.estimator;
+  est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
+  estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
+  loop::TrackingStep tracking(reference, *controller, estimator,
+                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s});
+
+  const trajectory::ReferenceSample first = reference.sample(0.0);
+  const kinematics::Pose2 start{first.x_m + scenario.sim.initial_offset.x_m,
+                                first.y_m + scenario.sim.initial_offset.y_m,
+                                kinematics::wrap_angle(first.theta_rad +
+                                                       scenario.sim.initial_offset.theta_rad)};
+  robot->reset(start);
+  tracking.start(start, to_input(robot->read_sensors()));
+  const bool truth = uses_ground_truth(scenario);
+
+  const double dt = 1.0 / scenario.sim.rate_hz;
+  const auto steps = static_cast<long>(
+      std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
+  RunMetrics metrics(curve, reference.duration_s(), reference.length_m());
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const kinematics::Pose2 true_pose = robot->true_pose();
+    const loop::TrackingResult r =
+        tracking.step(t, dt, to_input(robot->read_sensors()), truth ? &true_pose : nullptr);
+    const StepRecord record = make_record(t, r, true_pose, robot->wheel_speeds());
+    metrics.add(record, r.saturated);
+    if (on_step) {
+      on_step(record);
+    }
+    robot->step(r.wheel_command, dt);
+  }
+  result.summary = metrics.summary();
+  result.summary.controller = std::string(controller->name());
+  result.summary.plant = std::string(robot->name());
+  result.summary.rate_hz = scenario.sim.rate_hz;
+  return result;
+}
+
+}  // namespace ddmr::sim

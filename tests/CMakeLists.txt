@@ -1,0 +1,42 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# ddmr_add_test(DIR NAME LIBS...): tests/DIR/NAME.cpp, one executable per concept.
+function(ddmr_add_test dir name)
+  add_executable(${name} ${dir}/${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ddmr_warnings)
+  gtest_discover_tests(${name} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${dir}")
+endfunction()
+
+ddmr_add_test(trajectory nurbs_basis_test ddmr_trajectory)
+ddmr_add_test(trajectory nurbs_curve_test ddmr_trajectory)
+ddmr_add_test(trajectory curve_builder_test ddmr_trajectory)
+ddmr_add_test(trajectory arc_length_test ddmr_trajectory)
+ddmr_add_test(trajectory closest_point_test ddmr_trajectory)
+ddmr_add_test(trajectory paper_profile_test ddmr_trajectory)
+ddmr_add_test(trajectory limited_profile_test ddmr_trajectory)
+ddmr_add_test(trajectory reference_table_test ddmr_trajectory)
+ddmr_add_test(kinematics diff_drive_test ddmr_kinematics)
+ddmr_add_test(kinematics unicycle_test ddmr_kinematics)
+ddmr_add_test(kinematics tracking_error_test ddmr_kinematics)
+ddmr_add_test(control pid_channel_test ddmr_control)
+ddmr_add_test(control variable_pid_controller_test ddmr_control)
+ddmr_add_test(control kanayama_controller_test ddmr_control)
+ddmr_add_test(plant realistic_plant_test ddmr_plant)
+ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
+ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
+ddmr_add_test(config scenario_loader_test ddmr_config)
+target_compile_definitions(simulation_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(scenario_loader_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The command line: exit codes and one-line errors.
+add_test(NAME app.cli_errors
+         COMMAND ${CMAKE_COMMAND} -DDDMR=$<TARGET_FILE:ddmr> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_errors -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_errors_test.cmake)
+add_test(NAME app.sim_outputs
+         COMMAND ${CMAKE_COMMAND} -DDDMR=$<TARGET_FILE:ddmr> -DSRC=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sim_outputs -P ${CMAKE_CURRENT_SOURCE_DIR}/app/sim_outputs_test.cmake)
+# Layering: each library includes only the layers below it.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+                               -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)

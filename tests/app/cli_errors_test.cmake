@@ -1,0 +1,47 @@
+# Each bad input gives exit code != 0 and exactly one line on stderr naming the problem.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+function(expect_failure name expected_code expected_text)
+  execute_process(COMMAND ${DDMR} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(STRIP "${err}" err)
+  string(REGEX MATCHALL "\n" newlines "${err}")
+  list(LENGTH newlines extra_lines)
+  if(NOT rc EQUAL ${expected_code})
+    message(FATAL_ERROR "${name}: exit code ${rc}, expected ${expected_code}; stderr: ${err}")
+  endif()
+  if(NOT extra_lines EQUAL 0)
+    message(FATAL_ERROR "${name}: expected one line on stderr, got:\n${err}")
+  endif()
+  string(FIND "${err}" "${expected_text}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${name}: stderr lacks '${expected_text}': ${err}")
+  endif()
+  message(STATUS "${name}: ok (${rc}) ${err}")
+endfunction()
+
+file(READ ${SRC}/config/paper.yaml paper)
+
+# A bad config: a typo in a key.
+string(REPLACE "wheel_speed_max_rad_s:" "wheel_speed_max:" bad "${paper}")
+file(WRITE ${WORK}/bad.yaml "${bad}")
+expect_failure(bad_config 2 "bad.yaml:6:3: robot.wheel_speed_max: unknown key"
+               sim --config ${WORK}/bad.yaml)
+
+# A degenerate curve: every point the same.
+string(REGEX REPLACE "points:.*profile:" "points: [[1, 1], [1, 1], [1, 1], [1, 1]]\nprofile:" degenerate "${paper}")
+file(WRITE ${WORK}/degenerate.yaml "${degenerate}")
+expect_failure(degenerate_curve 2 "needs at least 4 distinct points, got 1"
+               sim --config ${WORK}/degenerate.yaml)
+
+# A missing file.
+expect_failure(missing_file 2 "cannot open config file" sim --config ${WORK}/nope.yaml)
+expect_failure(missing_file_path 2 "cannot open config file" path --config ${WORK}/nope.yaml
+               --csv ${WORK}/p.csv)
+
+# A bad command line.
+execute_process(COMMAND ${DDMR} sim --config ${SRC}/config/paper.yaml --plant marble
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "an unknown --plant was accepted")
+endif()

@@ -1,0 +1,120 @@
+#include "ddmr/sim/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ddmr/config/scenario_loader.hpp"
+
+namespace ddmr::sim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Scenario paper() { return config::load_scenario(DDMR_SOURCE_DIR "/config/paper.yaml"); }
+
+// Paper, Table III: over the motion, e < 0.1114 mm... the largest entry is 0.1163 mm, and
+// the heading error stays below 0.1163 deg. The issue asks for e_max <= 0.1114 mm and
+// heading <= 0.1163 deg on the ideal plant at 1 kHz.
+TEST(Simulation, ReproducesThePapersTableIIIClaim) {
+  const SimulationResult r = run_simulation(paper());
+  EXPECT_EQ(r.summary.controller, "variable_pid");
+  EXPECT_EQ(r.summary.plant, "ideal");
+  EXPECT_EQ(r.summary.rate_hz, 1000.0);
+  EXPECT_LE(r.summary.e_max_m, 0.1114e-3);
+  EXPECT_LE(r.summary.heading_err_max_rad, 0.1163 * kDeg);
+  EXPECT_NEAR(r.summary.path_length_m, r.summary.reference_length_m, 1e-4);
+  EXPECT_GT(r.summary.duration_s, 10.0);
+}
+
+struct Convergence {
+  double e_max_m = 0.0;
+  double tail_max_m = 0.0;  // over the last quarter of the motion
+  double final_m = 0.0;
+};
+
+Convergence from_offset(const std::string& controller, control::SignConvention sign) {
+  Scenario s = paper();
+  s.controller.kind = controller;
+  s.controller.variable_pid.sign = sign;
+  s.sim.initial_offset = {0.0, 0.1, 10.0 * kDeg};  // 0.1 m to the left, 10 deg
+  Convergence c;
+  double duration = 0.0;
+  std::vector<std::pair<double, double>> errors;
+  const SimulationResult r = run_simulation(s, [&](const StepRecord& rec) {
+    errors.emplace_back(rec.t_s, rec.position_error_m);
+  });
+  duration = r.summary.duration_s;
+  for (const auto& [t, e] : errors) {
+    if (!std::isfinite(e)) {
+      c.e_max_m = INFINITY;
+      continue;
+    }
+    c.e_max_m = std::max(c.e_max_m, e);
+    if (t >= 0.75 * duration && t <= duration) {
+      c.tail_max_m = std::max(c.tail_max_m, e);
+    }
+  }
+  c.final_m = r.summary.final_error_m;
+  return c;
+}
+
+TEST(Simulation, VariablePidConvergesFromAnOffset) {
+  const Convergence c = from_offset("variable_pid", control::SignConvention::kStable);
+  EXPECT_LT(c.e_max_m, 0.11);        // never much worse than the 0.1 m start
+  EXPECT_LT(c.tail_max_m, 1e-4);     // and gone well before the end
+  EXPECT_LT(c.final_m, 1e-4);
+}
+
+TEST(Simulation, KanayamaConvergesFromAnOffset) {
+  const Convergence c = from_offset("kanayama", control::SignConvention::kStable);
+  EXPECT_LT(c.e_max_m, 0.11);
+  EXPECT_LT(c.tail_max_m, 1e-3);
+  EXPECT_LT(c.final_m, 1e-3);
+}
+
+// The paper's u = [V_d - V_G, theta-dot_d - theta-dot] read literally puts +K on the
+// error's own derivative: the same offset grows instead of shrinking.
+TEST(Simulation, PaperLiteralSignDiverges) {
+  const Convergence c = from_offset("variable_pid", control::SignConvention::kPaperLiteral);
+  EXPECT_GT(c.e_max_m, 1.0);  // ten times the initial offset
+}
+
+TEST(Simulation, RealisticPlantRunsRepeatForASeed) {
+  Scenario s = paper();
+  s.plant = PlantKind::kRealistic;
+  s.sim.rate_hz = 100.0;
+  s.controller.kind = "kanayama";
+  const RunSummary a = run_simulation(s).summary;
+  const RunSummary b = run_simulation(s).summary;
+  EXPECT_EQ(a.e_max_m, b.e_max_m);
+  EXPECT_EQ(a.path_length_m, b.path_length_m);
+  s.realistic.seed = 7;
+  const RunSummary c = run_simulation(s).summary;
+  EXPECT_NE(a.e_max_m, c.e_max_m);
+  EXPECT_EQ(a.plant, "realistic");
+}
+
+TEST(Simulation, EveryControllerPlantAndProfileGivesFiniteResults) {
+  for (const auto& controller : control::controller_kinds()) {
+    for (auto plant : {PlantKind::kIdeal, PlantKind::kRealistic}) {
+      for (auto profile : {ProfileConfig::Kind::kPaper, ProfileConfig::Kind::kLimited}) {
+        Scenario s = paper();
+        s.controller.kind = controller;
+        s.plant = plant;
+        s.profile.kind = profile;
+        s.sim.rate_hz = 100.0;
+        const RunSummary r = run_simulation(s).summary;
+        EXPECT_TRUE(std::isfinite(r.e_max_m) && std::isfinite(r.e_rms_m)) << controller;
+        EXPECT_LE(r.e_rms_m, r.e_max_m);
+        EXPECT_LE(r.contour_err_max_m, r.e_max_m + 1e-12);
+        EXPECT_GT(r.path_length_m, 0.5 * r.reference_length_m) << controller;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ddmr::sim
