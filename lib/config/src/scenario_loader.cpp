@@ -84,6 +84,7 @@ void read_profile(YamlMapReader r, sim::ProfileConfig& p) {
   p.limits.a_lat_max_m_s2 = r.number("a_lat_max_m_s2", 1.0, kPositive);
   p.limits.omega_max_rad_s = r.number("omega_max_rad_s", 2.0, kPositive);
   p.limits.ds_m = r.number("ds_m", 0.001, {0.0, 0.1, true});
+  p.wheel_speed_fraction = r.number("wheel_speed_fraction", 0.8, {0.0, 1.0, true});
   p.table_period_s = r.number("table_period_s", 0.001, {0.0, 0.1, true});
   r.finish();
 }

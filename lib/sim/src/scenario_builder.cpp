@@ -24,7 +24,7 @@ trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
     return trajectory::make_paper_profile(curve, profile.limits.v_max_m_s, profile.table_period_s);
   }
   trajectory::SpeedLimits limits = profile.limits;
-  limits.wheel_speed_max_rad_s = robot.wheel_speed_max_rad_s;
+  limits.wheel_speed_max_rad_s = robot.wheel_speed_max_rad_s * profile.wheel_speed_fraction;
   limits.wheel_radius_m = robot.geometry.wheel_radius_m;
   limits.half_track_m = robot.geometry.half_track_m();
   return trajectory::make_limited_profile(curve, limits, profile.table_period_s);

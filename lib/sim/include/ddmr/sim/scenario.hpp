@@ -39,6 +39,9 @@ struct ProfileConfig {
   /// v_max applies to both kinds; the rest to `limited` (the wheel limit and geometry come
   /// from RobotConfig).
   trajectory::SpeedLimits limits;
+  /// The limited profile plans with this fraction of the robot's wheel-speed limit, so
+  /// that the feedback keeps headroom at the corners where the faster wheel is the limit.
+  double wheel_speed_fraction = 0.8;
   double table_period_s = 0.001;
 };
 
