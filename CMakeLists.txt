@@ -46,6 +46,7 @@ function(ddmr_add_library name dir)
   add_library(ddmr::${dir} ALIAS ${name})
 endfunction()
 
+add_subdirectory(rt)
 add_subdirectory(lib)
 add_subdirectory(app)
 

@@ -4,6 +4,7 @@
 
 #include "exit_codes.hpp"
 #include "path_command.hpp"
+#include "run_command.hpp"
 #include "sim_command.hpp"
 
 int main(int argc, char** argv) {
@@ -13,6 +14,7 @@ int main(int argc, char** argv) {
   int exit_code = ddmr::app::kExitOk;
   ddmr::app::add_sim_command(app, exit_code);
   ddmr::app::add_path_command(app, exit_code);
+  ddmr::app::add_run_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,3 +8,7 @@ ddmr_add_library(ddmr_loop loop ddmr_control ddmr_estimation ddmr_trajectory)
 ddmr_add_library(ddmr_sim sim ddmr_loop ddmr_plant)
 # Edge: the YAML schema.
 ddmr_add_library(ddmr_config config ddmr_sim yaml-cpp)
+# Edge: the hardware abstraction layer (the simulated backend runs the realistic plant).
+ddmr_add_library(ddmr_hal hal ddmr_kinematics ddmr_plant ddmr_rt)
+# The real-time app's threads: wires rt, the HAL and the control loop.
+ddmr_add_library(ddmr_runtime runtime ddmr_hal ddmr_loop ddmr_sim ddmr_rt)

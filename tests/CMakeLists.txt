@@ -40,3 +40,14 @@ add_test(NAME app.sim_outputs
 # Layering: each library includes only the layers below it.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
                                -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
+
+# Real-time runtime.
+ddmr_add_test(rt spsc_queue_test ddmr_rt)
+ddmr_add_test(rt latency_histogram_test ddmr_rt)
+ddmr_add_test(rt periodic_loop_test ddmr_rt)
+ddmr_add_test(rt rt_thread_test ddmr_rt)
+ddmr_add_test(runtime control_cycle_test ddmr_runtime)
+ddmr_add_test(runtime io_worker_test ddmr_runtime)
+ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_LIBS})
+target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
+target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

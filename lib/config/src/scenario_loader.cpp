@@ -189,6 +189,45 @@ void read_sim(YamlMapReader r, sim::SimConfig& s) {
   r.finish();
 }
 
+bool read_bool(YamlMapReader& r, const std::string& key, bool fallback) {
+  const YAML::Node n = r.node(key, true);
+  if (!n.IsDefined()) {
+    return fallback;
+  }
+  bool value = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, value)) {
+    r.fail(n, r.key_path(key), "expected true or false");
+  }
+  return value;
+}
+
+void read_run(YamlMapReader r, sim::RunConfig& c) {
+  c.rate_hz = r.number("rate_hz", c.rate_hz, {1.0, 1000.0});
+  c.control_priority = static_cast<int>(r.integer("control_priority", c.control_priority, 1, 99));
+  c.control_cpu = static_cast<int>(r.integer("control_cpu", c.control_cpu, -1, 1023));
+  c.require_rt = read_bool(r, "require_rt", c.require_rt);
+  c.lock_memory = read_bool(r, "lock_memory", c.lock_memory);
+  c.hold_cpu_dma_latency = read_bool(r, "hold_cpu_dma_latency", c.hold_cpu_dma_latency);
+  c.link_timeout_s = r.number("link_timeout_s", c.link_timeout_s, {0.0, 60.0, true});
+  c.link_degraded_s = r.number("link_degraded_s", c.link_degraded_s, {0.0, 60.0, true});
+  c.start_timeout_s = r.number("start_timeout_s", c.start_timeout_s, {0.0, 600.0, true});
+  c.settle_s = r.number("settle_s", c.settle_s, {0.0, 60.0});
+  c.status_period_s = r.number("status_period_s", c.status_period_s, {0.05, 3600.0});
+  c.telemetry_queue =
+      static_cast<std::size_t>(r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
+  r.finish();
+}
+
+void read_hal(YamlMapReader r, sim::HalConfig& c) {
+  (void)r.choice("backend", "simulated", {"simulated"});
+  c.backend = sim::HalConfig::Backend::kSimulated;
+  YamlMapReader s = r.map("simulated", true);
+  c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
+  c.link_latency_s = s.number("link_latency_s", c.link_latency_s, {0.0, 1.0});
+  s.finish();
+  r.finish();
+}
+
 }  // namespace
 
 sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
@@ -215,6 +254,8 @@ sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& so
     read_plant(top.map("plant", true), s);
     read_estimator(top.map("estimator", true), s);
     read_sim(top.map("sim", true), s.sim);
+    read_run(top.map("run", true), s.run);
+    read_hal(top.map("hal", true), s.hal);
     top.finish();
   } catch (const YAML::Exception& e) {
     std::ostringstream out;

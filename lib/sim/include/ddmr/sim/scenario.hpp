@@ -4,6 +4,7 @@
 // docs/config.md documents every field; ddmr::config::load_scenario fills it.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,30 @@ struct SimConfig {
   StateSource state_source = StateSource::kAuto;
 };
 
+/// `ddmr run`: the real-time app (ignored by `ddmr sim`).
+struct RunConfig {
+  double rate_hz = 100.0;           ///< control rate, 1..1000 Hz
+  int control_priority = 80;        ///< SCHED_FIFO priority of the control thread
+  int control_cpu = 1;              ///< pin the control thread to this CPU (-1: any)
+  bool require_rt = false;          ///< refusal of SCHED_FIFO or mlockall is fatal
+  bool lock_memory = true;          ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  bool hold_cpu_dma_latency = false;
+  double link_timeout_s = 0.25;     ///< no sensor frame for this long: zero command, fault
+  double link_degraded_s = 0.05;
+  double start_timeout_s = 5.0;     ///< no first sensor frame within this: fault
+  double settle_s = 0.5;            ///< keep controlling at rest after the reference ends
+  double status_period_s = 1.0;
+  std::size_t telemetry_queue = 4096;
+};
+
+/// The wheel board behind the HAL.
+struct HalConfig {
+  enum class Backend { kSimulated };
+  Backend backend = Backend::kSimulated;
+  double report_rate_hz = 200.0;    ///< simulated: sensor report rate of the board
+  double link_latency_s = 0.002;    ///< simulated: one-way latency of the serial link
+};
+
 struct Scenario {
   std::string source;  ///< the file it came from, for messages
   RobotConfig robot;
@@ -68,6 +93,8 @@ struct Scenario {
   plant::RealisticPlantParams realistic;
   estimation::EstimatorConfig estimator;
   SimConfig sim;
+  RunConfig run;
+  HalConfig hal;
 };
 
 }  // namespace ddmr::sim

@@ -1,0 +1,112 @@
+#include "run_command.hpp"
+
+#include <csignal>
+#include <fstream>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "ddmr/rt/rt_thread.hpp"
+#include "ddmr/runtime/run_session.hpp"
+#include "exit_codes.hpp"
+#include "scenario_overrides.hpp"
+
+namespace ddmr::app {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig, std::memory_order_relaxed);
+  g_stop.store(true, std::memory_order_relaxed);
+}
+
+void print_warning(const std::string& w) {
+  std::fprintf(stderr,
+               "ddmr run: warning: %s. Real-time guarantees are off; run as root or see "
+               "docs/realtime.md, and use --require-rt to make this fatal.\n",
+               w.c_str());
+}
+
+struct RunCliOptions {
+  ScenarioOverrides scenario;
+  std::string csv_path;
+  std::string summary_json_path;
+  bool require_rt = false;
+  bool quiet = false;
+};
+
+int run(const RunCliOptions& opt) {
+  sim::Scenario scenario = opt.scenario.load();
+  if (opt.scenario.rate_hz > 0.0) {
+    if (opt.scenario.rate_hz > 1000.0) {
+      std::cerr << "ddmr run: --rate-hz must be <= 1000\n";
+      return kExitConfig;
+    }
+    scenario.run.rate_hz = opt.scenario.rate_hz;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  runtime::RunOptions ro;
+  ro.csv_path = opt.csv_path;
+  ro.require_rt = opt.require_rt;
+  ro.status_out = opt.quiet ? nullptr : stdout;
+  ro.stop_signal = &g_stop;
+  runtime::RunOutcome out;
+  try {
+    out = runtime::run_session(scenario, ro, print_warning);
+  } catch (const rt::RtError& e) {
+    std::cerr << "ddmr run: error: real-time scheduling required (--require-rt) but refused: "
+              << e.what() << "\n";
+    return kExitRuntime;
+  } catch (const runtime::RunError& e) {
+    std::cerr << "ddmr run: error: " << e.what() << "\n";
+    return kExitRuntime;
+  }
+  std::printf("\n");
+  sim::print_summary(std::cout, out.summary);
+  std::cout.flush();
+  runtime::print_loop_report(stdout, out.loop);
+  std::printf("scheduling            %s, memory %s\n", out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
+              out.memory_locked ? "locked" : "not locked");
+  if (!opt.summary_json_path.empty()) {
+    std::ofstream json(opt.summary_json_path);
+    sim::write_summary_json(json, out.summary);
+  }
+  if (out.state == runtime::RunState::kFault) {
+    std::fprintf(stderr, "ddmr run: fault: %s; the motors were commanded to zero\n",
+                 out.fault == runtime::Fault::kLinkLost ? "sensor link lost"
+                                                        : "no sensor frame at start");
+    return kExitRuntime;
+  }
+  if (out.stopped_by_request) {
+    const int sig = g_signal.load();
+    std::fprintf(stderr, "ddmr run: stopped by %s before the end of the trajectory\n",
+                 sig == SIGTERM ? "SIGTERM" : "SIGINT");
+    return 128 + (sig == 0 ? SIGINT : sig);
+  }
+  std::printf("result                completed\n");
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<RunCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Real-time controller: SCHED_FIFO control thread, I/O and telemetry threads");
+  opt->scenario.add_to(*cmd, true);
+  cmd->add_option("--csv", opt->csv_path, "Write one row per control period (columns of sim)");
+  cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
+  cmd->add_flag("--require-rt", opt->require_rt,
+                "Fail instead of warning when SCHED_FIFO or mlockall is refused");
+  cmd->add_flag("--quiet", opt->quiet, "No live status line");
+  cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr run", [&] { return run(*opt); }); });
+}
+
+}  // namespace ddmr::app

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace ddmr::hal {
+
+/// Judged by the age of the newest sensor frame.
+enum class LinkHealth : std::uint8_t { kOk, kDegraded, kLost };
+
+struct LinkHealthThresholds {
+  std::int64_t degraded_after_ns = 50'000'000;  ///< a few missed reports
+  std::int64_t lost_after_ns = 250'000'000;     ///< the controller commands zero and faults
+};
+
+/// Real-time safe.
+[[nodiscard]] constexpr LinkHealth classify_link(std::int64_t frame_age_ns,
+                                                 const LinkHealthThresholds& t) noexcept {
+  if (frame_age_ns >= t.lost_after_ns) {
+    return LinkHealth::kLost;
+  }
+  return frame_age_ns >= t.degraded_after_ns ? LinkHealth::kDegraded : LinkHealth::kOk;
+}
+
+[[nodiscard]] constexpr std::string_view to_string(LinkHealth h) noexcept {
+  switch (h) {
+    case LinkHealth::kOk:
+      return "ok";
+    case LinkHealth::kDegraded:
+      return "degraded";
+    case LinkHealth::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
+/// Counters every backend keeps (the serial backend fills all of them).
+struct LinkCounters {
+  std::uint64_t frames_ok = 0;
+  std::uint64_t crc_errors = 0;
+  std::uint64_t cobs_errors = 0;
+  std::uint64_t sequence_gaps = 0;
+  std::uint64_t oversize_frames = 0;
+  std::uint64_t reconnects = 0;
+  std::uint64_t commands_sent = 0;
+};
+
+}  // namespace ddmr::hal

@@ -1,0 +1,46 @@
+#pragma once
+
+// The hardware abstraction layer: the one interface between ddmr and a wheel board.
+// Backends: SimulatedLink (an in-process simulated Arduino), the serial link to the real
+// Mega 2560, and FakeLink for tests. The I/O thread owns the link; the control thread
+// never calls it (it sees frames and sends commands through SPSC queues).
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/sensor_frame.hpp"
+#include "ddmr/hal/wheel_command.hpp"
+
+namespace ddmr::hal {
+
+class RobotLink {
+ public:
+  virtual ~RobotLink() = default;
+
+  /// Opens the link and completes the handshake. Not real-time safe (blocks, allocates).
+  /// False with a one-line `error` when the board cannot be reached or is incompatible.
+  virtual bool open(std::string& error) = 0;
+
+  /// Waits up to timeout_ns for the next sensor frame. True with `frame` filled (and
+  /// host_receive_ns set) when one arrived. Not real-time safe: I/O thread only.
+  virtual bool read_sensor(SensorFrame& frame, std::int64_t timeout_ns) = 0;
+
+  /// Sends a command without blocking (it may be queued for transmission). False when the
+  /// link cannot take it. Not real-time safe: I/O thread only.
+  virtual bool write_command(const WheelCommand& command) = 0;
+
+  /// Health by the age of the newest frame. Real-time safe.
+  [[nodiscard]] virtual LinkHealth health(std::int64_t now_ns) const noexcept = 0;
+
+  /// Real-time safe.
+  [[nodiscard]] virtual LinkCounters counters() const noexcept = 0;
+
+  /// Stops the board's motors if possible and releases the link. Not real-time safe.
+  virtual void close() = 0;
+
+  [[nodiscard]] virtual std::string_view name() const noexcept = 0;
+};
+
+}  // namespace ddmr::hal

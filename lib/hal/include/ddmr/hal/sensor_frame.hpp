@@ -1,0 +1,35 @@
+#pragma once
+
+#include <cstdint>
+
+#include "ddmr/kinematics/pose.hpp"
+
+namespace ddmr::hal {
+
+/// Status bits reported by the wheel board.
+enum SensorStatus : std::uint16_t {
+  kStatusImuValid = 1u << 0,        ///< the IMU fields are fresh and checksummed
+  kStatusCommandTimeout = 1u << 1,  ///< the board's command watchdog has zeroed the motors
+  kStatusMotorFault = 1u << 2,
+};
+
+/// One sensor report from the wheel board, decoded. Trivially copyable: it travels through
+/// an SPSC queue from the I/O thread to the control thread.
+struct SensorFrame {
+  std::uint32_t sequence = 0;
+  std::uint64_t mcu_time_us = 0;       ///< the board's clock
+  std::int64_t left_counts = 0;        ///< cumulative encoder counts
+  std::int64_t right_counts = 0;
+  double imu_yaw_rad = 0.0;
+  double imu_yaw_rate_rad_s = 0.0;
+  std::uint16_t status = 0;            ///< SensorStatus bits
+  std::uint32_t last_command_sequence = 0;
+  std::int64_t host_receive_ns = 0;    ///< CLOCK_MONOTONIC when the host decoded it
+
+  /// Simulated backends only: the ground truth, for the log. The controller never reads it.
+  bool has_truth = false;
+  kinematics::Pose2 truth;
+  kinematics::WheelSpeeds truth_wheels;
+};
+
+}  // namespace ddmr::hal

@@ -1,0 +1,74 @@
+#pragma once
+
+// An in-process simulated Arduino: the realistic plant advanced in wall-clock time. It
+// reports encoder counts and IMU yaw at a fixed rate, as the firmware does, and adds the
+// one-way latency of a serial link in both directions. `ddmr run` on config/sim.yaml uses
+// it, so the real-time app runs anywhere without hardware.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "ddmr/hal/robot_link.hpp"
+#include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/plant/realistic_plant.hpp"
+
+namespace ddmr::hal {
+
+struct SimulatedLinkConfig {
+  kinematics::DiffDriveGeometry geometry;
+  plant::RealisticPlantParams plant;  ///< its command_latency_steps is ignored: latency is
+                                      ///< the link's, in real time
+  kinematics::Pose2 start_pose;
+  double report_rate_hz = 200.0;
+  std::int64_t link_latency_ns = 2'000'000;  ///< one way, each direction
+  LinkHealthThresholds health;
+};
+
+class SimulatedLink final : public RobotLink {
+ public:
+  /// Throws std::invalid_argument on a bad config.
+  explicit SimulatedLink(const SimulatedLinkConfig& config);
+
+  bool open(std::string& error) override;
+  bool read_sensor(SensorFrame& frame, std::int64_t timeout_ns) override;
+  bool write_command(const WheelCommand& command) override;
+  [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override;
+  [[nodiscard]] LinkCounters counters() const noexcept override;
+  void close() override;
+  [[nodiscard]] std::string_view name() const noexcept override { return "simulated"; }
+
+  /// For tests: no frames are reported until `until_ns` (the board keeps running).
+  void stall_reports_until(std::int64_t until_ns) noexcept { stall_until_ns_ = until_ns; }
+
+ private:
+  struct Pending {
+    std::int64_t arrives_ns = 0;
+    kinematics::WheelSpeeds wheels;
+    std::uint32_t sequence = 0;
+  };
+  static constexpr std::size_t kPendingSlots = 64;
+
+  void advance_to(std::int64_t t_ns) noexcept;
+
+  SimulatedLinkConfig config_;
+  std::unique_ptr<plant::RealisticPlant> plant_;
+  std::int64_t report_period_ns_ = 0;
+  std::int64_t start_ns_ = 0;
+  std::int64_t sim_ns_ = 0;          ///< how far the plant has been advanced (absolute)
+  std::int64_t next_report_ns_ = 0;  ///< absolute time of the next report
+  std::array<Pending, kPendingSlots> pending_{};
+  std::size_t pending_head_ = 0;     ///< next to apply
+  std::size_t pending_tail_ = 0;     ///< next free
+  kinematics::WheelSpeeds applied_;
+  std::uint32_t applied_sequence_ = 0;
+  std::uint32_t report_sequence_ = 0;
+  std::atomic<std::int64_t> last_frame_ns_{0};
+  std::atomic<std::uint64_t> frames_{0};
+  std::atomic<std::uint64_t> commands_{0};
+  std::int64_t stall_until_ns_ = 0;
+  bool open_ = false;
+};
+
+}  // namespace ddmr::hal

@@ -1,0 +1,15 @@
+#pragma once
+
+#include <cstdint>
+
+namespace ddmr::hal {
+
+/// A wheel-speed command for the board. Trivially copyable (it crosses an SPSC queue).
+struct WheelCommand {
+  std::uint32_t sequence = 0;
+  double left_rad_s = 0.0;
+  double right_rad_s = 0.0;
+  std::int64_t host_send_ns = 0;  ///< CLOCK_MONOTONIC when the control thread issued it
+};
+
+}  // namespace ddmr::hal

@@ -1,0 +1,119 @@
+#include "ddmr/hal/simulated_link.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "ddmr/rt/monotonic_clock.hpp"
+
+namespace ddmr::hal {
+
+SimulatedLink::SimulatedLink(const SimulatedLinkConfig& config) : config_(config) {
+  if (!(config.report_rate_hz >= 1.0 && config.report_rate_hz <= 10000.0)) {
+    throw std::invalid_argument("simulated link: report_rate_hz must be in 1..10000");
+  }
+  if (config.link_latency_ns < 0) {
+    throw std::invalid_argument("simulated link: latency must be >= 0");
+  }
+  plant::RealisticPlantParams params = config.plant;
+  params.command_latency_steps = 0;
+  plant_ = std::make_unique<plant::RealisticPlant>(config.geometry, params);
+  report_period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / config.report_rate_hz));
+}
+
+bool SimulatedLink::open(std::string& /*error*/) {
+  plant_->reset(config_.start_pose);
+  start_ns_ = rt::monotonic_ns();
+  sim_ns_ = start_ns_;
+  next_report_ns_ = start_ns_ + report_period_ns_;
+  pending_head_ = pending_tail_ = 0;
+  applied_ = {};
+  open_ = true;
+  return true;
+}
+
+void SimulatedLink::advance_to(std::int64_t t_ns) noexcept {
+  // Step the plant in report periods (at most), switching commands as they arrive.
+  while (sim_ns_ < t_ns) {
+    std::int64_t until = t_ns;
+    if (pending_head_ != pending_tail_) {
+      const Pending& p = pending_[pending_head_ % kPendingSlots];
+      if (p.arrives_ns <= sim_ns_) {
+        applied_ = p.wheels;
+        applied_sequence_ = p.sequence;
+        ++pending_head_;
+        continue;
+      }
+      until = std::min(until, p.arrives_ns);
+    }
+    until = std::min(until, sim_ns_ + report_period_ns_);
+    plant_->step(applied_, static_cast<double>(until - sim_ns_) * 1e-9);
+    sim_ns_ = until;
+  }
+}
+
+bool SimulatedLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
+  if (!open_) {
+    return false;
+  }
+  const std::int64_t now = rt::monotonic_ns();
+  // A report taken at next_report_ns_ is delivered one link latency later.
+  const std::int64_t deliver = next_report_ns_ + config_.link_latency_ns;
+  if (deliver > now + timeout_ns) {
+    rt::sleep_until_ns(now + timeout_ns);
+    return false;
+  }
+  rt::sleep_until_ns(deliver);
+  const std::int64_t taken = next_report_ns_;
+  next_report_ns_ += report_period_ns_;
+  advance_to(taken);
+  if (taken < stall_until_ns_) {
+    return false;
+  }
+  const plant::SensorReading r = plant_->read_sensors();
+  frame = {};
+  frame.sequence = ++report_sequence_;
+  frame.mcu_time_us = static_cast<std::uint64_t>((taken - start_ns_) / 1000);
+  frame.left_counts = r.left_counts;
+  frame.right_counts = r.right_counts;
+  frame.imu_yaw_rad = r.imu_yaw_rad;
+  frame.imu_yaw_rate_rad_s = r.imu_yaw_rate_rad_s;
+  frame.status = kStatusImuValid;
+  frame.last_command_sequence = applied_sequence_;
+  frame.host_receive_ns = rt::monotonic_ns();
+  frame.has_truth = true;
+  frame.truth = plant_->true_pose();
+  frame.truth_wheels = plant_->wheel_speeds();
+  last_frame_ns_.store(frame.host_receive_ns, std::memory_order_relaxed);
+  frames_.store(frames_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  return true;
+}
+
+bool SimulatedLink::write_command(const WheelCommand& command) {
+  if (!open_ || pending_tail_ - pending_head_ >= kPendingSlots) {
+    return false;
+  }
+  Pending& p = pending_[pending_tail_ % kPendingSlots];
+  p.arrives_ns = rt::monotonic_ns() + config_.link_latency_ns;
+  p.wheels = {command.left_rad_s, command.right_rad_s};
+  p.sequence = command.sequence;
+  ++pending_tail_;
+  commands_.store(commands_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  return true;
+}
+
+LinkHealth SimulatedLink::health(std::int64_t now_ns) const noexcept {
+  const std::int64_t last = last_frame_ns_.load(std::memory_order_relaxed);
+  return classify_link(last == 0 ? config_.health.lost_after_ns : now_ns - last, config_.health);
+}
+
+LinkCounters SimulatedLink::counters() const noexcept {
+  LinkCounters c;
+  c.frames_ok = frames_.load(std::memory_order_relaxed);
+  c.commands_sent = commands_.load(std::memory_order_relaxed);
+  return c;
+}
+
+void SimulatedLink::close() { open_ = false; }
+
+}  // namespace ddmr::hal

@@ -1,0 +1,81 @@
+#pragma once
+
+// The body of the control thread, one call per period: take the newest sensor frame,
+// estimate, sample the reference, control, push a wheel command to the I/O thread and a
+// state sample to telemetry. After construction it never allocates, locks, logs or blocks
+// (tests/runtime/control_cycle_rt_test.cpp counts).
+
+#include <atomic>
+#include <cstdint>
+
+#include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/sensor_frame.hpp"
+#include "ddmr/hal/wheel_command.hpp"
+#include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/rt/periodic_loop.hpp"
+#include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/state_sample.hpp"
+
+namespace ddmr::runtime {
+
+enum class RunState : std::uint8_t { kWaitingForSensor, kTracking, kDone, kFault };
+enum class Fault : std::uint8_t { kNone, kNoSensor, kLinkLost };
+
+struct ControlCycleConfig {
+  hal::LinkHealthThresholds link;
+  std::int64_t start_timeout_ns = 5'000'000'000;
+  double settle_s = 0.5;
+  /// The pose the robot starts from (normally the reference's first pose).
+  kinematics::Pose2 initial_pose;
+};
+
+class ControlCycle {
+ public:
+  ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
+               rt::SpscQueue<hal::WheelCommand>& commands,
+               rt::SpscQueue<StateSample>& telemetry, const ControlCycleConfig& config) noexcept;
+
+  /// One period. Returns false when the run is over (completed, stopped or faulted); the
+  /// last command it pushed is then zero. Real-time safe.
+  bool operator()(const rt::CycleInfo& info) noexcept;
+
+  /// Any thread: ask for a safe stop at the next period. Real-time safe.
+  void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  [[nodiscard]] RunState state() const noexcept { return state_.load(std::memory_order_acquire); }
+  [[nodiscard]] Fault fault() const noexcept { return fault_.load(std::memory_order_acquire); }
+  [[nodiscard]] bool stopped_by_request() const noexcept { return stopped_by_request_; }
+  /// Seconds along the trajectory at the last period.
+  [[nodiscard]] double trajectory_time_s() const noexcept {
+    return t_s_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint64_t commands_dropped() const noexcept { return commands_.drops(); }
+  [[nodiscard]] std::uint64_t samples_dropped() const noexcept { return telemetry_.drops(); }
+  [[nodiscard]] std::uint64_t periods_without_frame() const noexcept {
+    return periods_without_frame_.load(std::memory_order_relaxed);
+  }
+
+ private:
+  void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept;
+  void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
+
+  loop::TrackingStep& tracking_;
+  rt::SpscQueue<hal::SensorFrame>& sensors_;
+  rt::SpscQueue<hal::WheelCommand>& commands_;
+  rt::SpscQueue<StateSample>& telemetry_;
+  ControlCycleConfig config_;
+
+  hal::SensorFrame frame_{};
+  bool have_frame_ = false;
+  std::int64_t first_cycle_ns_ = 0;
+  std::int64_t start_ns_ = 0;
+  std::uint32_t command_sequence_ = 0;
+  std::atomic<bool> stop_requested_{false};
+  bool stopped_by_request_ = false;
+  std::atomic<RunState> state_{RunState::kWaitingForSensor};
+  std::atomic<Fault> fault_{Fault::kNone};
+  std::atomic<double> t_s_{0.0};
+  std::atomic<std::uint64_t> periods_without_frame_{0};
+};
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,61 @@
+#pragma once
+
+// `ddmr run`: builds everything at start-up, then runs three threads connected only by
+// SPSC queues: control (SCHED_FIFO, pinned), sensor / I/O (owns the HAL) and telemetry.
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "ddmr/runtime/control_cycle.hpp"
+#include "ddmr/sim/run_metrics.hpp"
+#include "ddmr/sim/scenario.hpp"
+
+namespace ddmr::runtime {
+
+struct RunOptions {
+  std::string csv_path;
+  bool require_rt = false;  ///< or-ed with the config's run.require_rt
+  std::FILE* status_out = stdout;
+  /// Set from a signal handler to ask for a safe stop (may be null).
+  const std::atomic<bool>* stop_signal = nullptr;
+};
+
+struct LoopReport {
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  double wake_p50_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
+  double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
+  std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0;
+  std::uint64_t periods_without_frame = 0;
+};
+
+struct RunOutcome {
+  RunState state = RunState::kWaitingForSensor;
+  Fault fault = Fault::kNone;
+  bool stopped_by_request = false;
+  bool realtime = false;      ///< the control thread ran under SCHED_FIFO
+  bool memory_locked = false;
+  std::string rt_warning;     ///< one line, empty when everything was granted
+  sim::RunSummary summary;
+  LoopReport loop;
+};
+
+/// Thrown for a start-up failure (the link cannot open, --require-rt refused, ...).
+class RunError : public std::runtime_error {
+ public:
+  explicit RunError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// Runs the scenario in real time and returns when it completed, faulted or was stopped.
+/// When the OS refuses real-time scheduling or memory locking, `on_warning` is called once,
+/// before the run starts, with one line saying what was refused (unless require_rt, which
+/// throws RunError or rt::RtError instead). Throws RunError on a start-up failure.
+[[nodiscard]] RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
+                                     void (*on_warning)(const std::string&));
+
+void print_loop_report(std::FILE* out, const LoopReport& r);
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,55 @@
+#pragma once
+
+// The telemetry thread (normal priority): drains the control thread's state samples,
+// writes the CSV log (the columns of `ddmr sim`), keeps the run metrics, and prints a live
+// status line about once a second.
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include "ddmr/rt/periodic_loop.hpp"
+#include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/state_sample.hpp"
+#include "ddmr/sim/run_metrics.hpp"
+#include "ddmr/trajectory/nurbs_curve.hpp"
+
+namespace ddmr::runtime {
+
+struct TelemetryConfig {
+  std::string csv_path;          ///< empty: no log
+  double status_period_s = 1.0;  ///< <= 0: no status line
+  double reference_duration_s = 0.0;
+  double reference_length_m = 0.0;
+  std::FILE* status_out = stdout;
+};
+
+class TelemetryWorker {
+ public:
+  /// Opens the CSV (throws std::runtime_error when it cannot). Not real-time safe.
+  TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::PeriodicLoop& loop,
+                  const trajectory::NurbsCurve& curve, const TelemetryConfig& config);
+
+  /// Runs until `control_done` is set and the queue is empty.
+  void run(const std::atomic<bool>& control_done);
+
+  [[nodiscard]] sim::RunSummary summary() const { return metrics_.summary(); }
+  [[nodiscard]] std::uint64_t samples() const noexcept { return samples_; }
+  [[nodiscard]] bool csv_ok() const noexcept { return !csv_.is_open() || csv_.good(); }
+
+ private:
+  void consume(const StateSample& s);
+  void print_status(bool final_line);
+
+  rt::SpscQueue<StateSample>& queue_;
+  const rt::PeriodicLoop& loop_;
+  TelemetryConfig config_;
+  sim::RunMetrics metrics_;
+  std::ofstream csv_;
+  std::uint64_t samples_ = 0;
+  StateSample last_{};
+  bool status_is_tty_ = false;
+};
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,103 @@
+#include "ddmr/runtime/control_cycle.hpp"
+
+namespace ddmr::runtime {
+namespace {
+
+estimation::EstimatorInput to_input(const hal::SensorFrame& f) noexcept {
+  return {static_cast<double>(f.mcu_time_us) * 1e-6, f.left_counts, f.right_counts, f.imu_yaw_rad,
+          (f.status & hal::kStatusImuValid) != 0};
+}
+
+}  // namespace
+
+ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
+                           rt::SpscQueue<hal::WheelCommand>& commands,
+                           rt::SpscQueue<StateSample>& telemetry,
+                           const ControlCycleConfig& config) noexcept
+    : tracking_(tracking),
+      sensors_(sensors),
+      commands_(commands),
+      telemetry_(telemetry),
+      config_(config) {}
+
+void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept {
+  hal::WheelCommand c;
+  c.sequence = ++command_sequence_;
+  c.left_rad_s = w.left_rad_s;
+  c.right_rad_s = w.right_rad_s;
+  c.host_send_ns = now_ns;
+  (void)commands_.try_push(c);  // a full queue is counted in its drops
+}
+
+void ControlCycle::finish(RunState state, Fault fault, std::int64_t now_ns) noexcept {
+  send({}, now_ns);
+  fault_.store(fault, std::memory_order_release);
+  state_.store(state, std::memory_order_release);
+}
+
+bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
+  const std::int64_t now = info.woke_ns;
+  if (info.index == 0) {
+    first_cycle_ns_ = now;
+  }
+  const bool fresh = sensors_.pop_latest(frame_) > 0;
+  have_frame_ = have_frame_ || fresh;
+
+  if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
+    if (stop_requested_.load(std::memory_order_relaxed)) {
+      stopped_by_request_ = true;
+      finish(RunState::kDone, Fault::kNone, now);
+      return false;
+    }
+    if (!have_frame_) {
+      if (now - first_cycle_ns_ > config_.start_timeout_ns) {
+        finish(RunState::kFault, Fault::kNoSensor, now);
+        return false;
+      }
+      return true;
+    }
+    tracking_.start(config_.initial_pose, to_input(frame_));
+    start_ns_ = now;
+    state_.store(RunState::kTracking, std::memory_order_release);
+  }
+
+  if (!fresh) {
+    periods_without_frame_.store(periods_without_frame_.load(std::memory_order_relaxed) + 1,
+                                 std::memory_order_relaxed);
+  }
+  const hal::LinkHealth link = hal::classify_link(now - frame_.host_receive_ns, config_.link);
+  if (link == hal::LinkHealth::kLost) {
+    finish(RunState::kFault, Fault::kLinkLost, now);
+    return false;
+  }
+  if (stop_requested_.load(std::memory_order_relaxed)) {
+    stopped_by_request_ = true;
+    finish(RunState::kDone, Fault::kNone, now);
+    return false;
+  }
+
+  const double t = static_cast<double>(now - start_ns_) * 1e-9;
+  const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
+  t_s_.store(t, std::memory_order_relaxed);
+  const loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_));
+  send(r.wheel_command, now);
+
+  StateSample sample;
+  sample.cycle = info.index;
+  sample.record = sim::make_record(t, r, frame_.has_truth ? frame_.truth : r.estimate.pose,
+                                   frame_.has_truth ? frame_.truth_wheels
+                                                    : r.estimate.wheel_speeds);
+  sample.saturated = r.saturated;
+  sample.has_truth = frame_.has_truth;
+  sample.link = link;
+  sample.sensor_sequence = frame_.sequence;
+  (void)telemetry_.try_push(sample);
+
+  if (t >= tracking_.reference().duration_s() + config_.settle_s) {
+    finish(RunState::kDone, Fault::kNone, now);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace ddmr::runtime

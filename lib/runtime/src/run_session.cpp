@@ -1,0 +1,195 @@
+#include "ddmr/runtime/run_session.hpp"
+
+#include <cmath>
+#include <thread>
+
+#include "ddmr/control/controller_factory.hpp"
+#include "ddmr/estimation/odometry_estimator.hpp"
+#include "ddmr/hal/simulated_link.hpp"
+#include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/rt/periodic_loop.hpp"
+#include "ddmr/rt/process_setup.hpp"
+#include "ddmr/rt/rt_thread.hpp"
+#include "ddmr/runtime/io_worker.hpp"
+#include "ddmr/runtime/telemetry_worker.hpp"
+#include "ddmr/sim/scenario_builder.hpp"
+
+namespace ddmr::runtime {
+namespace {
+
+std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinematics::Pose2& start) {
+  hal::SimulatedLinkConfig c;
+  c.geometry = s.robot.geometry;
+  c.plant = s.realistic;
+  c.plant.wheel_speed_max_rad_s = s.robot.wheel_speed_max_rad_s;
+  c.plant.wheel_accel_max_rad_s2 = s.robot.wheel_accel_max_rad_s2;
+  c.plant.counts_per_rev = s.robot.encoder_counts_per_rev;
+  c.start_pose = start;
+  c.report_rate_hz = s.hal.report_rate_hz;
+  c.link_latency_ns = static_cast<std::int64_t>(s.hal.link_latency_s * 1e9);
+  c.health = {static_cast<std::int64_t>(s.run.link_degraded_s * 1e9),
+              static_cast<std::int64_t>(s.run.link_timeout_s * 1e9)};
+  return std::make_unique<hal::SimulatedLink>(c);
+}
+
+}  // namespace
+
+RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
+                       void (*on_warning)(const std::string&)) {
+  const sim::RunConfig& rc = scenario.run;
+  const bool require_rt = options.require_rt || rc.require_rt;
+
+  // --- start-up: everything that allocates happens here ---
+  std::vector<std::string> curve_warnings;
+  const trajectory::NurbsCurve curve = sim::build_curve(scenario.trajectory, curve_warnings);
+  const trajectory::ReferenceTable reference =
+      sim::build_reference(curve, scenario.profile, scenario.robot);
+  const auto controller = control::make_controller(scenario.controller);
+  estimation::EstimatorConfig est_config = scenario.estimator;
+  est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
+  estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
+  loop::TrackingStep tracking(reference, *controller, estimator,
+                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s});
+  const trajectory::ReferenceSample first = reference.sample(0.0);
+  const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
+
+  rt::SpscQueue<hal::SensorFrame> sensor_queue(256);
+  rt::SpscQueue<hal::WheelCommand> command_queue(256);
+  rt::SpscQueue<StateSample> telemetry_queue(rc.telemetry_queue);
+
+  ControlCycleConfig cc;
+  cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
+             static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
+  cc.start_timeout_ns = static_cast<std::int64_t>(rc.start_timeout_s * 1e9);
+  cc.settle_s = rc.settle_s;
+  cc.initial_pose = start;
+  ControlCycle cycle(tracking, sensor_queue, command_queue, telemetry_queue, cc);
+
+  rt::PeriodicLoopConfig lc;
+  lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.rate_hz));
+  rt::PeriodicLoop loop(lc);
+
+  TelemetryConfig tc;
+  tc.csv_path = options.csv_path;
+  tc.status_period_s = rc.status_period_s;
+  tc.reference_duration_s = reference.duration_s();
+  tc.reference_length_m = reference.length_m();
+  tc.status_out = options.status_out;
+  TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
+
+  auto link = make_link(scenario, start);
+  std::string link_error;
+  if (!link->open(link_error)) {
+    throw RunError("cannot open the " + std::string(link->name()) + " link: " + link_error);
+  }
+  IoWorker io(*link, sensor_queue, command_queue);
+
+  // Memory is locked before the threads start, so that their stacks are locked too.
+  rt::ProcessSetup process({rc.lock_memory, rc.hold_cpu_dma_latency});
+  RunOutcome outcome;
+  outcome.memory_locked = process.memory_locked();
+  std::string warning;
+  for (const auto& w : process.warnings()) {
+    warning += (warning.empty() ? "" : "; ") + w;
+  }
+  if (require_rt && rc.lock_memory && !process.memory_locked()) {
+    throw RunError("real-time set-up required (--require-rt) but refused: " + warning);
+  }
+
+  // --- the threads ---
+  std::atomic<bool> control_done{false};
+  std::atomic<bool> io_stop{false};
+  std::atomic<bool> loop_stop{false};
+  rt::ThreadSpec control_spec;
+  control_spec.name = "ddmr-control";
+  control_spec.policy = rt::SchedPolicy::kFifo;
+  control_spec.priority = rc.control_priority;
+  control_spec.cpu = rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency())
+                         ? rc.control_cpu
+                         : -1;
+  std::atomic<bool> go{false};
+  rt::RtThread control_thread(
+      control_spec,
+      [&] {
+        while (!go.load(std::memory_order_acquire)) {
+          std::this_thread::yield();
+        }
+        loop.run(cycle, loop_stop);
+        control_done.store(true, std::memory_order_release);
+      },
+      require_rt);
+  outcome.realtime = control_thread.report().realtime;
+  if (!control_thread.report().warning.empty()) {
+    warning = control_thread.report().warning + (warning.empty() ? "" : "; " + warning);
+  }
+  outcome.rt_warning = warning;
+  if (!warning.empty() && on_warning != nullptr) {
+    on_warning(warning);
+  }
+  rt::ThreadSpec io_spec;
+  io_spec.name = "ddmr-io";
+  rt::RtThread io_thread(io_spec, [&] { io.run(io_stop); }, false);
+  rt::ThreadSpec telemetry_spec;
+  telemetry_spec.name = "ddmr-telemetry";
+  rt::RtThread telemetry_thread(telemetry_spec, [&] { telemetry.run(control_done); }, false);
+  go.store(true, std::memory_order_release);
+
+  // The main thread watches for a stop signal.
+  while (!control_done.load(std::memory_order_acquire)) {
+    if (options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) {
+      cycle.request_stop();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  control_thread.join();
+  // Let the I/O thread deliver the final zero command before it stops.
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  io_stop.store(true, std::memory_order_release);
+  io_thread.join();
+  telemetry_thread.join();
+  link->close();
+
+  outcome.state = cycle.state();
+  outcome.fault = cycle.fault();
+  outcome.stopped_by_request = cycle.stopped_by_request();
+  outcome.summary = telemetry.summary();
+  outcome.summary.controller = std::string(controller->name());
+  outcome.summary.plant = std::string(link->name());
+  outcome.summary.rate_hz = rc.rate_hz;
+  LoopReport& lr = outcome.loop;
+  lr.cycles = loop.cycles();
+  lr.overruns = loop.overruns();
+  lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
+  lr.wake_p99_us = loop.wake_latency().percentile_us(0.99);
+  lr.wake_p999_us = loop.wake_latency().percentile_us(0.999);
+  lr.wake_max_us = static_cast<double>(loop.wake_latency().max_ns()) / 1e3;
+  lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
+  lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
+  lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
+  lr.sensor_drops = sensor_queue.drops();
+  lr.command_drops = command_queue.drops();
+  lr.telemetry_drops = telemetry_queue.drops();
+  lr.periods_without_frame = cycle.periods_without_frame();
+  if (!telemetry.csv_ok()) {
+    throw RunError("error writing " + options.csv_path);
+  }
+  return outcome;
+}
+
+void print_loop_report(std::FILE* out, const LoopReport& r) {
+  std::fprintf(out,
+               "control loop          %llu cycles, %llu overruns\n"
+               "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
+               "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
+               "queue drops           sensor %llu, command %llu, telemetry %llu\n"
+               "periods without frame %llu\n",
+               static_cast<unsigned long long>(r.cycles),
+               static_cast<unsigned long long>(r.overruns), r.wake_p50_us, r.wake_p99_us,
+               r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
+               static_cast<unsigned long long>(r.sensor_drops),
+               static_cast<unsigned long long>(r.command_drops),
+               static_cast<unsigned long long>(r.telemetry_drops),
+               static_cast<unsigned long long>(r.periods_without_frame));
+}
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,93 @@
+#include "ddmr/runtime/telemetry_worker.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "ddmr/rt/monotonic_clock.hpp"
+
+namespace ddmr::runtime {
+
+TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples,
+                                 const rt::PeriodicLoop& loop, const trajectory::NurbsCurve& curve,
+                                 const TelemetryConfig& config)
+    : queue_(samples),
+      loop_(loop),
+      config_(config),
+      metrics_(curve, config.reference_duration_s, config.reference_length_m) {
+  if (!config_.csv_path.empty()) {
+    csv_.open(config_.csv_path);
+    if (!csv_) {
+      throw std::runtime_error("cannot write " + config_.csv_path);
+    }
+    csv_ << sim::csv_header() << '\n';
+  }
+  status_is_tty_ = config_.status_out != nullptr && isatty(fileno(config_.status_out)) == 1;
+}
+
+void TelemetryWorker::consume(const StateSample& s) {
+  ++samples_;
+  last_ = s;
+  metrics_.add(s.record, s.saturated);
+  if (csv_.is_open()) {
+    sim::write_csv_row(csv_, s.record);
+    csv_ << '\n';
+  }
+}
+
+void TelemetryWorker::print_status(bool final_line) {
+  if (config_.status_out == nullptr || config_.status_period_s <= 0.0) {
+    return;
+  }
+  const double t = last_.record.t_s;
+  const double total = config_.reference_duration_s;
+  const double progress = total > 0.0 ? std::min(100.0, 100.0 * t / total) : 100.0;
+  std::fprintf(config_.status_out,
+               "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
+               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s",
+               status_is_tty_ ? "\r" : "", t, total, progress,
+               last_.record.position_error_m * 1e3,
+               last_.record.heading_error_rad * 180.0 / std::numbers::pi,
+               loop_.wake_latency().percentile_us(0.99),
+               static_cast<double>(loop_.exec_time().max_ns()) / 1e3,
+               static_cast<unsigned long long>(loop_.overruns()),
+               static_cast<unsigned long long>(queue_.drops()),
+               std::string(hal::to_string(last_.link)).c_str(),
+               status_is_tty_ && !final_line ? "   " : "\n");
+  std::fflush(config_.status_out);
+}
+
+void TelemetryWorker::run(const std::atomic<bool>& control_done) {
+  const auto period_ns = static_cast<std::int64_t>(config_.status_period_s * 1e9);
+  std::int64_t next_status = rt::monotonic_ns() + period_ns;
+  StateSample s;
+  for (;;) {
+    bool any = false;
+    while (queue_.try_pop(s)) {
+      consume(s);
+      any = true;
+    }
+    const std::int64_t now = rt::monotonic_ns();
+    if (period_ns > 0 && now >= next_status && samples_ > 0) {
+      print_status(false);
+      next_status = now + period_ns;
+    }
+    if (control_done.load(std::memory_order_acquire) && !any && queue_.size_approx() == 0) {
+      break;
+    }
+    if (!any) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  if (samples_ > 0) {
+    print_status(true);
+  }
+  if (csv_.is_open()) {
+    csv_.flush();
+  }
+}
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,88 @@
+#pragma once
+
+// A periodic loop on clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), measured as
+// cyclictest measures: every cycle records its wake-up latency (actual minus planned wake)
+// and its execution time into fixed 1 us histograms, and counts overruns.
+
+#include <atomic>
+#include <cstdint>
+
+#include "ddmr/rt/latency_histogram.hpp"
+#include "ddmr/rt/monotonic_clock.hpp"
+
+namespace ddmr::rt {
+
+enum class OverrunPolicy {
+  /// Skip the release times that have passed and wake at the next one in phase:
+  /// wake times stay start + k * period.
+  kSkipKeepPhase,
+  /// Run the missed cycles back to back until the loop is on time again.
+  kCatchUp,
+};
+
+struct PeriodicLoopConfig {
+  std::int64_t period_ns = 10'000'000;
+  OverrunPolicy overrun_policy = OverrunPolicy::kSkipKeepPhase;
+  std::size_t histogram_buckets_us = 10000;
+};
+
+struct CycleInfo {
+  std::uint64_t index = 0;         ///< 0 for the first cycle
+  std::int64_t planned_ns = 0;     ///< release time
+  std::int64_t woke_ns = 0;        ///< actual wake-up
+  std::int64_t since_last_ns = 0;  ///< woke_ns minus the previous cycle's (period on cycle 0)
+};
+
+class PeriodicLoop {
+ public:
+  /// Allocates the histograms. Not real-time safe.
+  explicit PeriodicLoop(const PeriodicLoopConfig& config);
+
+  /// Runs `cycle(const CycleInfo&) -> bool` every period until it returns false or `stop`
+  /// becomes true. The first release is one period after the call. Real-time safe as long
+  /// as `cycle` is: the loop itself only reads the clock, sleeps and records.
+  template <typename Cycle>
+  void run(Cycle&& cycle, const std::atomic<bool>& stop) {
+    std::int64_t next = monotonic_ns() + config_.period_ns;
+    std::int64_t previous_wake = next - config_.period_ns;
+    for (std::uint64_t k = 0; !stop.load(std::memory_order_relaxed); ++k) {
+      sleep_until_ns(next);
+      const std::int64_t woke = monotonic_ns();
+      wake_latency_.record_ns(woke - next);
+      const CycleInfo info{k, next, woke, woke - previous_wake};
+      previous_wake = woke;
+      const bool keep_going = cycle(info);
+      const std::int64_t done = monotonic_ns();
+      exec_time_.record_ns(done - woke);
+      cycles_.store(k + 1, std::memory_order_relaxed);
+      next = next_release(next, done);
+      if (!keep_going) {
+        break;
+      }
+    }
+  }
+
+  /// The release after `released` for a cycle that finished at `done_ns`, counting the
+  /// release times it missed as overruns. Public for tests. Real-time safe.
+  std::int64_t next_release(std::int64_t released, std::int64_t done_ns) noexcept;
+
+  [[nodiscard]] const LatencyHistogram& wake_latency() const noexcept { return wake_latency_; }
+  [[nodiscard]] const LatencyHistogram& exec_time() const noexcept { return exec_time_; }
+  /// Release times missed because a cycle ran past them.
+  [[nodiscard]] std::uint64_t overruns() const noexcept {
+    return overruns_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint64_t cycles() const noexcept {
+    return cycles_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] const PeriodicLoopConfig& config() const noexcept { return config_; }
+
+ private:
+  PeriodicLoopConfig config_;
+  LatencyHistogram wake_latency_;
+  LatencyHistogram exec_time_;
+  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<std::uint64_t> cycles_{0};
+};
+
+}  // namespace ddmr::rt
