@@ -61,7 +61,7 @@ int run(const RunCliOptions& opt) {
   try {
     out = runtime::run_session(scenario, ro, print_warning);
   } catch (const rt::RtError& e) {
-    std::cerr << "ddmr run: error: real-time scheduling required (--require-rt) but refused: "
+    std::cerr << "ddmr run: error: real-time set-up required (--require-rt) but refused: "
               << e.what() << "\n";
     return kExitRuntime;
   } catch (const runtime::RunError& e) {
