@@ -53,3 +53,9 @@ target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS app)
+
+# The wire protocol.
+ddmr_add_test(protocol crc32_test ddmr_protocol)
+ddmr_add_test(protocol cobs_test ddmr_protocol)
+ddmr_add_test(protocol frame_test ddmr_protocol)
+ddmr_add_test(protocol messages_test ddmr_protocol)
