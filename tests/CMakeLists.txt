@@ -59,3 +59,15 @@ ddmr_add_test(protocol crc32_test ddmr_protocol)
 ddmr_add_test(protocol cobs_test ddmr_protocol)
 ddmr_add_test(protocol frame_test ddmr_protocol)
 ddmr_add_test(protocol messages_test ddmr_protocol)
+# The fuzz target's corpus, replayed without libFuzzer (scripts/fuzz runs the fuzzer itself).
+add_executable(frame_decoder_corpus_replay fuzz/frame_decoder_fuzz.cpp fuzz/corpus_replay_main.cpp)
+target_link_libraries(frame_decoder_corpus_replay PRIVATE ddmr_protocol)
+add_test(NAME fuzz.frame_decoder_corpus
+         COMMAND frame_decoder_corpus_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/frame_decoder)
+set_tests_properties(fuzz.frame_decoder_corpus PROPERTIES LABELS protocol)
+
+# The firmware's portable parts, on the host.
+add_library(ddmr_firmware_portable STATIC ${PROJECT_SOURCE_DIR}/firmware/src/wt61_parser.cpp)
+target_include_directories(ddmr_firmware_portable PUBLIC ${PROJECT_SOURCE_DIR}/firmware/src)
+ddmr_add_test(firmware wt61_parser_test ddmr_firmware_portable)
+ddmr_add_test(firmware quadrature_test ddmr_firmware_portable)

@@ -10,7 +10,11 @@
 namespace ddmr {
 namespace protocol {
 
-const uint8_t kProtocolVersion = 1;
+#ifndef DDMR_PROTOCOL_VERSION
+#define DDMR_PROTOCOL_VERSION 1
+#endif
+/// Overridable at build time only to build a deliberately incompatible firmware for tests.
+const uint8_t kProtocolVersion = DDMR_PROTOCOL_VERSION;
 const uint8_t kHeaderBytes = 5;
 const uint8_t kCrcBytes = 4;
 const uint8_t kMaxPayload = 64;

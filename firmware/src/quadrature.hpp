@@ -1,0 +1,31 @@
+#ifndef DDMR_FIRMWARE_QUADRATURE_HPP
+#define DDMR_FIRMWARE_QUADRATURE_HPP
+
+// x4 quadrature decoding: every edge of A and B counts. The step from the previous (A, B)
+// state to the new one is +1, -1, or 0 (no change, or an impossible double step, which is
+// ignored rather than guessed). Portable C++11; the ISRs call step() with the pin levels.
+
+#include <stdint.h>
+
+namespace ddmr {
+namespace firmware {
+
+/// Index: (previous state << 2) | new state, state = (A << 1) | B. Forward is the Gray
+/// sequence 00 -> 10 -> 11 -> 01 -> 00 (A leads B).
+const int8_t kQuadratureStep[16] = {0, -1, +1, 0, +1, 0, 0, -1, -1, 0, 0, +1, 0, +1, -1, 0};
+
+struct QuadratureCounter {
+  volatile int32_t count;
+  uint8_t state;
+};
+
+inline void quadrature_step(QuadratureCounter& q, uint8_t a, uint8_t b) {
+  const uint8_t next = static_cast<uint8_t>((a ? 2 : 0) | (b ? 1 : 0));
+  q.count = q.count + kQuadratureStep[(q.state << 2) | next];
+  q.state = next;
+}
+
+}  // namespace firmware
+}  // namespace ddmr
+
+#endif
