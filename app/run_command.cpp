@@ -72,6 +72,9 @@ int run(const RunCliOptions& opt) {
   sim::print_summary(std::cout, out.summary);
   std::cout.flush();
   runtime::print_loop_report(stdout, out.loop);
+  std::printf("errors measured from   %s\n",
+              out.ground_truth ? "the simulated robot's ground truth"
+                               : "the estimate (this backend has no ground truth)");
   std::printf("scheduling            %s, memory %s\n", out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
               out.memory_locked ? "locked" : "not locked");
   if (!opt.summary_json_path.empty()) {
@@ -80,8 +83,9 @@ int run(const RunCliOptions& opt) {
   }
   if (out.state == runtime::RunState::kFault) {
     std::fprintf(stderr, "ddmr run: fault: %s; the motors were commanded to zero\n",
-                 out.fault == runtime::Fault::kLinkLost ? "sensor link lost"
-                                                        : "no sensor frame at start");
+                 out.fault == runtime::Fault::kLinkLost
+                     ? "sensor link lost and not back within run.max_outage_s"
+                     : "no sensor frame at start");
     return kExitRuntime;
   }
   if (out.stopped_by_request) {
@@ -89,6 +93,11 @@ int run(const RunCliOptions& opt) {
     std::fprintf(stderr, "ddmr run: stopped by %s before the end of the trajectory\n",
                  sig == SIGTERM ? "SIGTERM" : "SIGINT");
     return 128 + (sig == 0 ? SIGINT : sig);
+  }
+  if (out.loop.link_faults > 0) {
+    std::printf("result                completed after %llu link losses (recovered)\n",
+                static_cast<unsigned long long>(out.loop.link_faults));
+    return kExitRecoveredFault;
   }
   std::printf("result                completed\n");
   return kExitOk;

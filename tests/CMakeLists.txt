@@ -71,3 +71,12 @@ add_library(ddmr_firmware_portable STATIC ${PROJECT_SOURCE_DIR}/firmware/src/wt6
 target_include_directories(ddmr_firmware_portable PUBLIC ${PROJECT_SOURCE_DIR}/firmware/src)
 ddmr_add_test(firmware wt61_parser_test ddmr_firmware_portable)
 ddmr_add_test(firmware quadrature_test ddmr_firmware_portable)
+
+# The emulated Arduino on a pty (a test fixture and a demo backend).
+add_executable(ddmr-arduino-emulator tools/arduino_emulator.cpp)
+target_link_libraries(ddmr-arduino-emulator PRIVATE ddmr_plant ddmr_protocol ddmr_rt CLI11::CLI11)
+add_test(NAME hal.serial_link_pty
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
+ddmr_add_test(hal serial_link_test ddmr_hal)

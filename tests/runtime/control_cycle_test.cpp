@@ -71,7 +71,7 @@ TEST(ControlCycle, NoFirstFrameIsAFault) {
   EXPECT_EQ(f.last_command().left_rad_s, 0.0);
 }
 
-TEST(ControlCycle, LostLinkCommandsZeroAndFaults) {
+TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesAfterAFreshSession) {
   Fixture f;  // lost after 250 ms
   f.frame(0);
   EXPECT_TRUE(f.at(0, 0));
@@ -80,11 +80,42 @@ TEST(ControlCycle, LostLinkCommandsZeroAndFaults) {
   StateSample s;
   f.telemetry.pop_latest(s);
   EXPECT_EQ(s.link, hal::LinkHealth::kDegraded);  // 100 ms without a frame
-  EXPECT_FALSE(f.at(2, 260));
+  const double t_before = f.cycle.trajectory_time_s();
+  EXPECT_TRUE(f.at(2, 260));  // lost: hold
+  EXPECT_EQ(f.cycle.state(), RunState::kHolding);
   EXPECT_EQ(f.cycle.fault(), Fault::kLinkLost);
-  const hal::WheelCommand c = f.last_command();
+  EXPECT_EQ(f.cycle.link_faults(), 1u);
+  hal::WheelCommand c = f.last_command();
   EXPECT_EQ(c.left_rad_s, 0.0);
   EXPECT_EQ(c.right_rad_s, 0.0);
+  EXPECT_TRUE(f.at(3, 1000));  // still nothing: still zero
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+  // The link comes back in a new session (the board rebooted): tracking resumes, the
+  // reference clock did not run during the outage.
+  hal::SensorFrame back;
+  back.host_receive_ns = f.t0 + 1005 * kMs;
+  back.session = 7;
+  back.left_counts = 123;  // restarted counters: must not look like motion
+  ASSERT_TRUE(f.sensors.try_push(back));
+  EXPECT_TRUE(f.at(4, 1010));
+  EXPECT_EQ(f.cycle.state(), RunState::kTracking);
+  EXPECT_LT(f.cycle.trajectory_time_s() - t_before, 0.2);
+  f.telemetry.pop_latest(s);
+  EXPECT_NEAR(s.record.estimate.x_m, 0.0, 0.05);  // no jump from the counter restart
+  EXPECT_NE(f.last_command().left_rad_s, 0.0);
+}
+
+TEST(ControlCycle, ALinkThatStaysLostEndsTheRun) {
+  ControlCycleConfig cc;
+  cc.max_outage_ns = 500 * kMs;
+  Fixture f(cc);
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  EXPECT_TRUE(f.at(1, 300));   // lost at 300 ms
+  EXPECT_TRUE(f.at(2, 700));
+  EXPECT_FALSE(f.at(3, 900));  // 600 ms > 500 ms
+  EXPECT_EQ(f.cycle.state(), RunState::kFault);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
 }
 
 TEST(ControlCycle, StopRequestCommandsZero) {

@@ -209,6 +209,7 @@ void read_run(YamlMapReader r, sim::RunConfig& c) {
   c.lock_memory = read_bool(r, "lock_memory", c.lock_memory);
   c.hold_cpu_dma_latency = read_bool(r, "hold_cpu_dma_latency", c.hold_cpu_dma_latency);
   c.link_timeout_s = r.number("link_timeout_s", c.link_timeout_s, {0.0, 60.0, true});
+  c.max_outage_s = r.number("max_outage_s", c.max_outage_s, {0.0, 3600.0});
   c.link_degraded_s = r.number("link_degraded_s", c.link_degraded_s, {0.0, 60.0, true});
   c.start_timeout_s = r.number("start_timeout_s", c.start_timeout_s, {0.0, 600.0, true});
   c.settle_s = r.number("settle_s", c.settle_s, {0.0, 60.0});
@@ -219,12 +220,36 @@ void read_run(YamlMapReader r, sim::RunConfig& c) {
 }
 
 void read_hal(YamlMapReader r, sim::HalConfig& c) {
-  (void)r.choice("backend", "simulated", {"simulated"});
-  c.backend = sim::HalConfig::Backend::kSimulated;
-  YamlMapReader s = r.map("simulated", true);
-  c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
-  c.link_latency_s = s.number("link_latency_s", c.link_latency_s, {0.0, 1.0});
-  s.finish();
+  const std::string backend = r.choice("backend", "simulated", {"simulated", "serial"});
+  c.backend = backend == "serial" ? sim::HalConfig::Backend::kSerial
+                                  : sim::HalConfig::Backend::kSimulated;
+  {
+    YamlMapReader s = r.map("simulated", true);
+    c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
+    c.link_latency_s = s.number("link_latency_s", c.link_latency_s, {0.0, 1.0});
+    s.finish();
+  }
+  {
+    YamlMapReader s = r.map("serial", c.backend != sim::HalConfig::Backend::kSerial);
+    if (c.backend == sim::HalConfig::Backend::kSerial || s.has("device")) {
+      const YAML::Node n = s.node("device", c.backend != sim::HalConfig::Backend::kSerial);
+      if (n.IsDefined()) {
+        if (!n.IsScalar() || n.Scalar().empty()) {
+          s.fail(n, s.key_path("device"), "expected the path of the serial port");
+        }
+        c.device = n.Scalar();
+      }
+    }
+    const long long baud = s.integer("baud", c.baud, 9600, 4000000);
+    if (baud != 9600 && baud != 19200 && baud != 38400 && baud != 57600 && baud != 115200 &&
+        baud != 230400 && baud != 460800 && baud != 500000 && baud != 921600 &&
+        baud != 1000000 && baud != 2000000 && baud != 4000000) {
+      s.fail(s.node("baud", true), s.key_path("baud"), "unsupported baud rate " + std::to_string(baud));
+    }
+    c.baud = static_cast<int>(baud);
+    c.hello_timeout_s = s.number("hello_timeout_s", c.hello_timeout_s, {0.1, 60.0});
+    s.finish();
+  }
   r.finish();
 }
 

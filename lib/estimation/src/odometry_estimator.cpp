@@ -14,6 +14,20 @@ void OdometryEstimator::reset(const kinematics::Pose2& pose, const EstimatorInpu
   imu_offset_rad_ = kinematics::wrap_angle(pose.theta_rad - first.imu_yaw_rad);
 }
 
+EstimatedState OdometryEstimator::extrapolated(double age_s) const noexcept {
+  EstimatedState out = state_;
+  const double dt = age_s > kMaxExtrapolation_s ? kMaxExtrapolation_s : age_s;
+  if (dt > 0.0) {
+    out.pose = kinematics::integrate_arc(out.pose, out.twist, dt);
+  }
+  return out;
+}
+
+void OdometryEstimator::rebase(const EstimatorInput& in) noexcept {
+  last_ = in;
+  imu_offset_rad_ = kinematics::wrap_angle(state_.pose.theta_rad - in.imu_yaw_rad);
+}
+
 const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexcept {
   const double rad_per_count = 2.0 * std::numbers::pi / config_.counts_per_rev;
   const double d_left = static_cast<double>(in.left_counts - last_.left_counts) * rad_per_count;

@@ -8,11 +8,21 @@ void TrackingStep::start(const kinematics::Pose2& initial,
   estimator_.reset(initial, first);
 }
 
+void TrackingStep::resume(const estimation::EstimatorInput& reading,
+                          bool board_restarted) noexcept {
+  controller_.reset();
+  if (board_restarted) {
+    estimator_.rebase(reading);
+  }
+}
+
 TrackingResult TrackingStep::step(double t_s, double dt_s,
                                   const estimation::EstimatorInput& reading,
-                                  const kinematics::Pose2* ground_truth) noexcept {
+                                  const kinematics::Pose2* ground_truth,
+                                  double reading_age_s) noexcept {
   TrackingResult r;
-  r.estimate = estimator_.update(reading);
+  (void)estimator_.update(reading);
+  r.estimate = estimator_.extrapolated(reading_age_s);
   if (ground_truth != nullptr) {
     r.estimate.pose = *ground_truth;
   }

@@ -58,28 +58,58 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     }
     tracking_.start(config_.initial_pose, to_input(frame_));
     start_ns_ = now;
+    session_ = frame_.session;
     state_.store(RunState::kTracking, std::memory_order_release);
+  } else if (fresh && frame_.session != session_) {
+    // The board restarted between two frames (a quick reset): its counts start again at 0.
+    tracking_.resume(to_input(frame_), true);
+    session_ = frame_.session;
   }
 
   if (!fresh) {
     periods_without_frame_.store(periods_without_frame_.load(std::memory_order_relaxed) + 1,
                                  std::memory_order_relaxed);
   }
-  const hal::LinkHealth link = hal::classify_link(now - frame_.host_receive_ns, config_.link);
-  if (link == hal::LinkHealth::kLost) {
-    finish(RunState::kFault, Fault::kLinkLost, now);
-    return false;
-  }
   if (stop_requested_.load(std::memory_order_relaxed)) {
     stopped_by_request_ = true;
     finish(RunState::kDone, Fault::kNone, now);
     return false;
   }
+  const hal::LinkHealth link = hal::classify_link(now - frame_.host_receive_ns, config_.link);
+  if (state_.load(std::memory_order_relaxed) == RunState::kTracking &&
+      link == hal::LinkHealth::kLost) {
+    link_faults_.store(link_faults_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    outage_start_ns_ = now;
+    fault_.store(Fault::kLinkLost, std::memory_order_release);
+    state_.store(RunState::kHolding, std::memory_order_release);
+  }
+  if (state_.load(std::memory_order_relaxed) == RunState::kHolding) {
+    if (now - outage_start_ns_ > config_.max_outage_ns) {
+      finish(RunState::kFault, Fault::kLinkLost, now);
+      return false;
+    }
+    if (!fresh || link != hal::LinkHealth::kOk) {
+      send({}, now);  // keep the wheels stopped
+      return true;
+    }
+    // Frames flow again (the link only delivers them after a fresh handshake): resume
+    // where the reference stopped, bumplessly.
+    tracking_.resume(to_input(frame_), frame_.session != session_);
+    session_ = frame_.session;
+    paused_ns_ += now - outage_start_ns_;
+    state_.store(RunState::kTracking, std::memory_order_release);
+  }
 
-  const double t = static_cast<double>(now - start_ns_) * 1e-9;
+  if (link == hal::LinkHealth::kDegraded) {
+    // Frames are late: hold the reference where it is rather than let it run away from a
+    // robot whose pose is no longer being measured.
+    paused_ns_ += info.since_last_ns;
+  }
+  const double t = static_cast<double>(now - start_ns_ - paused_ns_) * 1e-9;
   const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
   t_s_.store(t, std::memory_order_relaxed);
-  const loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_));
+  const double age = static_cast<double>(now - frame_.host_receive_ns) * 1e-9;
+  const loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_), nullptr, age);
   send(r.wheel_command, now);
 
   StateSample sample;

@@ -5,6 +5,7 @@
 
 #include "ddmr/control/controller_factory.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
+#include "ddmr/hal/serial_link.hpp"
 #include "ddmr/hal/simulated_link.hpp"
 #include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
@@ -18,6 +19,16 @@ namespace ddmr::runtime {
 namespace {
 
 std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinematics::Pose2& start) {
+  const hal::LinkHealthThresholds health{static_cast<std::int64_t>(s.run.link_degraded_s * 1e9),
+                                         static_cast<std::int64_t>(s.run.link_timeout_s * 1e9)};
+  if (s.hal.backend == sim::HalConfig::Backend::kSerial) {
+    hal::SerialLinkConfig c;
+    c.device = s.hal.device;
+    c.baud = s.hal.baud;
+    c.hello_timeout_ns = static_cast<std::int64_t>(s.hal.hello_timeout_s * 1e9);
+    c.health = health;
+    return std::make_unique<hal::SerialLink>(c);
+  }
   hal::SimulatedLinkConfig c;
   c.geometry = s.robot.geometry;
   c.plant = s.realistic;
@@ -27,8 +38,7 @@ std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinemati
   c.start_pose = start;
   c.report_rate_hz = s.hal.report_rate_hz;
   c.link_latency_ns = static_cast<std::int64_t>(s.hal.link_latency_s * 1e9);
-  c.health = {static_cast<std::int64_t>(s.run.link_degraded_s * 1e9),
-              static_cast<std::int64_t>(s.run.link_timeout_s * 1e9)};
+  c.health = health;
   return std::make_unique<hal::SimulatedLink>(c);
 }
 
@@ -62,6 +72,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
              static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
   cc.start_timeout_ns = static_cast<std::int64_t>(rc.start_timeout_s * 1e9);
   cc.settle_s = rc.settle_s;
+  cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
   cc.initial_pose = start;
   ControlCycle cycle(tracking, sensor_queue, command_queue, telemetry_queue, cc);
 
@@ -153,6 +164,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   outcome.fault = cycle.fault();
   outcome.stopped_by_request = cycle.stopped_by_request();
   outcome.summary = telemetry.summary();
+  outcome.ground_truth = telemetry.had_truth();
   outcome.summary.controller = std::string(controller->name());
   outcome.summary.plant = std::string(link->name());
   outcome.summary.rate_hz = rc.rate_hz;
@@ -170,6 +182,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   lr.command_drops = command_queue.drops();
   lr.telemetry_drops = telemetry_queue.drops();
   lr.periods_without_frame = cycle.periods_without_frame();
+  lr.link_faults = cycle.link_faults();
+  lr.link = link->counters();
   if (!telemetry.csv_ok()) {
     throw RunError("error writing " + options.csv_path);
   }
@@ -182,14 +196,23 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
                "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
                "queue drops           sensor %llu, command %llu, telemetry %llu\n"
-               "periods without frame %llu\n",
+               "periods without frame %llu\n"
+               "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
+               "%llu, oversize %llu, sequence gaps %llu, reconnects %llu\n",
                static_cast<unsigned long long>(r.cycles),
                static_cast<unsigned long long>(r.overruns), r.wake_p50_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
                static_cast<unsigned long long>(r.sensor_drops),
                static_cast<unsigned long long>(r.command_drops),
                static_cast<unsigned long long>(r.telemetry_drops),
-               static_cast<unsigned long long>(r.periods_without_frame));
+               static_cast<unsigned long long>(r.periods_without_frame),
+               static_cast<unsigned long long>(r.link_faults),
+               static_cast<unsigned long long>(r.link.frames_ok),
+               static_cast<unsigned long long>(r.link.crc_errors),
+               static_cast<unsigned long long>(r.link.cobs_errors),
+               static_cast<unsigned long long>(r.link.oversize_frames),
+               static_cast<unsigned long long>(r.link.sequence_gaps),
+               static_cast<unsigned long long>(r.link.reconnects));
 }
 
 }  // namespace ddmr::runtime

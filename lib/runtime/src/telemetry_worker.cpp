@@ -31,6 +31,7 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples,
 void TelemetryWorker::consume(const StateSample& s) {
   ++samples_;
   last_ = s;
+  had_truth_ = had_truth_ || s.has_truth;
   metrics_.add(s.record, s.saturated);
   if (csv_.is_open()) {
     sim::write_csv_row(csv_, s.record);

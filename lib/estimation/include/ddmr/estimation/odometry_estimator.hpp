@@ -42,11 +42,21 @@ class OdometryEstimator {
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
   void reset(const kinematics::Pose2& pose, const EstimatorInput& first) noexcept;
 
+  /// Keep the pose but take `in` as the new zero of the counts and of the IMU's frame: the
+  /// board restarted (a new link session), so its counters did too. Real-time safe.
+  void rebase(const EstimatorInput& in) noexcept;
+
   /// Fold in one reading. A reading with t_s not after the previous one only updates
   /// the counts (no speed estimate). Real-time safe.
   const EstimatedState& update(const EstimatorInput& in) noexcept;
 
   [[nodiscard]] const EstimatedState& state() const noexcept { return state_; }
+
+  /// The state carried forward by `age_s` seconds at the last measured twist (capped at
+  /// kMaxExtrapolation_s), for a control period whose newest frame is that old. The stored
+  /// state is unchanged. Real-time safe.
+  [[nodiscard]] EstimatedState extrapolated(double age_s) const noexcept;
+  static constexpr double kMaxExtrapolation_s = 0.1;
 
  private:
   kinematics::DiffDriveGeometry geometry_;

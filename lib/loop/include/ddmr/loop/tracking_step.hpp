@@ -35,12 +35,18 @@ class TrackingStep {
   /// Reset the controller and align the estimator to `initial`. Real-time safe.
   void start(const kinematics::Pose2& initial, const estimation::EstimatorInput& first) noexcept;
 
+  /// After an outage: reset the controller (bumpless restart) and, when the board
+  /// restarted, re-baseline the estimator on `reading`. Real-time safe.
+  void resume(const estimation::EstimatorInput& reading, bool board_restarted) noexcept;
+
   /// One period at time t_s (since the start of the trajectory) with the measured period
   /// dt_s. With `ground_truth` non-null the estimator is bypassed (the ideal plant of the
-  /// paper's simulation); otherwise the state comes from `reading`. Real-time safe.
+  /// paper's simulation); otherwise the state comes from `reading`, carried forward by
+  /// `reading_age_s` (how old the newest frame is) at the measured twist. Real-time safe.
   [[nodiscard]] TrackingResult step(double t_s, double dt_s,
                                     const estimation::EstimatorInput& reading,
-                                    const kinematics::Pose2* ground_truth = nullptr) noexcept;
+                                    const kinematics::Pose2* ground_truth = nullptr,
+                                    double reading_age_s = 0.0) noexcept;
 
   [[nodiscard]] const trajectory::ReferenceTable& reference() const noexcept { return reference_; }
 

@@ -18,13 +18,17 @@
 
 namespace ddmr::runtime {
 
-enum class RunState : std::uint8_t { kWaitingForSensor, kTracking, kDone, kFault };
+/// kHolding: the link was lost; the wheels are commanded to zero and the reference clock is
+/// paused until frames flow again after a fresh handshake.
+enum class RunState : std::uint8_t { kWaitingForSensor, kTracking, kHolding, kDone, kFault };
 enum class Fault : std::uint8_t { kNone, kNoSensor, kLinkLost };
 
 struct ControlCycleConfig {
   hal::LinkHealthThresholds link;
   std::int64_t start_timeout_ns = 5'000'000'000;
   double settle_s = 0.5;
+  /// How long the link may stay lost before the run is abandoned (0: at once).
+  std::int64_t max_outage_ns = 30'000'000'000;
   /// The pose the robot starts from (normally the reference's first pose).
   kinematics::Pose2 initial_pose;
 };
@@ -51,6 +55,10 @@ class ControlCycle {
   }
   [[nodiscard]] std::uint64_t commands_dropped() const noexcept { return commands_.drops(); }
   [[nodiscard]] std::uint64_t samples_dropped() const noexcept { return telemetry_.drops(); }
+  /// Link losses so far (each one commanded zero); recovered ones are counted too.
+  [[nodiscard]] std::uint64_t link_faults() const noexcept {
+    return link_faults_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::uint64_t periods_without_frame() const noexcept {
     return periods_without_frame_.load(std::memory_order_relaxed);
   }
@@ -76,6 +84,10 @@ class ControlCycle {
   std::atomic<Fault> fault_{Fault::kNone};
   std::atomic<double> t_s_{0.0};
   std::atomic<std::uint64_t> periods_without_frame_{0};
+  std::atomic<std::uint64_t> link_faults_{0};
+  std::int64_t outage_start_ns_ = 0;
+  std::int64_t paused_ns_ = 0;  ///< reference time lost to outages
+  std::uint32_t session_ = 0;
 };
 
 }  // namespace ddmr::runtime

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "ddmr/hal/link_health.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/sim/run_metrics.hpp"
 #include "ddmr/sim/scenario.hpp"
@@ -30,6 +31,8 @@ struct LoopReport {
   double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
   std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0;
   std::uint64_t periods_without_frame = 0;
+  std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
+  hal::LinkCounters link;
 };
 
 struct RunOutcome {
@@ -38,6 +41,7 @@ struct RunOutcome {
   bool stopped_by_request = false;
   bool realtime = false;      ///< the control thread ran under SCHED_FIFO
   bool memory_locked = false;
+  bool ground_truth = false;  ///< errors are against the simulator's truth, else the estimate
   std::string rt_warning;     ///< one line, empty when everything was granted
   sim::RunSummary summary;
   LoopReport loop;

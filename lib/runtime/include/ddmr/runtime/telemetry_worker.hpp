@@ -36,6 +36,9 @@ class TelemetryWorker {
 
   [[nodiscard]] sim::RunSummary summary() const { return metrics_.summary(); }
   [[nodiscard]] std::uint64_t samples() const noexcept { return samples_; }
+  /// Whether the samples carried the simulator's ground truth (else errors are against the
+  /// estimate).
+  [[nodiscard]] bool had_truth() const noexcept { return had_truth_; }
   [[nodiscard]] bool csv_ok() const noexcept { return !csv_.is_open() || csv_.good(); }
 
  private:
@@ -50,6 +53,7 @@ class TelemetryWorker {
   std::uint64_t samples_ = 0;
   StateSample last_{};
   bool status_is_tty_ = false;
+  bool had_truth_ = false;
 };
 
 }  // namespace ddmr::runtime

@@ -68,6 +68,7 @@ struct RunConfig {
   bool lock_memory = true;          ///< mlockall(MCL_CURRENT | MCL_FUTURE)
   bool hold_cpu_dma_latency = false;
   double link_timeout_s = 0.25;     ///< no sensor frame for this long: zero command, fault
+  double max_outage_s = 30.0;       ///< a lost link not back within this ends the run
   double link_degraded_s = 0.05;
   double start_timeout_s = 5.0;     ///< no first sensor frame within this: fault
   double settle_s = 0.5;            ///< keep controlling at rest after the reference ends
@@ -77,8 +78,11 @@ struct RunConfig {
 
 /// The wheel board behind the HAL.
 struct HalConfig {
-  enum class Backend { kSimulated };
+  enum class Backend { kSimulated, kSerial };
   Backend backend = Backend::kSimulated;
+  std::string device;               ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
+  int baud = 115200;                ///< serial
+  double hello_timeout_s = 2.5;     ///< serial: wait this long for HELLO after opening
   double report_rate_hz = 200.0;    ///< simulated: sensor report rate of the board
   double link_latency_s = 0.002;    ///< simulated: one-way latency of the serial link
 };

@@ -1,0 +1,51 @@
+# `ddmr run` over the serial HAL against the emulated Arduino on a pseudo-terminal
+# (scripts/pty-demo starts both): the real termios and protocol code, the paper's trajectory.
+# Schema: docs/config.md.
+robot:
+  wheel_radius_m: 0.0475
+  wheel_separation_m: 0.3
+  wheel_speed_max_rad_s: 10.0
+  wheel_accel_max_rad_s2: 40.0
+  encoder_counts_per_rev: 28000
+
+trajectory:
+  mode: control_points
+  degree: 3
+  points:
+    - [0.0, 0.0]
+    - [0.6, 0.0]
+    - [0.6, 1.0]
+    - [1.2, 1.0]
+    - [1.2, 2.0]
+    - [0.6, 2.0]
+    - [1.2, 3.0]
+    - [-0.6, 3.0]
+    - [-0.6, 2.0]
+    - [-1.2, 2.0]
+    - [-1.2, 1.0]
+    - [-0.6, 1.0]
+    - [-0.6, 0.0]
+    - [-0.6, 0.0]
+
+profile:
+  kind: limited
+  v_max_m_s: 0.3
+
+controller:
+  kind: variable_pid
+
+plant:
+  kind: realistic
+  seed: 1
+
+run:
+  rate_hz: 100
+  control_priority: 80
+  control_cpu: 1
+
+hal:
+  backend: serial
+  serial:
+    device: /tmp/ddmr-pty-demo/ttyACM0
+    baud: 115200
+    hello_timeout_s: 2.5

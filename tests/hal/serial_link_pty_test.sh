@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# The serial HAL against the emulated Arduino on a pty: the real termios, framing and link
+# code, closed loop. Usage: serial_link_pty_test.sh DDMR EMULATOR SOURCE_DIR
+set -uo pipefail
+ddmr=$1
+emulator=$2
+src=$3
+work=$(mktemp -d)
+emu_pid=""
+cleanup() { [ -n "$emu_pid" ] && kill "$emu_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+fail() {
+  echo "FAIL: $*"
+  for f in "$work"/*.log "$work"/*.err; do [ -f "$f" ] && { echo "--- $f"; tail -20 "$f"; }; done
+  exit 1
+}
+dev=$work/ttyACM0
+short() { sed "s|DEVICE|$dev|" "$src/tests/data/pty-short.yaml" >"$work/short.yaml"; }
+paper() { sed "s|/tmp/ddmr-pty-demo/ttyACM0|$dev|" "$src/config/pty-demo.yaml" >"$work/paper.yaml"; }
+start_emulator() {
+  "$emulator" --link "$dev" "$@" >"$work/emulator.log" 2>&1 &
+  emu_pid=$!
+  for _ in $(seq 50); do [ -L "$dev" ] && return; sleep 0.02; done
+  fail "the emulator did not create $dev"
+}
+stop_emulator() { kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=""; }
+short
+paper
+
+# 1. The paper's trajectory over the pty, with light line noise (0.2 % corruption).
+start_emulator --corrupt 0.002 --command-log "$work/commands1.csv"
+"$ddmr" run --config "$work/paper.yaml" --quiet >"$work/run1.log" 2>"$work/run1.err"
+rc=$?
+stop_emulator
+[ $rc -eq 0 ] || fail "paper trajectory over the pty: exit $rc"
+grep -q "result                completed" "$work/run1.log" || fail "not completed"
+grep -q "errors measured from   the estimate" "$work/run1.log" || fail "no ground-truth note"
+link=$(grep "^link " "$work/run1.log")
+ok=$(echo "$link" | sed -E 's/.*frames ok ([0-9]+).*/\1/')
+crc=$(echo "$link" | sed -E 's/.*crc errors ([0-9]+).*/\1/')
+[ "$ok" -gt 2500 ] || fail "only $ok frames: $link"
+[ "$crc" -gt 0 ] || fail "the injected corruption was not counted: $link"
+grep -q "board reset" "$work/emulator.log" || fail "the open did not reset the board"
+echo "ok: paper trajectory over the pty; $link"
+
+# 2. A 1 s stall of sensor frames: zero command within 250 ms, a counted fault, recovery.
+start_emulator --stall-at 2.0 --stall-for-s 1.0 --command-log "$work/commands2.csv"
+"$ddmr" run --config "$work/short.yaml" --quiet >"$work/run2.log" 2>"$work/run2.err"
+rc=$?
+stop_emulator
+[ $rc -eq 3 ] || fail "stall: exit $rc, expected 3 (completed after a recovered fault)"
+grep -q "1 losses" "$work/run2.log" || fail "the fault was not counted: $(grep '^link' "$work/run2.log")"
+stall_at=$(grep -oE '[0-9.]+ s: stalling' "$work/emulator.log" | cut -d' ' -f1)
+awk -F, -v s="$stall_at" 'NR > 1 && $1 > s && $3 == 0 && $4 == 0 { print $1 - s; exit }' \
+  "$work/commands2.csv" >"$work/zero_after"
+zero_after=$(cat "$work/zero_after")
+[ -n "$zero_after" ] || fail "no zero command after the stall"
+awk -v z="$zero_after" 'BEGIN { exit !(z <= 0.25) }' || fail "zero command $zero_after s after the stall"
+awk -F, -v s="$stall_at" 'NR > 1 && $1 > s + 1.0 && ($3 != 0 || $4 != 0) { found = 1 } END { exit !found }' \
+  "$work/commands2.csv" || fail "no motion commanded after the stall: no recovery"
+echo "ok: stall -> zero command after $zero_after s, fault counted, recovered"
+
+# 3. Twenty unplug/replug cycles: no crash, every reconnect counted, no leaked descriptor.
+start_emulator --disconnect-cycles 20 --disconnect-period-s 0.6 --disconnect-for-s 0.3 --boot-s 0.2
+sed 's/^run:$/run:\n  max_outage_s: 60/' "$work/paper.yaml" >"$work/cycles.yaml"
+"$ddmr" run --config "$work/cycles.yaml" --quiet >"$work/run3.log" 2>"$work/run3.err" &
+pid=$!
+sleep 1.0
+fds_before=$(ls /proc/$pid/fd | wc -l)
+for _ in $(seq 400); do
+  [ "$(grep -c replugged "$work/emulator.log")" -ge 20 ] && break
+  sleep 0.1
+done
+sleep 1.5  # let the last reconnect and handshake finish
+fds_after=$(ls /proc/$pid/fd 2>/dev/null | wc -l)
+kill -INT $pid
+wait $pid
+rc=$?
+stop_emulator
+[ "$(grep -c replugged "$work/emulator.log")" -ge 20 ] || fail "the emulator did not finish its 20 cycles"
+[ $rc -eq 130 ] || fail "cycles: exit $rc (a crash?)"
+reconnects=$(sed -nE 's/^link .*reconnects ([0-9]+).*/\1/p' "$work/run3.log")
+[ "${reconnects:-0}" -ge 20 ] || fail "reconnects counted: ${reconnects:-none}"
+[ "$fds_before" -eq "$fds_after" ] || fail "file descriptors: $fds_before before, $fds_after after"
+echo "ok: 20 unplug/replug cycles, $reconnects reconnects, $fds_after descriptors before and after"
+
+# 4. A firmware that speaks another protocol version is refused with a clear error.
+start_emulator --protocol-version 2
+"$ddmr" run --config "$work/short.yaml" --quiet >"$work/run4.log" 2>"$work/run4.err"
+rc=$?
+stop_emulator
+[ $rc -ne 0 ] || fail "a protocol mismatch was accepted"
+grep -q "firmware speaks protocol 2, this host speaks 1" "$work/run4.err" || fail "unclear: $(cat "$work/run4.err")"
+echo "ok: $(cat "$work/run4.err")"
+echo "1 passed, 0 failed"

@@ -1,0 +1,132 @@
+#include "ddmr/hal/serial_link.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <thread>
+
+#include "ddmr/protocol/messages.hpp"
+
+namespace ddmr::hal {
+namespace {
+
+using namespace ddmr::protocol;
+
+// The board's side on a pty master, scripted from the test.
+class Board {
+ public:
+  Board() {
+    master_ = posix_openpt(O_RDWR | O_NOCTTY);
+    grantpt(master_);
+    unlockpt(master_);
+    path_ = ptsname(master_);
+  }
+  ~Board() { close(master_); }
+  const std::string& path() const { return path_; }
+
+  void send(std::uint8_t type, const std::uint8_t* payload, std::uint8_t n, std::uint16_t seq) {
+    std::uint8_t wire[kMaxWireFrame];
+    const std::size_t len = encode_frame(type, seq, payload, n, wire, sizeof wire);
+    ASSERT_EQ(write(master_, wire, len), static_cast<ssize_t>(len));
+  }
+  void hello(std::uint8_t version) {
+    HelloMsg h{version, 0, 1, 28000, kCapImu, 100};
+    std::uint8_t p[kHelloBytes];
+    send(kMsgHello, p, pack_hello(h, p), seq_++);
+  }
+  void report(std::uint32_t t_us, std::int32_t left, std::int32_t right, std::uint16_t seq) {
+    SensorReportMsg r{t_us, left, right, 1'000'000, 0, kStatImuValid, 0};
+    std::uint8_t p[kSensorReportBytes];
+    send(kMsgSensorReport, p, pack_sensor_report(r, p), seq);
+  }
+  /// Reads what the host sent and answers a HELLO_REQUEST with HELLO of `version`.
+  void answer_hello_requests(std::uint8_t version, std::atomic<bool>& stop) {
+    FrameDecoder d;
+    std::uint8_t buf[256];
+    while (!stop) {
+      const ssize_t n = read(master_, buf, sizeof buf);
+      for (ssize_t i = 0; i < n; ++i) {
+        if (d.feed(buf[i]) == kDecodeFrame && d.frame().type == kMsgHelloRequest) {
+          hello(version);
+          return;
+        }
+      }
+    }
+  }
+
+ private:
+  int master_ = -1;
+  std::string path_;
+  std::uint16_t seq_ = 0;
+};
+
+SerialLinkConfig config_for(const Board& b) {
+  SerialLinkConfig c;
+  c.device = b.path();
+  c.hello_timeout_ns = 1'000'000'000;
+  return c;
+}
+
+TEST(SerialLink, HandshakesThenDeliversReportsWithWrapsUndone) {
+  Board board;
+  SerialLink link(config_for(board));
+  std::atomic<bool> stop{false};
+  std::thread t([&] { board.answer_hello_requests(kProtocolVersion, stop); });
+  std::string error;
+  ASSERT_TRUE(link.open(error)) << error;
+  t.join();
+  // Counts cross the i32 wrap and the microsecond clock wraps: the host extends both.
+  board.report(0xFFFFFF00u, INT32_MAX - 10, -5, 1);
+  board.report(0x00000100u, INT32_MIN + 9, -6, 2);  // +20 counts, +512 us
+  board.report(0x00000200u, INT32_MIN + 19, -7, 5);  // sequence 3 and 4 missing
+  SensorFrame f1, f2, f3;
+  ASSERT_TRUE(link.read_sensor(f1, 500'000'000));
+  ASSERT_TRUE(link.read_sensor(f2, 500'000'000));
+  ASSERT_TRUE(link.read_sensor(f3, 500'000'000));
+  EXPECT_EQ(f2.left_counts - f1.left_counts, 20);
+  EXPECT_EQ(f3.left_counts - f1.left_counts, 30);
+  EXPECT_EQ(f2.right_counts - f1.right_counts, -1);
+  EXPECT_EQ(f2.mcu_time_us - f1.mcu_time_us, 0x200u);
+  EXPECT_NEAR(f1.imu_yaw_rad, 1.0, 1e-12);
+  EXPECT_EQ(f1.session, 1u);
+  EXPECT_EQ(link.counters().frames_ok, 3u);
+  EXPECT_EQ(link.counters().sequence_gaps, 2u);
+  EXPECT_EQ(link.health(f3.host_receive_ns), LinkHealth::kOk);
+  EXPECT_EQ(link.health(f3.host_receive_ns + 300'000'000), LinkHealth::kLost);
+}
+
+TEST(SerialLink, RefusesAnotherProtocolVersion) {
+  Board board;
+  SerialLink link(config_for(board));
+  std::atomic<bool> stop{false};
+  std::thread t([&] { board.answer_hello_requests(9, stop); });
+  std::string error;
+  EXPECT_FALSE(link.open(error));
+  t.join();
+  EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 1"), std::string::npos) << error;
+}
+
+TEST(SerialLink, NoHelloTimesOutWithAClearError) {
+  Board board;
+  SerialLinkConfig c = config_for(board);
+  c.hello_timeout_ns = 300'000'000;
+  SerialLink link(c);
+  std::string error;
+  EXPECT_FALSE(link.open(error));
+  EXPECT_NE(error.find("no HELLO from the board within 300 ms"), std::string::npos) << error;
+}
+
+TEST(SerialLink, MissingDeviceIsAClearError) {
+  SerialLinkConfig c;
+  c.device = "/nonexistent/ttyACM9";
+  SerialLink link(c);
+  std::string error;
+  EXPECT_FALSE(link.open(error));
+  EXPECT_EQ(error, "/nonexistent/ttyACM9: No such file or directory");
+}
+
+}  // namespace
+}  // namespace ddmr::hal
