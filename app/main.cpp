@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "exit_codes.hpp"
+#include "monitor_command.hpp"
 #include "path_command.hpp"
 #include "run_command.hpp"
 #include "sim_command.hpp"
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_sim_command(app, exit_code);
   ddmr::app::add_path_command(app, exit_code);
   ddmr::app::add_run_command(app, exit_code);
+  ddmr::app::add_monitor_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

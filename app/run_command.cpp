@@ -1,5 +1,7 @@
 #include "run_command.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <fstream>
 #include <cstdio>
@@ -8,6 +10,8 @@
 
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/run_session.hpp"
+#include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/dds_telemetry.hpp"
 #include "exit_codes.hpp"
 #include "scenario_overrides.hpp"
 
@@ -35,6 +39,8 @@ struct RunCliOptions {
   std::string summary_json_path;
   bool require_rt = false;
   bool quiet = false;
+  bool no_dds = false;
+  int domain = -1;
 };
 
 int run(const RunCliOptions& opt) {
@@ -52,7 +58,26 @@ int run(const RunCliOptions& opt) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
+  std::unique_ptr<telemetry::DdsTelemetry> dds;
+  int state_every_n = 1;
+  if (scenario.telemetry.dds && !opt.no_dds) {
+    telemetry::DdsConfig dc;
+    dc.domain_id = opt.domain >= 0 ? opt.domain : scenario.telemetry.domain_id;
+    dc.robot_id = scenario.telemetry.robot_id;
+    dc.profile_file = scenario.telemetry.profile_file;
+    dc.ros2_compat = scenario.telemetry.ros2_compat;
+    try {
+      dds = std::make_unique<telemetry::DdsTelemetry>(dc);
+    } catch (const telemetry::DdsError& e) {
+      std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
+      return kExitRuntime;
+    }
+    const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.run.rate_hz);
+    state_every_n = std::max(1, static_cast<int>(std::lround(scenario.run.rate_hz / rate)));
+  }
   runtime::RunOptions ro;
+  ro.sink = dds.get();
+  ro.state_every_n = state_every_n;
   ro.csv_path = opt.csv_path;
   ro.require_rt = opt.require_rt;
   ro.status_out = opt.quiet ? nullptr : stdout;
@@ -115,6 +140,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--require-rt", opt->require_rt,
                 "Fail instead of warning when SCHED_FIFO or mlockall is refused");
   cmd->add_flag("--quiet", opt->quiet, "No live status line");
+  cmd->add_flag("--no-dds", opt->no_dds, "Do not publish telemetry on DDS");
+  cmd->add_option("--domain", opt->domain, "Override telemetry.domain_id")->check(CLI::Range(0, 232));
   cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr run", [&] { return run(*opt); }); });
 }
 

@@ -80,3 +80,12 @@ add_test(NAME hal.serial_link_pty
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
 ddmr_add_test(hal serial_link_test ddmr_hal)
+
+# DDS telemetry.
+ddmr_add_test(telemetry ros2_cdr_test ddmr_telemetry)
+add_executable(ddmr-telemetry-probe tools/telemetry_probe.cpp)
+target_link_libraries(ddmr-telemetry-probe PRIVATE ddmr_telemetry CLI11::CLI11)
+add_test(NAME telemetry.dds_pubsub
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/dds_pubsub_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetry)

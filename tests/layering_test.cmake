@@ -12,10 +12,11 @@ set(allowed_hal "ddmr/hal;ddmr/kinematics;ddmr/plant;ddmr/rt;ddmr/protocol;fcntl
 set(allowed_protocol "ddmr/protocol;stdint.h;stddef.h;string.h")
 set(allowed_runtime "ddmr/runtime;ddmr/hal;ddmr/rt;ddmr/loop;ddmr/sim;ddmr/control;ddmr/estimation;ddmr/kinematics;ddmr/trajectory;unistd.h")
 set(allowed_rt "ddmr/rt;pthread.h;sched.h;alloca.h;fcntl.h;sys/;unistd.h;malloc.h")
+set(allowed_telemetry "ddmr/telemetry;ddmr/runtime;ddmr/hal;ddmr/sim;ddmr/loop;ddmr/control;ddmr/estimation;ddmr/kinematics;ddmr/trajectory;ddmr/rt;fastdds/;time.h")
 set(allowed_config "ddmr/config;ddmr/sim;ddmr/control;ddmr/trajectory;ddmr/kinematics;ddmr/plant;ddmr/estimation;yaml-cpp;yaml_map_reader;Eigen")
 
 set(failures "")
-foreach(lib trajectory kinematics control plant estimation loop sim config hal runtime rt protocol)
+foreach(lib trajectory kinematics control plant estimation loop sim config hal runtime rt protocol telemetry)
   if(lib STREQUAL "rt")
     file(GLOB_RECURSE files ${SRC}/rt/*.hpp ${SRC}/rt/*.cpp)
   else()

@@ -253,6 +253,36 @@ void read_hal(YamlMapReader r, sim::HalConfig& c) {
   r.finish();
 }
 
+std::string read_string(YamlMapReader& r, const std::string& key, const std::string& fallback) {
+  const YAML::Node n = r.node(key, true);
+  if (!n.IsDefined()) {
+    return fallback;
+  }
+  if (!n.IsScalar()) {
+    r.fail(n, r.key_path(key), "expected a string");
+  }
+  return n.Scalar();
+}
+
+void read_telemetry(YamlMapReader r, sim::TelemetryConfig& c, const std::string& source) {
+  c.dds = read_bool(r, "dds", c.dds);
+  c.domain_id = static_cast<int>(r.integer("domain_id", c.domain_id, 0, 232));
+  c.robot_id = read_string(r, "robot_id", c.robot_id);
+  if (c.robot_id.empty()) {
+    r.fail(r.node("robot_id", true), r.key_path("robot_id"), "must not be empty");
+  }
+  c.state_rate_hz = r.number("state_rate_hz", c.state_rate_hz, {0.0, 1000.0, true});
+  c.profile_file = read_string(r, "profile_file", c.profile_file);
+  if (!c.profile_file.empty() && c.profile_file[0] != '/') {
+    const auto slash = source.rfind('/');
+    if (slash != std::string::npos) {
+      c.profile_file = source.substr(0, slash + 1) + c.profile_file;
+    }
+  }
+  c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
+  r.finish();
+}
+
 }  // namespace
 
 sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
@@ -281,6 +311,7 @@ sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& so
     read_sim(top.map("sim", true), s.sim);
     read_run(top.map("run", true), s.run);
     read_hal(top.map("hal", true), s.hal);
+    read_telemetry(top.map("telemetry", true), s.telemetry, source_name);
     top.finish();
   } catch (const YAML::Exception& e) {
     std::ostringstream out;

@@ -33,6 +33,25 @@ void ControlCycle::finish(RunState state, Fault fault, std::int64_t now_ns) noex
   send({}, now_ns);
   fault_.store(fault, std::memory_order_release);
   state_.store(state, std::memory_order_release);
+  StateSample last = last_sample_;
+  last.record.command = {};
+  last.record.wheel_command = {};
+  last.run_state = static_cast<std::uint8_t>(state);
+  last.fault = static_cast<std::uint8_t>(fault);
+  last.stop_requested = stopped_by_request_;
+  last.final = true;
+  (void)telemetry_.try_push(last);
+}
+
+void ControlCycle::push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept {
+  StateSample s = last_sample_;
+  s.cycle = cycle;
+  s.record.command = {};
+  s.record.wheel_command = {};
+  s.link = link;
+  s.run_state = static_cast<std::uint8_t>(RunState::kHolding);
+  s.fault = static_cast<std::uint8_t>(Fault::kLinkLost);
+  (void)telemetry_.try_push(s);
 }
 
 bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
@@ -90,6 +109,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     }
     if (!fresh || link != hal::LinkHealth::kOk) {
       send({}, now);  // keep the wheels stopped
+      push_holding_sample(info.index, link);
       return true;
     }
     // Frames flow again (the link only delivers them after a fresh handshake): resume
@@ -121,6 +141,8 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   sample.has_truth = frame_.has_truth;
   sample.link = link;
   sample.sensor_sequence = frame_.sequence;
+  sample.run_state = static_cast<std::uint8_t>(RunState::kTracking);
+  last_sample_ = sample;
   (void)telemetry_.try_push(sample);
 
   if (t >= tracking_.reference().duration_s() + config_.settle_s) {

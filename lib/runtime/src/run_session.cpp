@@ -86,9 +86,37 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   tc.reference_duration_s = reference.duration_s();
   tc.reference_length_m = reference.length_m();
   tc.status_out = options.status_out;
+  std::unique_ptr<hal::RobotLink> link_holder;
+  auto report = [&]() {
+    LoopReport lr;
+    lr.cycles = loop.cycles();
+    lr.overruns = loop.overruns();
+    lr.exec_overruns = loop.exec_overruns();
+    lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
+    lr.wake_p99_us = loop.wake_latency().percentile_us(0.99);
+    lr.wake_p999_us = loop.wake_latency().percentile_us(0.999);
+    lr.wake_max_us = static_cast<double>(loop.wake_latency().max_ns()) / 1e3;
+    lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
+    lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
+    lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
+    lr.sensor_drops = sensor_queue.drops();
+    lr.command_drops = command_queue.drops();
+    lr.telemetry_drops = telemetry_queue.drops();
+    lr.dds_drops = options.sink != nullptr ? options.sink->dropped() : 0;
+    lr.periods_without_frame = cycle.periods_without_frame();
+    lr.link_faults = cycle.link_faults();
+    if (link_holder) {
+      lr.link = link_holder->counters();
+    }
+    return lr;
+  };
+  tc.sink = options.sink;
+  tc.state_every_n = options.state_every_n;
+  tc.loop_stats = report;
   TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
 
-  auto link = make_link(scenario, start);
+  link_holder = make_link(scenario, start);
+  hal::RobotLink* link = link_holder.get();
   std::string link_error;
   if (!link->open(link_error)) {
     throw RunError("cannot open the " + std::string(link->name()) + " link: " + link_error);
@@ -168,22 +196,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   outcome.summary.controller = std::string(controller->name());
   outcome.summary.plant = std::string(link->name());
   outcome.summary.rate_hz = rc.rate_hz;
-  LoopReport& lr = outcome.loop;
-  lr.cycles = loop.cycles();
-  lr.overruns = loop.overruns();
-  lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
-  lr.wake_p99_us = loop.wake_latency().percentile_us(0.99);
-  lr.wake_p999_us = loop.wake_latency().percentile_us(0.999);
-  lr.wake_max_us = static_cast<double>(loop.wake_latency().max_ns()) / 1e3;
-  lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
-  lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
-  lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
-  lr.sensor_drops = sensor_queue.drops();
-  lr.command_drops = command_queue.drops();
-  lr.telemetry_drops = telemetry_queue.drops();
-  lr.periods_without_frame = cycle.periods_without_frame();
-  lr.link_faults = cycle.link_faults();
-  lr.link = link->counters();
+  outcome.loop = report();
   if (!telemetry.csv_ok()) {
     throw RunError("error writing " + options.csv_path);
   }
@@ -192,19 +205,21 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
 
 void print_loop_report(std::FILE* out, const LoopReport& r) {
   std::fprintf(out,
-               "control loop          %llu cycles, %llu overruns\n"
+               "control loop          %llu cycles, %llu overruns (%llu from the cycle's own work)\n"
                "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
                "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
-               "queue drops           sensor %llu, command %llu, telemetry %llu\n"
+               "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu\n"
                "periods without frame %llu\n"
                "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
                "%llu, oversize %llu, sequence gaps %llu, reconnects %llu\n",
                static_cast<unsigned long long>(r.cycles),
-               static_cast<unsigned long long>(r.overruns), r.wake_p50_us, r.wake_p99_us,
+               static_cast<unsigned long long>(r.overruns),
+               static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
                static_cast<unsigned long long>(r.sensor_drops),
                static_cast<unsigned long long>(r.command_drops),
                static_cast<unsigned long long>(r.telemetry_drops),
+               static_cast<unsigned long long>(r.dds_drops),
                static_cast<unsigned long long>(r.periods_without_frame),
                static_cast<unsigned long long>(r.link_faults),
                static_cast<unsigned long long>(r.link.frames_ok),

@@ -2,12 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <thread>
 
 #include "ddmr/rt/monotonic_clock.hpp"
+#include "ddmr/runtime/run_state.hpp"
 
 namespace ddmr::runtime {
 
@@ -28,10 +30,55 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples,
   status_is_tty_ = config_.status_out != nullptr && isatty(fileno(config_.status_out)) == 1;
 }
 
+void TelemetryWorker::derive_events(const StateSample& s) {
+  TelemetrySink* sink = config_.sink;
+  if (sink == nullptr) {
+    return;
+  }
+  char text[160];
+  if (!started_) {
+    started_ = true;
+    std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m", config_.reference_duration_s,
+                  config_.reference_length_m);
+    sink->on_event(EventKind::kStart, text);
+  }
+  const auto holding = static_cast<std::uint8_t>(RunState::kHolding);
+  const auto tracking = static_cast<std::uint8_t>(RunState::kTracking);
+  if (s.run_state == holding && last_run_state_ != holding) {
+    std::snprintf(text, sizeof text, "link lost at t = %.2f s: wheels commanded to zero", s.record.t_s);
+    sink->on_event(EventKind::kLinkLost, text);
+  } else if (s.run_state == tracking && last_run_state_ == holding) {
+    std::snprintf(text, sizeof text, "link restored at t = %.2f s: tracking resumed", s.record.t_s);
+    sink->on_event(EventKind::kLinkRestored, text);
+  }
+  if (s.final) {
+    if (s.run_state == static_cast<std::uint8_t>(RunState::kFault)) {
+      sink->on_event(EventKind::kFault, s.fault == static_cast<std::uint8_t>(Fault::kLinkLost)
+                                            ? "fault: sensor link lost; motors stopped"
+                                            : "fault: no sensor frame at start");
+    } else if (s.stop_requested) {
+      std::snprintf(text, sizeof text, "stopped on request at t = %.2f s", s.record.t_s);
+      sink->on_event(EventKind::kStopped, text);
+    } else {
+      std::snprintf(text, sizeof text, "trajectory completed at t = %.2f s", s.record.t_s);
+      sink->on_event(EventKind::kCompleted, text);
+    }
+  }
+  last_run_state_ = s.run_state;
+}
+
 void TelemetryWorker::consume(const StateSample& s) {
+  derive_events(s);
+  if (s.final) {
+    return;  // a copy of the last sample, for the events only
+  }
   ++samples_;
   last_ = s;
   had_truth_ = had_truth_ || s.has_truth;
+  if (config_.sink != nullptr && state_counter_++ % static_cast<std::uint64_t>(std::max(1, config_.state_every_n)) == 0) {
+    const double total = config_.reference_duration_s;
+    config_.sink->on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
+  }
   metrics_.add(s.record, s.saturated);
   if (csv_.is_open()) {
     sim::write_csv_row(csv_, s.record);
@@ -64,6 +111,7 @@ void TelemetryWorker::print_status(bool final_line) {
 void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   const auto period_ns = static_cast<std::int64_t>(config_.status_period_s * 1e9);
   std::int64_t next_status = rt::monotonic_ns() + period_ns;
+  std::int64_t next_stats = rt::monotonic_ns() + 1'000'000'000;
   StateSample s;
   for (;;) {
     bool any = false;
@@ -76,6 +124,10 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
       print_status(false);
       next_status = now + period_ns;
     }
+    if (now >= next_stats && config_.sink != nullptr && config_.loop_stats) {
+      config_.sink->on_loop_stats(config_.loop_stats());
+      next_stats = now + 1'000'000'000;
+    }
     if (control_done.load(std::memory_order_acquire) && !any && queue_.size_approx() == 0) {
       break;
     }
@@ -85,6 +137,9 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   }
   if (samples_ > 0) {
     print_status(true);
+  }
+  if (config_.sink != nullptr && config_.loop_stats) {
+    config_.sink->on_loop_stats(config_.loop_stats());
   }
   if (csv_.is_open()) {
     csv_.flush();

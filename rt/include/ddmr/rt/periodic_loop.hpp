@@ -54,6 +54,10 @@ class PeriodicLoop {
       const bool keep_going = cycle(info);
       const std::int64_t done = monotonic_ns();
       exec_time_.record_ns(done - woke);
+      if (done - woke > config_.period_ns) {
+        exec_overruns_.store(exec_overruns_.load(std::memory_order_relaxed) + 1,
+                             std::memory_order_relaxed);
+      }
       cycles_.store(k + 1, std::memory_order_relaxed);
       next = next_release(next, done);
       if (!keep_going) {
@@ -72,6 +76,11 @@ class PeriodicLoop {
   [[nodiscard]] std::uint64_t overruns() const noexcept {
     return overruns_.load(std::memory_order_relaxed);
   }
+  /// Cycles whose own execution took longer than a period (as opposed to overruns caused
+  /// by a late wake-up, which the wake-latency histogram shows).
+  [[nodiscard]] std::uint64_t exec_overruns() const noexcept {
+    return exec_overruns_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::uint64_t cycles() const noexcept {
     return cycles_.load(std::memory_order_relaxed);
   }
@@ -83,6 +92,7 @@ class PeriodicLoop {
   LatencyHistogram exec_time_;
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> exec_overruns_{0};
 };
 
 }  // namespace ddmr::rt

@@ -14,14 +14,12 @@
 #include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/run_state.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 
 namespace ddmr::runtime {
 
-/// kHolding: the link was lost; the wheels are commanded to zero and the reference clock is
-/// paused until frames flow again after a fresh handshake.
-enum class RunState : std::uint8_t { kWaitingForSensor, kTracking, kHolding, kDone, kFault };
-enum class Fault : std::uint8_t { kNone, kNoSensor, kLinkLost };
+
 
 struct ControlCycleConfig {
   hal::LinkHealthThresholds link;
@@ -66,6 +64,7 @@ class ControlCycle {
  private:
   void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept;
   void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
+  void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
 
   loop::TrackingStep& tracking_;
   rt::SpscQueue<hal::SensorFrame>& sensors_;
@@ -74,6 +73,7 @@ class ControlCycle {
   ControlCycleConfig config_;
 
   hal::SensorFrame frame_{};
+  StateSample last_sample_{};
   bool have_frame_ = false;
   std::int64_t first_cycle_ns_ = 0;
   std::int64_t start_ns_ = 0;

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "ddmr/hal/link_health.hpp"
+#include "ddmr/runtime/loop_report.hpp"
+#include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/sim/run_metrics.hpp"
 #include "ddmr/sim/scenario.hpp"
@@ -22,18 +23,12 @@ struct RunOptions {
   std::FILE* status_out = stdout;
   /// Set from a signal handler to ask for a safe stop (may be null).
   const std::atomic<bool>* stop_signal = nullptr;
+  /// Telemetry besides the CSV (DDS); owned by the caller. The state goes out every
+  /// `state_every_n`-th period.
+  TelemetrySink* sink = nullptr;
+  int state_every_n = 1;
 };
 
-struct LoopReport {
-  std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;
-  double wake_p50_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
-  double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
-  std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0;
-  std::uint64_t periods_without_frame = 0;
-  std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
-  hal::LinkCounters link;
-};
 
 struct RunOutcome {
   RunState state = RunState::kWaitingForSensor;
@@ -60,6 +55,5 @@ class RunError : public std::runtime_error {
 [[nodiscard]] RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
                                      void (*on_warning)(const std::string&));
 
-void print_loop_report(std::FILE* out, const LoopReport& r);
 
 }  // namespace ddmr::runtime

@@ -7,11 +7,13 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runtime/state_sample.hpp"
+#include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/sim/run_metrics.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 
@@ -23,6 +25,9 @@ struct TelemetryConfig {
   double reference_duration_s = 0.0;
   double reference_length_m = 0.0;
   std::FILE* status_out = stdout;
+  TelemetrySink* sink = nullptr;     ///< e.g. DDS; null: none
+  int state_every_n = 1;             ///< send every n-th state sample to the sink
+  std::function<LoopReport()> loop_stats;  ///< for the 1 Hz statistics
 };
 
 class TelemetryWorker {
@@ -43,6 +48,7 @@ class TelemetryWorker {
 
  private:
   void consume(const StateSample& s);
+  void derive_events(const StateSample& s);
   void print_status(bool final_line);
 
   rt::SpscQueue<StateSample>& queue_;
@@ -54,6 +60,9 @@ class TelemetryWorker {
   StateSample last_{};
   bool status_is_tty_ = false;
   bool had_truth_ = false;
+  bool started_ = false;
+  std::uint8_t last_run_state_ = 1;
+  std::uint64_t state_counter_ = 0;
 };
 
 }  // namespace ddmr::runtime

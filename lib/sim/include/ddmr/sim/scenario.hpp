@@ -87,6 +87,16 @@ struct HalConfig {
   double link_latency_s = 0.002;    ///< simulated: one-way latency of the serial link
 };
 
+/// `ddmr run`'s DDS telemetry (docs/telemetry.md).
+struct TelemetryConfig {
+  bool dds = true;
+  int domain_id = 0;
+  std::string robot_id = "ddmr";
+  double state_rate_hz = 50.0;      ///< robot-state topic rate, up to the loop rate
+  std::string profile_file;         ///< Fast DDS XML profile, relative to the config file
+  bool ros2_compat = false;
+};
+
 struct Scenario {
   std::string source;  ///< the file it came from, for messages
   RobotConfig robot;
@@ -99,6 +109,7 @@ struct Scenario {
   SimConfig sim;
   RunConfig run;
   HalConfig hal;
+  TelemetryConfig telemetry;
 };
 
 }  // namespace ddmr::sim

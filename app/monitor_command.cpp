@@ -1,0 +1,215 @@
+#include "monitor_command.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "ddmr/telemetry/dds_monitor.hpp"
+#include "ddmr/telemetry/dds_participant.hpp"
+#include "exit_codes.hpp"
+
+namespace ddmr::app {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_monitor_signal(int) { g_interrupted.store(true); }
+
+struct MonitorOptions {
+  int domain = 0;
+  std::string robot;
+  long count = 0;
+  std::string csv_path;
+  double timeout_s = 10.0;
+  std::string profile_file;
+};
+
+constexpr const char* kLinkNames[] = {"ok", "degraded", "lost"};
+constexpr const char* kStateNames[] = {"waiting", "tracking", "holding", "done", "fault"};
+constexpr const char* kEventNames[] = {"start", "completed", "stopped", "fault", "link lost",
+                                       "link restored"};
+
+const char* name_of(const char* const* names, std::size_t n, unsigned v) {
+  return v < n ? names[v] : "?";
+}
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+void print_state_line(const telemetry::RobotState& s) {
+  std::printf(
+      "state robot=%s cycle=%llu t=%.3f x=%.6f y=%.6f theta=%.6f e_mm=%.3f e_theta_deg=%.3f "
+      "kp=%.4f ki=%.4f kd=%.4f v=%.4f omega=%.4f link=%s state=%s\n",
+      s.robot_id().c_str(), static_cast<unsigned long long>(s.cycle()), s.t_s(), s.x_m(), s.y_m(),
+      s.theta_rad(), s.e_m() * 1e3, s.e_theta_rad() * kDeg, s.kp(), s.ki(), s.kd(), s.v_m_s(),
+      s.omega_rad_s(), name_of(kLinkNames, 3, s.link_health()),
+      name_of(kStateNames, 5, s.run_state()));
+}
+
+void print_event_line(const telemetry::Event& e) {
+  std::printf("event robot=%s number=%u kind=%s text=\"%s\"\n", e.robot_id().c_str(), e.number(),
+              name_of(kEventNames, 6, e.kind()), e.text().c_str());
+}
+
+void draw_live(const std::optional<telemetry::RobotState>& s,
+               const std::optional<telemetry::LoopStats>& l,
+               const std::deque<telemetry::Event>& events, const MonitorOptions& opt,
+               std::uint64_t samples) {
+  std::printf("\033[H\033[J");
+  std::printf("ddmr monitor  domain %d  robot %s  samples %llu\n\n", opt.domain,
+              opt.robot.empty() ? "(all)" : opt.robot.c_str(),
+              static_cast<unsigned long long>(samples));
+  if (s) {
+    std::printf("robot %-12s  state %-8s  link %-8s  t %7.2f s  progress %5.1f %%\n",
+                s->robot_id().c_str(), name_of(kStateNames, 5, s->run_state()),
+                name_of(kLinkNames, 3, s->link_health()), s->t_s(), 100.0 * s->progress());
+    std::printf("pose       x %8.4f m  y %8.4f m  theta %8.3f deg\n", s->x_m(), s->y_m(),
+                s->theta_rad() * kDeg);
+    std::printf("reference  x %8.4f m  y %8.4f m  theta %8.3f deg  v %6.3f m/s  w %6.3f rad/s\n",
+                s->ref_x_m(), s->ref_y_m(), s->ref_theta_rad() * kDeg, s->ref_v_m_s(),
+                s->ref_omega_rad_s());
+    std::printf("error      e %8.3f mm  e_x %8.3f mm  e_y %8.3f mm  e_theta %7.3f deg\n",
+                s->e_m() * 1e3, s->e_x_m() * 1e3, s->e_y_m() * 1e3, s->e_theta_rad() * kDeg);
+    std::printf("gains      K_P %9.4f  K_I %9.4f  K_D %9.4f\n", s->kp(), s->ki(), s->kd());
+    std::printf("wheels     cmd L %7.3f R %7.3f rad/s   measured L %7.3f R %7.3f rad/s\n",
+                s->wheel_left_cmd_rad_s(), s->wheel_right_cmd_rad_s(), s->wheel_left_rad_s(),
+                s->wheel_right_rad_s());
+  } else {
+    std::printf("(no robot state yet)\n");
+  }
+  if (l) {
+    std::printf("\nloop       %llu cycles  %llu overruns  wake p50 %.0f p99 %.0f p99.9 %.0f max %.0f us"
+                "  exec p99 %.0f us\n",
+                static_cast<unsigned long long>(l->cycles()),
+                static_cast<unsigned long long>(l->overruns()), l->wake_p50_us(), l->wake_p99_us(),
+                l->wake_p999_us(), l->wake_max_us(), l->exec_p99_us());
+    std::printf("drops      sensor %llu  command %llu  telemetry %llu  dds %llu   link losses %llu\n",
+                static_cast<unsigned long long>(l->sensor_drops()),
+                static_cast<unsigned long long>(l->command_drops()),
+                static_cast<unsigned long long>(l->telemetry_drops()),
+                static_cast<unsigned long long>(l->dds_drops()),
+                static_cast<unsigned long long>(l->link_faults()));
+  }
+  std::printf("\nevents\n");
+  for (const auto& e : events) {
+    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, 6, e.kind()), e.text().c_str());
+  }
+  std::fflush(stdout);
+}
+
+int run_monitor(const MonitorOptions& opt) {
+  telemetry::DdsConfig dc;
+  dc.domain_id = opt.domain;
+  dc.profile_file = opt.profile_file;
+  telemetry::DdsMonitor monitor(dc, opt.robot);
+  std::signal(SIGINT, on_monitor_signal);
+  std::signal(SIGTERM, on_monitor_signal);
+  std::ofstream csv;
+  if (!opt.csv_path.empty()) {
+    csv.open(opt.csv_path);
+    if (!csv) {
+      std::cerr << "ddmr monitor: cannot write " << opt.csv_path << "\n";
+      return kExitRuntime;
+    }
+    csv << "robot_id,stamp_ns,cycle,t,x,y,theta,ref_x,ref_y,ref_theta,e_x,e_y,e_theta,e,kp,ki,kd,"
+           "v,omega,wheel_left_cmd,wheel_right_cmd,wheel_left,wheel_right,link,state\n";
+  }
+  const bool live = opt.count == 0 && isatty(STDOUT_FILENO) == 1;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_draw = start;
+  std::optional<telemetry::RobotState> last_state;
+  std::optional<telemetry::LoopStats> last_stats;
+  std::deque<telemetry::Event> events;
+  std::uint64_t samples = 0;
+  bool anything = false;
+  while (!g_interrupted.load()) {
+    (void)monitor.wait(100);
+    while (auto e = monitor.take_event()) {
+      anything = true;
+      if (!live) {
+        print_event_line(*e);
+      }
+      events.push_back(*e);
+      if (events.size() > 8) {
+        events.pop_front();
+      }
+    }
+    while (auto l = monitor.take_stats()) {
+      anything = true;
+      last_stats = l;
+    }
+    while (auto s = monitor.take_state()) {
+      anything = true;
+      ++samples;
+      last_state = s;
+      if (csv.is_open()) {
+        char line[1024];
+        std::snprintf(line, sizeof line,
+                      "%s,%llu,%llu,%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+                      "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u\n",
+                      s->robot_id().c_str(), static_cast<unsigned long long>(s->stamp_ns()),
+                      static_cast<unsigned long long>(s->cycle()), s->t_s(), s->x_m(), s->y_m(),
+                      s->theta_rad(), s->ref_x_m(), s->ref_y_m(), s->ref_theta_rad(), s->e_x_m(),
+                      s->e_y_m(), s->e_theta_rad(), s->e_m(), s->kp(), s->ki(), s->kd(), s->v_m_s(),
+                      s->omega_rad_s(), s->wheel_left_cmd_rad_s(), s->wheel_right_cmd_rad_s(),
+                      s->wheel_left_rad_s(), s->wheel_right_rad_s(), s->link_health(), s->run_state());
+        csv << line;
+      }
+      if (!live) {
+        print_state_line(*s);
+      }
+      if (opt.count > 0 && samples >= static_cast<std::uint64_t>(opt.count)) {
+        std::fflush(stdout);
+        return kExitOk;
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!anything && now - start > std::chrono::duration<double>(opt.timeout_s)) {
+      std::cerr << "ddmr monitor: nothing arrived on DDS domain " << opt.domain
+                << (opt.robot.empty() ? "" : " for robot " + opt.robot) << " within "
+                << opt.timeout_s << " s\n";
+      return kExitRuntime;
+    }
+    if (live && now - last_draw > std::chrono::milliseconds(250)) {
+      draw_live(last_state, last_stats, events, opt, samples);
+      last_draw = now;
+    }
+  }
+  return anything ? kExitOk : kExitRuntime;
+}
+
+}  // namespace
+
+void add_monitor_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<MonitorOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "monitor", "Subscribe to a robot's DDS telemetry from any machine on the network");
+  cmd->add_option("--domain", opt->domain, "DDS domain id")->check(CLI::Range(0, 232));
+  cmd->add_option("--robot", opt->robot, "Show only this robot id");
+  cmd->add_option("--count", opt->count, "Print N state samples (one line each) and exit")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--csv", opt->csv_path, "Also write the state samples to a CSV file");
+  cmd->add_option("--timeout", opt->timeout_s, "Exit != 0 if nothing arrives within S seconds")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->callback([opt, &exit_code] {
+    exit_code = guarded("ddmr monitor", [&] {
+      try {
+        return run_monitor(*opt);
+      } catch (const telemetry::DdsError& e) {
+        std::cerr << "ddmr monitor: " << e.what() << "\n";
+        return kExitRuntime;
+      }
+    });
+  });
+}
+
+}  // namespace ddmr::app

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+
+#include "ddmr/hal/link_health.hpp"
+
+namespace ddmr::runtime {
+
+/// The control loop's statistics: for the final summary, the status line and the DDS
+/// loop-statistics topic.
+struct LoopReport {
+  std::uint64_t exec_overruns = 0;  ///< cycles whose own work took longer than a period
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  double wake_p50_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
+  double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
+  std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0, dds_drops = 0;
+  std::uint64_t periods_without_frame = 0;
+  std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
+  hal::LinkCounters link;
+};
+
+void print_loop_report(std::FILE* out, const LoopReport& r);
+
+}  // namespace ddmr::runtime

@@ -1,0 +1,39 @@
+#pragma once
+
+// Where the telemetry thread sends what it reads from the control thread, besides the CSV
+// log: the DDS publisher (lib/telemetry), or a test double. Called on the telemetry thread
+// only, never on the control thread. Implementations must not block for long: drop and
+// count instead.
+
+#include <cstdint>
+#include <string>
+
+#include "ddmr/runtime/loop_report.hpp"
+#include "ddmr/runtime/state_sample.hpp"
+
+namespace ddmr::runtime {
+
+enum class EventKind : std::uint8_t {
+  kStart = 0,
+  kCompleted = 1,
+  kStopped = 2,
+  kFault = 3,
+  kLinkLost = 4,
+  kLinkRestored = 5,
+};
+
+[[nodiscard]] const char* to_string(EventKind k) noexcept;
+
+class TelemetrySink {
+ public:
+  virtual ~TelemetrySink() = default;
+  /// A robot-state sample, already decimated to the telemetry rate. `progress` is 0..1.
+  virtual void on_state(const StateSample& sample, double progress) = 0;
+  /// Loop statistics, about once a second.
+  virtual void on_loop_stats(const LoopReport& report) = 0;
+  virtual void on_event(EventKind kind, const std::string& text) = 0;
+  /// Samples the sink could not send (a slow transport), for the loop statistics.
+  [[nodiscard]] virtual std::uint64_t dropped() const noexcept = 0;
+};
+
+}  // namespace ddmr::runtime

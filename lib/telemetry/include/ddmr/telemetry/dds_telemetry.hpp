@@ -1,0 +1,49 @@
+#pragma once
+
+// The DDS side of the telemetry thread: robot state, loop statistics and events on
+// Fast DDS (docs/telemetry.md), and optionally the ROS 2 messages. It runs on the
+// telemetry thread only; a writer that cannot take a sample at once drops it and counts.
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "ddmr/runtime/telemetry_sink.hpp"
+#include "ddmr/telemetry/dds_config.hpp"
+
+namespace ddmr::telemetry {
+
+/// DDS topic names (ROS 2 names get the rt/ prefix).
+inline constexpr const char* kStateTopic = "ddmr/robot_state";
+inline constexpr const char* kLoopStatsTopic = "ddmr/loop_stats";
+inline constexpr const char* kEventsTopic = "ddmr/events";
+inline constexpr const char* kRos2OdomTopic = "rt/ddmr/odom";
+inline constexpr const char* kRos2ReferenceTopic = "rt/ddmr/reference_pose";
+
+class DdsTelemetry final : public runtime::TelemetrySink {
+ public:
+  /// Creates the participant and writers. Throws DdsError.
+  explicit DdsTelemetry(const DdsConfig& config);
+  ~DdsTelemetry() override;
+
+  void on_state(const runtime::StateSample& sample, double progress) override;
+  void on_loop_stats(const runtime::LoopReport& report) override;
+  void on_event(runtime::EventKind kind, const std::string& text) override;
+  [[nodiscard]] std::uint64_t dropped() const noexcept override {
+    return dropped_.load(std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint64_t written() const noexcept {
+    return written_.load(std::memory_order_relaxed);
+  }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::atomic<std::uint64_t> dropped_{0};
+  std::atomic<std::uint64_t> written_{0};
+};
+
+/// CLOCK_REALTIME in ns: the stamp of every DDS sample (monitors run on other machines).
+[[nodiscard]] std::uint64_t wall_clock_ns() noexcept;
+
+}  // namespace ddmr::telemetry

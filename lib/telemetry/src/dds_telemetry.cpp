@@ -1,0 +1,167 @@
+#include "ddmr/telemetry/dds_telemetry.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <time.h>
+
+#include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/gen/ddmr_telemetryPubSubTypes.h"
+#include "ddmr/telemetry/gen/ros2_msgsPubSubTypes.h"
+#include "ddmr/telemetry/ros2_messages.hpp"
+
+namespace ddmr::telemetry {
+
+using namespace eprosima::fastdds::dds;
+
+std::uint64_t wall_clock_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+namespace {
+
+DataWriterQos writer_qos(bool reliable, bool transient_local, int depth) {
+  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+  q.reliability().kind = reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+  // A writer may wait this long for room, never longer: the telemetry thread must not stall.
+  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 1'000'000);
+  q.durability().kind = transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  return q;
+}
+
+}  // namespace
+
+struct DdsTelemetry::Impl {
+  DdsConfig config;
+  DdsParticipant participant;
+  Publisher* publisher = nullptr;
+  DataWriter* state = nullptr;
+  DataWriter* stats = nullptr;
+  DataWriter* events = nullptr;
+  DataWriter* odom = nullptr;
+  DataWriter* reference = nullptr;
+  std::uint32_t event_number = 0;
+  ddmr::telemetry::RobotState state_msg;
+
+  explicit Impl(const DdsConfig& c) : config(c), participant(c, "ddmr/" + c.robot_id) {
+    DomainParticipant* p = participant.get();
+    publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
+    if (publisher == nullptr) {
+      throw DdsError("cannot create a DDS publisher");
+    }
+    state = make_writer(new ddmr::telemetry::RobotStatePubSubType(), kStateTopic, writer_qos(false, false, 8));
+    stats = make_writer(new ddmr::telemetry::LoopStatsPubSubType(), kLoopStatsTopic, writer_qos(true, false, 4));
+    events = make_writer(new ddmr::telemetry::EventPubSubType(), kEventsTopic, writer_qos(true, true, 32));
+    if (c.ros2_compat) {
+      // Reliable with keep-last 1 matches both reliable and best-effort ROS 2 readers.
+      odom = make_writer(new nav_msgs::msg::dds_::Odometry_PubSubType(), kRos2OdomTopic,
+                         writer_qos(true, false, 1));
+      reference = make_writer(new geometry_msgs::msg::dds_::PoseStamped_PubSubType(),
+                              kRos2ReferenceTopic, writer_qos(true, false, 1));
+    }
+    state_msg.robot_id(c.robot_id);
+  }
+
+  DataWriter* make_writer(TopicDataType* type, const char* topic_name, const DataWriterQos& qos) {
+    TypeSupport support(type);
+    DomainParticipant* p = participant.get();
+    if (support.register_type(p) != ReturnCode_t::RETCODE_OK) {
+      throw DdsError(std::string("cannot register DDS type ") + support.get_type_name());
+    }
+    Topic* topic = p->create_topic(topic_name, support.get_type_name(), TOPIC_QOS_DEFAULT);
+    if (topic == nullptr) {
+      throw DdsError(std::string("cannot create DDS topic ") + topic_name);
+    }
+    DataWriter* w = publisher->create_datawriter(topic, qos);
+    if (w == nullptr) {
+      throw DdsError(std::string("cannot create a DDS writer for ") + topic_name);
+    }
+    return w;
+  }
+};
+
+DdsTelemetry::DdsTelemetry(const DdsConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+
+DdsTelemetry::~DdsTelemetry() = default;
+
+void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
+  RobotState& m = impl_->state_msg;
+  const std::uint64_t stamp = wall_clock_ns();
+  m.stamp_ns(stamp);
+  m.cycle(s.cycle);
+  m.t_s(s.record.t_s);
+  m.progress(progress);
+  m.x_m(s.record.estimate.x_m);
+  m.y_m(s.record.estimate.y_m);
+  m.theta_rad(s.record.estimate.theta_rad);
+  m.v_m_s(s.record.command.v_m_s);
+  m.omega_rad_s(s.record.command.omega_rad_s);
+  m.ref_x_m(s.record.reference.x_m);
+  m.ref_y_m(s.record.reference.y_m);
+  m.ref_theta_rad(s.record.reference.theta_rad);
+  m.ref_v_m_s(s.record.reference.v_m_s);
+  m.ref_omega_rad_s(s.record.reference.omega_rad_s);
+  m.e_x_m(s.record.error.x_m);
+  m.e_y_m(s.record.error.y_m);
+  m.e_theta_rad(s.record.error.theta_rad);
+  m.e_m(s.record.position_error_m);
+  m.kp(s.record.gains.kp);
+  m.ki(s.record.gains.ki);
+  m.kd(s.record.gains.kd);
+  m.wheel_left_cmd_rad_s(s.record.wheel_command.left_rad_s);
+  m.wheel_right_cmd_rad_s(s.record.wheel_command.right_rad_s);
+  m.wheel_left_rad_s(s.record.wheel_measured.left_rad_s);
+  m.wheel_right_rad_s(s.record.wheel_measured.right_rad_s);
+  m.link_health(static_cast<std::uint8_t>(s.link));
+  m.run_state(s.run_state);
+  auto count = [this](bool ok) {
+    (ok ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+  };
+  count(impl_->state->write(&m));
+  if (impl_->odom != nullptr) {
+    auto odom = to_odometry(s, stamp);
+    count(impl_->odom->write(&odom));
+    auto ref = to_reference_pose(s, stamp);
+    count(impl_->reference->write(&ref));
+  }
+}
+
+void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
+  LoopStats m;
+  m.robot_id(impl_->config.robot_id);
+  m.stamp_ns(wall_clock_ns());
+  m.cycles(r.cycles);
+  m.overruns(r.overruns);
+  m.wake_p50_us(r.wake_p50_us);
+  m.wake_p99_us(r.wake_p99_us);
+  m.wake_p999_us(r.wake_p999_us);
+  m.wake_max_us(r.wake_max_us);
+  m.exec_p50_us(r.exec_p50_us);
+  m.exec_p99_us(r.exec_p99_us);
+  m.exec_max_us(r.exec_max_us);
+  m.sensor_drops(r.sensor_drops);
+  m.command_drops(r.command_drops);
+  m.telemetry_drops(r.telemetry_drops);
+  m.dds_drops(dropped());
+  m.link_faults(r.link_faults);
+  (impl_->stats->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+}
+
+void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
+  Event m;
+  m.robot_id(impl_->config.robot_id);
+  m.stamp_ns(wall_clock_ns());
+  m.number(++impl_->event_number);
+  m.kind(static_cast<std::uint8_t>(kind));
+  m.text(text);
+  (impl_->events->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace ddmr::telemetry

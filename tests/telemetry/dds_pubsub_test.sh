@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# DDS telemetry across processes on loopback: values arrive as sent, two robot ids on one
+# domain stay apart, a monitor that joins late gets the last events, and a stalled
+# subscriber does not make the control cycle overrun. Each run picks its own domain id.
+# Usage: dds_pubsub_test.sh DDMR PROBE SOURCE_DIR
+set -uo pipefail
+ddmr=$1
+probe=$2
+src=$3
+domain=$((100 + $$ % 100))
+work=$(mktemp -d)
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -CONT "$p" 2>/dev/null; kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$work"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+echo "domain $domain"
+
+# 1 + 2. Two robots on one domain; the monitor filters one, and every value is as sent.
+"$probe" --domain $domain --robot alpha --duration-s 20 >"$work/alpha.log" 2>&1 & pids+=($!)
+"$probe" --domain $domain --robot beta --duration-s 20 >"$work/beta.log" 2>&1 & pids+=($!)
+"$ddmr" monitor --domain $domain --robot alpha --count 30 --timeout 15 --csv "$work/alpha.csv" \
+  >"$work/mon_alpha.txt" 2>&1 || fail "monitor alpha: $(cat "$work/mon_alpha.txt")"
+grep -q "robot=beta" "$work/mon_alpha.txt" && fail "robot beta leaked into a monitor of alpha"
+[ "$(grep -c '^state robot=alpha' "$work/mon_alpha.txt")" -eq 30 ] || fail "expected 30 alpha samples"
+python3 - "$work/alpha.csv" <<'PY' || fail "values differ from what was sent"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 30, len(rows)
+for r in rows:
+    k = int(r['cycle'])
+    assert r['robot_id'] == 'alpha'
+    for key, want in (('x', 0.001 * k), ('y', -0.002 * k), ('theta', 0.0001 * k), ('kp', float(k)), ('ki', 2.0)):
+        assert abs(float(r[key]) - want) < 1e-9, (key, k, r[key], want)
+PY
+"$ddmr" monitor --domain $domain --robot beta --count 5 --timeout 15 >"$work/mon_beta.txt" 2>&1 ||
+  fail "monitor beta: $(cat "$work/mon_beta.txt")"
+grep -q "robot=alpha" "$work/mon_beta.txt" && fail "robot alpha leaked into a monitor of beta"
+echo "ok: 30 samples of alpha as sent; beta kept apart"
+
+# 3. Events are transient-local: a monitor that joins after they were sent still gets them.
+"$probe" --domain $domain --robot gamma --events 3 --duration-s 20 >"$work/gamma.log" 2>&1 & pids+=($!)
+sleep 2
+"$ddmr" monitor --domain $domain --robot gamma --count 3 --timeout 15 >"$work/mon_gamma.txt" 2>&1 ||
+  fail "monitor gamma: $(cat "$work/mon_gamma.txt")"
+for n in 1 2 3; do
+  grep -q "event robot=gamma number=$n .*probe event $n" "$work/mon_gamma.txt" ||
+    fail "late joiner missed event $n: $(cat "$work/mon_gamma.txt")"
+done
+echo "ok: a late monitor got the 3 earlier events"
+
+# 4. Nothing on a silent domain: exit != 0 after the timeout.
+"$ddmr" monitor --domain $((domain + 1)) --count 1 --timeout 2 >"$work/silent.txt" 2>&1 &&
+  fail "a monitor of a silent domain exited 0"
+grep -q "nothing arrived on DDS domain" "$work/silent.txt" || fail "unclear timeout: $(cat "$work/silent.txt")"
+echo "ok: $(cat "$work/silent.txt")"
+
+# 5. A stalled subscriber (a monitor stopped with SIGSTOP) while ddmr run publishes every
+#    period at 1 kHz with the ROS 2 topics on: over >= 10^4 cycles, no cycle's own work
+#    exceeds the period. (Overruns from late wake-ups are reported, not asserted: this
+#    machine is a virtual machine.)
+"$ddmr" monitor --domain $domain --timeout 60 >/dev/null 2>&1 & stalled=$!; pids+=($stalled)
+sleep 1
+kill -STOP $stalled
+sed -e "s/^run:$/telemetry:\n  domain_id: $domain\n  state_rate_hz: 1000\n  ros2_compat: true\nrun:/" \
+    -e 's/^  rate_hz: 100$/  rate_hz: 1000/' "$src/config/sim.yaml" >"$work/stall.yaml"
+"$ddmr" run --config "$work/stall.yaml" --quiet >"$work/run.txt" 2>&1 & run=$!
+sleep 11
+kill -INT $run
+wait $run
+line=$(grep "^control loop" "$work/run.txt")
+cycles=$(echo "$line" | sed -E 's/control loop +([0-9]+) cycles.*/\1/')
+own=$(echo "$line" | sed -E 's/.*\(([0-9]+) from the cycle.*/\1/')
+[ "${cycles:-0}" -ge 10000 ] || fail "only ${cycles:-0} cycles: $(cat "$work/run.txt")"
+[ "$own" -eq 0 ] || fail "$own cycles overran on their own work with a stalled subscriber"
+echo "ok: stalled subscriber, $line; $(grep 'queue drops' "$work/run.txt")"
+echo "1 passed, 0 failed"
