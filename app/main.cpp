@@ -7,6 +7,7 @@
 #include "path_command.hpp"
 #include "run_command.hpp"
 #include "sim_command.hpp"
+#include "tune_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"ddmr: real-time trajectory-tracking controller for a differential-drive robot"};
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_path_command(app, exit_code);
   ddmr::app::add_run_command(app, exit_code);
   ddmr::app::add_monitor_command(app, exit_code);
+  ddmr::app::add_tune_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -40,3 +40,7 @@ add_library(ddmr_telemetry_types STATIC ${ddmr_gen_sources})
 target_include_directories(ddmr_telemetry_types SYSTEM PUBLIC ${ddmr_gen_root} ${ddmr_gen_dir})
 target_link_libraries(ddmr_telemetry_types PUBLIC fastrtps fastcdr)
 ddmr_add_library(ddmr_telemetry telemetry ddmr_telemetry_types ddmr_runtime)
+
+# `ddmr tune`: NLopt over the simulator.
+find_package(NLopt REQUIRED)
+ddmr_add_library(ddmr_tune tune ddmr_sim ${NLOPT_LIBRARIES} Threads::Threads)

@@ -89,3 +89,7 @@ add_test(NAME telemetry.dds_pubsub
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/dds_pubsub_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetry)
+
+# Tuning.
+ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)
+target_compile_definitions(tuner_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

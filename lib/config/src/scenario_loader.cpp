@@ -120,6 +120,7 @@ void read_controller(YamlMapReader r, control::ControllerConfig& c) {
   const std::string sign = r.choice("sign", "stable", {"stable", "paper_literal"});
   c.variable_pid.sign = sign == "paper_literal" ? control::SignConvention::kPaperLiteral
                                                 : control::SignConvention::kStable;
+  c.feedforward_lead_s = r.number("feedforward_lead_s", c.feedforward_lead_s, {0.0, 1.0});
   {
     YamlMapReader v = r.map("variable_pid", true);
     read_schedule(v.map("x", true), c.variable_pid.x);

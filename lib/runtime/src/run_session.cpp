@@ -59,7 +59,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
   estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
   loop::TrackingStep tracking(reference, *controller, estimator,
-                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s});
+                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
+                               scenario.controller.feedforward_lead_s});
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
 

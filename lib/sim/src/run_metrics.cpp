@@ -10,8 +10,8 @@
 namespace ddmr::sim {
 
 RunMetrics::RunMetrics(const trajectory::NurbsCurve& curve, double reference_duration_s,
-                       double reference_length_m) noexcept
-    : curve_(curve) {
+                       double reference_length_m, bool contour_error) noexcept
+    : curve_(curve), contour_(contour_error) {
   s_.duration_s = reference_duration_s;
   s_.reference_length_m = reference_length_m;
 }
@@ -23,8 +23,16 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   }
   if (have_last_) {
     s_.path_length_m += std::hypot(r.truth.x_m - last_truth_.x_m, r.truth.y_m - last_truth_.y_m);
+    const double dt = r.t_s - last_t_;
+    if (dt > 0.0 && r.t_s <= s_.duration_s + 1e-9) {
+      const double dl = (r.wheel_command.left_rad_s - last_command_.left_rad_s) / dt;
+      const double dr = (r.wheel_command.right_rad_s - last_command_.right_rad_s) / dt;
+      sum_rate2_ += 0.5 * (dl * dl + dr * dr);
+    }
   }
   last_truth_ = r.truth;
+  last_command_ = r.wheel_command;
+  last_t_ = r.t_s;
   have_last_ = true;
   s_.final_error_m = r.position_error_m;
   s_.wheel_speed_max_rad_s =
@@ -37,6 +45,9 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   s_.e_max_m = std::max(s_.e_max_m, r.position_error_m);
   sum_e2_ += r.position_error_m * r.position_error_m;
   s_.heading_err_max_rad = std::max(s_.heading_err_max_rad, std::abs(r.heading_error_rad));
+  if (!contour_) {
+    return;
+  }
   // Contour error: distance to the curve near the reference's own parameter.
   const double window = 0.05 * (curve_.u_max() - curve_.u_min());
   const auto proj = trajectory::closest_point(curve_, {r.truth.x_m, r.truth.y_m},
@@ -48,6 +59,8 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
 RunSummary RunMetrics::summary() const {
   RunSummary out = s_;
   out.e_rms_m = in_motion_ > 0 ? std::sqrt(sum_e2_ / static_cast<double>(in_motion_)) : 0.0;
+  out.command_rate_rms_rad_s2 =
+      in_motion_ > 1 ? std::sqrt(sum_rate2_ / static_cast<double>(in_motion_ - 1)) : 0.0;
   return out;
 }
 

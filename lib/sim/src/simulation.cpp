@@ -20,20 +20,28 @@ estimation::EstimatorInput to_input(const plant::SensorReading& r) noexcept {
 
 SimulationResult run_simulation(const Scenario& scenario,
                                 const std::function<void(const StepRecord&)>& on_step) {
-  if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
-    throw std::invalid_argument("sim.rate_hz must be > 0");
-  }
   SimulationResult result;
   const trajectory::NurbsCurve curve = build_curve(scenario.trajectory, result.warnings);
   const trajectory::ReferenceTable reference =
       build_reference(curve, scenario.profile, scenario.robot);
+  result.summary = run_simulation(scenario, curve, reference, on_step);
+  return result;
+}
+
+RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve& curve,
+                          const trajectory::ReferenceTable& reference,
+                          const std::function<void(const StepRecord&)>& on_step) {
+  if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
+    throw std::invalid_argument("sim.rate_hz must be > 0");
+  }
   const auto controller = control::make_controller(scenario.controller);
   const auto robot = make_plant(scenario);
   estimation::EstimatorConfig est_config = scenario.estimator;
   est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
   estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
   loop::TrackingStep tracking(reference, *controller, estimator,
-                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s});
+                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
+                               scenario.controller.feedforward_lead_s});
 
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m + scenario.sim.initial_offset.x_m,
@@ -47,7 +55,7 @@ SimulationResult run_simulation(const Scenario& scenario,
   const double dt = 1.0 / scenario.sim.rate_hz;
   const auto steps = static_cast<long>(
       std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
-  RunMetrics metrics(curve, reference.duration_s(), reference.length_m());
+  RunMetrics metrics(curve, reference.duration_s(), reference.length_m(), scenario.sim.contour_error);
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const kinematics::Pose2 true_pose = robot->true_pose();
@@ -60,11 +68,11 @@ SimulationResult run_simulation(const Scenario& scenario,
     }
     robot->step(r.wheel_command, dt);
   }
-  result.summary = metrics.summary();
-  result.summary.controller = std::string(controller->name());
-  result.summary.plant = std::string(robot->name());
-  result.summary.rate_hz = scenario.sim.rate_hz;
-  return result;
+  RunSummary summary = metrics.summary();
+  summary.controller = std::string(controller->name());
+  summary.plant = std::string(robot->name());
+  summary.rate_hz = scenario.sim.rate_hz;
+  return summary;
 }
 
 }  // namespace ddmr::sim

@@ -21,6 +21,8 @@ struct ControllerConfig {
   PidGains fixed_y{12.0, 1550.0, 0.3};
   PidGains fixed_theta{12.0, 1550.0, 0.3};
   KanayamaConfig kanayama;
+  /// Applied by the tracking step (not the controller): see loop::TrackingStepConfig.
+  double feedforward_lead_s = 0.0;
 };
 
 /// "variable_pid", "fixed_pid", "kanayama", "feedforward".

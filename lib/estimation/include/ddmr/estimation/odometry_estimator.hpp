@@ -15,7 +15,7 @@ struct EstimatorConfig {
   double counts_per_rev = 28000.0;
   /// Time constant of the yaw fusion: the odometry heading converges to the IMU's with this
   /// time constant. 0 trusts the IMU alone; a negative value ignores it (pure odometry).
-  double yaw_fusion_time_constant_s = 2.0;
+  double yaw_fusion_time_constant_s = 30.0;
 };
 
 struct EstimatorInput {

@@ -14,6 +14,9 @@ namespace ddmr::loop {
 struct TrackingStepConfig {
   kinematics::DiffDriveGeometry geometry;
   double wheel_speed_max_rad_s = 10.0;
+  /// Feed-forward lead: the desired twist is taken this far ahead, to make up for the wheel
+  /// motors' lag and the command latency. 0 = the paper's (no lead).
+  double feedforward_lead_s = 0.0;
 };
 
 struct TrackingResult {

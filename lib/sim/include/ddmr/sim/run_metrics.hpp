@@ -26,6 +26,8 @@ struct RunSummary {
   double final_error_m = 0.0;       ///< position error at the last step
   long steps = 0;
   long saturated_steps = 0;
+  /// RMS of the wheel-command rate of change over the motion: the control effort.
+  double command_rate_rms_rad_s2 = 0.0;
 };
 
 /// Accumulates RunSummary from StepRecords. Keeps no per-step storage, so it is
@@ -33,7 +35,7 @@ struct RunSummary {
 class RunMetrics {
  public:
   RunMetrics(const trajectory::NurbsCurve& curve, double reference_duration_s,
-             double reference_length_m) noexcept;
+             double reference_length_m, bool contour_error = true) noexcept;
   void add(const StepRecord& r, bool saturated) noexcept;
   [[nodiscard]] RunSummary summary() const;
 
@@ -43,7 +45,11 @@ class RunMetrics {
   double sum_e2_ = 0.0;
   long in_motion_ = 0;
   bool have_last_ = false;
+  bool contour_ = true;
   kinematics::Pose2 last_truth_;
+  kinematics::WheelSpeeds last_command_;
+  double last_t_ = 0.0;
+  double sum_rate2_ = 0.0;
 };
 
 /// Human-readable block, one metric per line.

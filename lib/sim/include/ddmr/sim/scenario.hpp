@@ -57,6 +57,7 @@ struct SimConfig {
   kinematics::Pose2 initial_offset;  ///< start pose minus the reference's first pose (world)
   double settle_s = 0.0;             ///< extra time simulated after the reference ends
   StateSource state_source = StateSource::kAuto;
+  bool contour_error = true;         ///< compute the contour error (costs a projection per step)
 };
 
 /// `ddmr run`: the real-time app (ignored by `ddmr sim`).

@@ -10,6 +10,8 @@
 #include "ddmr/sim/run_metrics.hpp"
 #include "ddmr/sim/scenario.hpp"
 #include "ddmr/sim/step_record.hpp"
+#include "ddmr/trajectory/nurbs_curve.hpp"
+#include "ddmr/trajectory/reference_table.hpp"
 
 namespace ddmr::sim {
 
@@ -23,5 +25,12 @@ struct SimulationResult {
 /// sees every record (for the CSV). Throws on bad scenario input (see scenario_builder).
 [[nodiscard]] SimulationResult run_simulation(
     const Scenario& scenario, const std::function<void(const StepRecord&)>& on_step = {});
+
+/// The same with the curve and reference already built (the tuner runs one scenario many
+/// times). They must come from the scenario's trajectory and profile.
+[[nodiscard]] RunSummary run_simulation(const Scenario& scenario,
+                                        const trajectory::NurbsCurve& curve,
+                                        const trajectory::ReferenceTable& reference,
+                                        const std::function<void(const StepRecord&)>& on_step = {});
 
 }  // namespace ddmr::sim
