@@ -37,10 +37,11 @@ PY
 grep -q "robot=alpha" "$work/mon_beta.txt" && fail "robot alpha leaked into a monitor of beta"
 echo "ok: 30 samples of alpha as sent; beta kept apart"
 
-# 3. Events are transient-local: a monitor that joins after they were sent still gets them.
+# 3. Events are transient-local: a monitor that joins after they were sent still gets them
+#    (within the 2 s its 100 state samples take: the history arrives after discovery).
 "$probe" --domain $domain --robot gamma --events 3 --duration-s 20 >"$work/gamma.log" 2>&1 & pids+=($!)
 sleep 2
-"$ddmr" monitor --domain $domain --robot gamma --count 3 --timeout 15 >"$work/mon_gamma.txt" 2>&1 ||
+"$ddmr" monitor --domain $domain --robot gamma --count 100 --timeout 15 >"$work/mon_gamma.txt" 2>&1 ||
   fail "monitor gamma: $(cat "$work/mon_gamma.txt")"
 for n in 1 2 3; do
   grep -q "event robot=gamma number=$n .*probe event $n" "$work/mon_gamma.txt" ||
