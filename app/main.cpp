@@ -5,6 +5,7 @@
 #include "exit_codes.hpp"
 #include "monitor_command.hpp"
 #include "path_command.hpp"
+#include "report_command.hpp"
 #include "run_command.hpp"
 #include "sim_command.hpp"
 #include "tune_command.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_run_command(app, exit_code);
   ddmr::app::add_monitor_command(app, exit_code);
   ddmr::app::add_tune_command(app, exit_code);
+  ddmr::app::add_report_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

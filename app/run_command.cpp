@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
 #include "exit_codes.hpp"
+#include "report_runner.hpp"
 #include "scenario_overrides.hpp"
 
 namespace ddmr::app {
@@ -41,9 +43,25 @@ struct RunCliOptions {
   bool quiet = false;
   bool no_dds = false;
   int domain = -1;
+  std::string report_dir;
 };
 
-int run(const RunCliOptions& opt) {
+int finish_run(const RunCliOptions& opt, int code) {
+  if (!opt.report_dir.empty() && code != kExitConfig) {
+    if (run_report(opt.csv_path, opt.report_dir, "ddmr run: " + opt.scenario.config_path) != 0) {
+      std::cerr << "ddmr run: the report failed\n";
+      return code == kExitOk ? kExitRuntime : code;
+    }
+    std::printf("report                %s/summary.md\n", opt.report_dir.c_str());
+  }
+  return code;
+}
+
+int run(RunCliOptions opt) {
+  if (!opt.report_dir.empty() && opt.csv_path.empty()) {
+    std::filesystem::create_directories(opt.report_dir);
+    opt.csv_path = opt.report_dir + "/run.csv";
+  }
   sim::Scenario scenario = opt.scenario.load();
   if (opt.scenario.rate_hz > 0.0) {
     if (opt.scenario.rate_hz > 1000.0) {
@@ -111,21 +129,21 @@ int run(const RunCliOptions& opt) {
                  out.fault == runtime::Fault::kLinkLost
                      ? "sensor link lost and not back within run.max_outage_s"
                      : "no sensor frame at start");
-    return kExitRuntime;
+    return finish_run(opt, kExitRuntime);
   }
   if (out.stopped_by_request) {
     const int sig = g_signal.load();
     std::fprintf(stderr, "ddmr run: stopped by %s before the end of the trajectory\n",
                  sig == SIGTERM ? "SIGTERM" : "SIGINT");
-    return 128 + (sig == 0 ? SIGINT : sig);
+    return finish_run(opt, 128 + (sig == 0 ? SIGINT : sig));
   }
   if (out.loop.link_faults > 0) {
     std::printf("result                completed after %llu link losses (recovered)\n",
                 static_cast<unsigned long long>(out.loop.link_faults));
-    return kExitRecoveredFault;
+    return finish_run(opt, kExitRecoveredFault);
   }
   std::printf("result                completed\n");
-  return kExitOk;
+  return finish_run(opt, kExitOk);
 }
 
 }  // namespace
@@ -141,6 +159,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
                 "Fail instead of warning when SCHED_FIFO or mlockall is refused");
   cmd->add_flag("--quiet", opt->quiet, "No live status line");
   cmd->add_flag("--no-dds", opt->no_dds, "Do not publish telemetry on DDS");
+  cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
   cmd->add_option("--domain", opt->domain, "Override telemetry.domain_id")->check(CLI::Range(0, 232));
   cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr run", [&] { return run(*opt); }); });
 }

@@ -1,11 +1,13 @@
 #include "sim_command.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "ddmr/sim/simulation.hpp"
 #include "exit_codes.hpp"
+#include "report_runner.hpp"
 #include "scenario_overrides.hpp"
 
 namespace ddmr::app {
@@ -15,10 +17,15 @@ struct SimOptions {
   ScenarioOverrides scenario;
   std::string csv_path;
   std::string summary_json_path;
+  std::string report_dir;
   bool quiet = false;
 };
 
-int run_sim(const SimOptions& opt) {
+int run_sim(SimOptions opt) {
+  if (!opt.report_dir.empty() && opt.csv_path.empty()) {
+    std::filesystem::create_directories(opt.report_dir);
+    opt.csv_path = opt.report_dir + "/run.csv";
+  }
   const sim::Scenario scenario = opt.scenario.load();
   std::ofstream csv;
   if (!opt.csv_path.empty()) {
@@ -58,6 +65,12 @@ int run_sim(const SimOptions& opt) {
       return kExitRuntime;
     }
   }
+  if (!opt.report_dir.empty()) {
+    if (run_report(opt.csv_path, opt.report_dir, "ddmr sim: " + opt.scenario.config_path) != 0) {
+      std::cerr << "ddmr sim: the report failed\n";
+      return kExitRuntime;
+    }
+  }
   return kExitOk;
 }
 
@@ -71,6 +84,7 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--csv", opt->csv_path, "Write one row per control step");
   cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
   cmd->add_flag("--quiet", opt->quiet, "Do not print the summary");
+  cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
   cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr sim", [&] { return run_sim(*opt); }); });
 }
 

@@ -93,3 +93,5 @@ set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetr
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)
 target_compile_definitions(tuner_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME app.report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/report_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)

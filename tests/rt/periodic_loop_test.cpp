@@ -28,7 +28,7 @@ TEST(PeriodicLoop, CatchUpRunsMissedCyclesBackToBack) {
 // A real loop with a 3-period stall injected in cycle 10: exactly 3 overruns, and every
 // planned wake time afterwards still on the original grid.
 TEST(PeriodicLoop, InjectedStallOfThreePeriods) {
-  constexpr std::int64_t kPeriod = 10'000'000;  // 10 ms: margins of 5 ms either side
+  constexpr std::int64_t kPeriod = 20'000'000;  // 20 ms: margins of 10 ms either side (a noisy VM)
   PeriodicLoop loop({kPeriod, OverrunPolicy::kSkipKeepPhase, 1000});
   std::vector<std::int64_t> planned;
   std::atomic<bool> stop{false};

@@ -198,6 +198,32 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   outcome.summary.plant = std::string(link->name());
   outcome.summary.rate_hz = rc.rate_hz;
   outcome.loop = report();
+  if (!options.csv_path.empty()) {
+    // The loop's histograms beside the log, for the report's latency figure.
+    std::string path = options.csv_path;
+    if (path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+      path.resize(path.size() - 4);
+    }
+    if (std::FILE* f = std::fopen((path + ".latency.csv").c_str(), "w"); f != nullptr) {
+      std::fprintf(f, "bucket_us,wake_count,exec_count\n");
+      const auto& wake = loop.wake_latency();
+      const auto& exec = loop.exec_time();
+      std::size_t last = 0;
+      for (std::size_t i = 0; i <= wake.bucket_count(); ++i) {
+        if (wake.bucket(i) != 0 || exec.bucket(i) != 0) last = i;
+      }
+      for (std::size_t i = 0; i <= last; ++i) {
+        std::fprintf(f, "%zu,%llu,%llu\n", i, static_cast<unsigned long long>(wake.bucket(i)),
+                     static_cast<unsigned long long>(exec.bucket(i)));
+      }
+      if (last < wake.bucket_count()) {
+        std::fprintf(f, "%zu,%llu,%llu\n", wake.bucket_count(),
+                     static_cast<unsigned long long>(wake.overflow()),
+                     static_cast<unsigned long long>(exec.overflow()));
+      }
+      std::fclose(f);
+    }
+  }
   if (!telemetry.csv_ok()) {
     throw RunError("error writing " + options.csv_path);
   }
