@@ -48,6 +48,8 @@ TEST(SpscQueue, HighWaterMarkIsExact) {
   for (int i = 0; i < 7; ++i) {
     EXPECT_TRUE(q.try_push(i));
   }
+  EXPECT_EQ(q.high_water_mark(), 2u);  // the consumer has not looked yet
+  EXPECT_TRUE(q.try_pop(out));
   EXPECT_EQ(q.high_water_mark(), 7u);
   EXPECT_EQ(q.drops(), 0u);
 }

@@ -50,6 +50,7 @@ struct Options {
   double duration_s = 0.0;
   std::string command_log;
   std::string truth_out;
+  std::string latency_log;
   std::uint64_t seed = 1;
 };
 
@@ -101,6 +102,9 @@ class Emulator {
     if (!opt_.command_log.empty()) {
       log_.open(opt_.command_log);
       log_ << "t,seq,left_rad_s,right_rad_s\n";
+    }
+    if (!opt_.latency_log.empty()) {
+      latency_.open(opt_.latency_log);
     }
   }
 
@@ -242,6 +246,12 @@ class Emulator {
             last_command_seq_ = f.sequence;
             last_command_ns_ = now;
             have_command_ = true;
+            if (latency_.is_open() && last_report_sent_ns_ != 0) {
+              // The first command after a report is the one computed from it:
+              // sensor frame out -> command frame in.
+              latency_ << static_cast<double>(rt::monotonic_ns() - last_report_sent_ns_) / 1e3 << '\n';
+              last_report_sent_ns_ = 0;
+            }
             if (log_.is_open()) {
               log_ << t << ',' << f.sequence << ',' << command_.left_rad_s << ','
                    << command_.right_rad_s << '\n';
@@ -310,6 +320,7 @@ class Emulator {
     r.last_command_seq = last_command_seq_;
     std::uint8_t p[kSensorReportBytes];
     send(kMsgSensorReport, p, pack_sensor_report(r, p));
+    last_report_sent_ns_ = rt::monotonic_ns();
   }
 
   void write_truth() {
@@ -327,6 +338,8 @@ class Emulator {
   Pty pty_;
   FrameDecoder decoder_;
   std::ofstream log_;
+  std::ofstream latency_;
+  std::int64_t last_report_sent_ns_ = 0;
   std::int64_t start_ns_ = 0;
   std::int64_t boot_until_ns_ = 0;
   std::int64_t boot_ns_ = 0;
@@ -387,6 +400,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration-s", o.duration_s, "Exit after this long (0: on SIGTERM/SIGINT)");
   app.add_option("--command-log", o.command_log, "CSV of every command received");
   app.add_option("--truth-out", o.truth_out, "Write the final true pose here on exit");
+  app.add_option("--latency-log", o.latency_log,
+                 "Per command: microseconds since the newest sensor report was sent");
   app.add_option("--seed", o.seed, "Plant and fault-injection seed");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGTERM, on_signal);

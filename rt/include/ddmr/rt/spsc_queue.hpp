@@ -10,7 +10,10 @@
 // - The slot array is padded by a cache line on both sides so that its first and last slots
 //   do not share a line with neighbouring heap objects.
 // - T must be trivially copyable: slots are plain storage, copied with operator=.
-// - Counters: drops (try_push on a full queue) and the high-water mark of the occupancy.
+// - Counters: drops (try_push on a full queue) and the high-water mark of the backlog. The
+//   consumer measures the backlog when it reloads the write index (whenever its cached view
+//   runs empty), which costs it nothing extra; measuring on the producer's side would put a
+//   read of the consumer's line on every push.
 
 #include <atomic>
 #include <cstddef>
@@ -57,15 +60,6 @@ class SpscQueue {
     }
     storage_[write + kPadding] = item;
     write_index_.store(next, std::memory_order_release);
-    // High-water mark: the cached read index can only overstate the occupancy, so refresh
-    // it before raising the mark.
-    if (occupancy(next, read_index_cache_) > high_water_.load(std::memory_order_relaxed)) {
-      read_index_cache_ = read_index_.load(std::memory_order_acquire);
-      const std::size_t now = occupancy(next, read_index_cache_);
-      if (now > high_water_.load(std::memory_order_relaxed)) {
-        high_water_.store(now, std::memory_order_relaxed);
-      }
-    }
     return true;
   }
 
@@ -76,6 +70,11 @@ class SpscQueue {
       write_index_cache_ = write_index_.load(std::memory_order_acquire);
       if (read == write_index_cache_) {
         return false;
+      }
+      // A fresh view of the producer: the backlog now is exact.
+      const std::size_t backlog = occupancy(write_index_cache_, read);
+      if (backlog > high_water_.load(std::memory_order_relaxed)) {
+        high_water_.store(backlog, std::memory_order_relaxed);
       }
     }
     out = storage_[read + kPadding];
@@ -102,6 +101,7 @@ class SpscQueue {
   [[nodiscard]] std::uint64_t drops() const noexcept {
     return drops_.load(std::memory_order_relaxed);
   }
+  /// The largest backlog the consumer found (exact at the moments it looked).
   [[nodiscard]] std::size_t high_water_mark() const noexcept {
     return high_water_.load(std::memory_order_relaxed);
   }
@@ -122,10 +122,10 @@ class SpscQueue {
   alignas(kCacheLineBytes) std::atomic<std::size_t> write_index_{0};
   std::size_t read_index_cache_ = 0;
   std::atomic<std::uint64_t> drops_{0};
-  std::atomic<std::size_t> high_water_{0};
   // Consumer's line.
   alignas(kCacheLineBytes) std::atomic<std::size_t> read_index_{0};
   std::size_t write_index_cache_ = 0;
+  std::atomic<std::size_t> high_water_{0};
   // alignas makes sizeof a multiple of the line, so what follows this object starts on a
   // line of its own.
 };

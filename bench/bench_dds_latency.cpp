@@ -1,0 +1,168 @@
+// DDS one-way latency from a state-sample publish to a subscriber in another process, at
+// 1 kHz: ddmr's path (DdsTelemetry::on_state filling and writing RobotState with its QoS)
+// against the floor, a bare Fast DDS writer of the same type with default QoS. The
+// subscriber is a plain reader with a listener, as `ddmr monitor` reads. Both ends stamp
+// with CLOCK_MONOTONIC (same machine).
+// Usage: bench_dds_latency --profile FILE.xml --label NAME [--samples N] [--json FILE]
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fstream>
+#include <thread>
+#include <vector>
+
+#include "bench_stats.hpp"
+#include "ddmr/rt/monotonic_clock.hpp"
+#include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/dds_telemetry.hpp"
+#include "ddmr/telemetry/gen/ddmr_telemetryPubSubTypes.h"
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+
+// The stamp rides in `cycle` (monotonic ns), so both paths carry the same bytes.
+class Listener : public DataReaderListener {
+ public:
+  explicit Listener(std::size_t expected) { latencies.reserve(expected); }
+  void on_data_available(DataReader* reader) override {
+    ddmr::telemetry::RobotState s;
+    SampleInfo info;
+    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) {
+        latencies.push_back(static_cast<double>(ddmr::rt::monotonic_ns() - static_cast<std::int64_t>(s.cycle())) / 1e3);
+        count.fetch_add(1);
+      }
+    }
+  }
+  std::vector<double> latencies;
+  std::atomic<std::size_t> count{0};
+};
+
+int subscriber(const ddmr::telemetry::DdsConfig& c, std::size_t samples, const std::string& out) {
+  ddmr::telemetry::DdsParticipant p(c, "bench subscriber");
+  TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
+  type.register_type(p.get());
+  Topic* topic = p.get()->create_topic(ddmr::telemetry::kStateTopic, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  Subscriber* sub = p.get()->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  DataReaderQos q = DATAREADER_QOS_DEFAULT;
+  q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+  q.history().depth = 64;
+  Listener listener(samples);
+  DataReader* reader = sub->create_datareader(topic, q, &listener);
+  // Until all arrived, or 1.5 s passed without a new one (best effort may lose a few),
+  // or 20 s in all.
+  const auto start = std::chrono::steady_clock::now();
+  auto last_change = start;
+  std::size_t last_count = 0;
+  while (listener.count.load() < samples) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto now = std::chrono::steady_clock::now();
+    const std::size_t n = listener.count.load();
+    if (n != last_count) {
+      last_count = n;
+      last_change = now;
+    } else if ((n > 0 && now - last_change > std::chrono::milliseconds(1500)) ||
+               now - start > std::chrono::seconds(20)) {
+      break;
+    }
+  }
+  reader->set_listener(nullptr);
+  std::ofstream f(out);
+  for (double v : listener.latencies) f << v << '\n';
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ddmr::telemetry::DdsConfig config;
+  config.domain_id = 200 + getpid() % 30;
+  std::size_t samples = 5000;
+  std::string label = "default";
+  std::string json;
+  CLI::App app{"DDS one-way latency: ddmr's publisher against a bare Fast DDS writer"};
+  app.add_option("--profile", config.profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  app.add_option("--label", label);
+  app.add_option("--samples", samples);
+  app.add_option("--json", json);
+  CLI11_PARSE(app, argc, argv);
+
+  std::vector<std::string> objects;
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  ddmr::bench::print_header("us");
+  for (int mode = 0; mode < 2; ++mode) {
+    const std::string file = "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(mode);
+    const pid_t child = fork();
+    if (child == 0) {
+      _exit(subscriber(config, samples, file));
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery
+    // The publisher is a process of its own too: Fast DDS's singletons do not survive a fork
+    // of a process that already used them.
+    const pid_t publisher = fork();
+    if (publisher == 0) {
+      std::unique_ptr<ddmr::telemetry::DdsTelemetry> ours;
+      std::unique_ptr<ddmr::telemetry::DdsParticipant> bare_p;
+      DataWriter* bare = nullptr;
+      if (mode == 0) {
+        ours = std::make_unique<ddmr::telemetry::DdsTelemetry>(config);
+      } else {
+        bare_p = std::make_unique<ddmr::telemetry::DdsParticipant>(config, "bench bare");
+        TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
+        type.register_type(bare_p->get());
+        Topic* topic = bare_p->get()->create_topic(ddmr::telemetry::kStateTopic, type.get_type_name(), TOPIC_QOS_DEFAULT);
+        Publisher* pub = bare_p->get()->create_publisher(PUBLISHER_QOS_DEFAULT);
+        DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+        q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
+        bare = pub->create_datawriter(topic, q);
+      }
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // matching
+      ddmr::runtime::StateSample s;
+      ddmr::telemetry::RobotState m;
+      m.robot_id("ddmr");
+      std::int64_t next = ddmr::rt::monotonic_ns();
+      for (std::size_t i = 0; i < samples + 200; ++i) {
+        next += 1'000'000;  // 1 kHz
+        ddmr::rt::sleep_until_ns(next);
+        const std::int64_t now = ddmr::rt::monotonic_ns();
+        if (mode == 0) {
+          s.cycle = static_cast<std::uint64_t>(now);
+          s.record.t_s = static_cast<double>(i) * 1e-3;
+          ours->on_state(s, 0.5);
+        } else {
+          m.cycle(static_cast<std::uint64_t>(now));
+          m.t_s(static_cast<double>(i) * 1e-3);
+          bare->write(&m);
+        }
+      }
+      _exit(0);
+    }
+    int status = 0;
+    waitpid(publisher, &status, 0);
+    waitpid(child, &status, 0);
+    std::vector<double> v;
+    std::ifstream f(file);
+    for (double x; f >> x;) v.push_back(x);
+    std::remove(file.c_str());
+    // The first 200 samples are warm-up (matching, first-touch allocations).
+    if (v.size() > 200) v.erase(v.begin(), v.begin() + 200);
+    const auto st = ddmr::bench::stats_of(label + (mode == 0 ? ": ddmr publisher" : ": bare Fast DDS"), v);
+    ddmr::bench::print_row(st);
+    objects.push_back(ddmr::bench::json_of(st, "us"));
+  }
+  ddmr::bench::write_json(json, objects);
+  return 0;
+}

@@ -1,0 +1,173 @@
+// SPSC queue: throughput and one-way latency between two pinned threads with 64-byte
+// items, for ddmr's rt::SpscQueue, boost::lockfree::spsc_queue and
+// moodycamel::ReaderWriterQueue, side by side in one run.
+// Usage: bench_spsc_queue [--items N] [--latency-samples N] [--json FILE]
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <boost/lockfree/spsc_queue.hpp>
+#include <chrono>
+#include <cstdio>
+#include <readerwriterqueue/readerwriterqueue.h>
+#include <thread>
+#include <vector>
+
+#include "bench_stats.hpp"
+#include "ddmr/rt/monotonic_clock.hpp"
+#include "ddmr/rt/spsc_queue.hpp"
+
+namespace {
+
+struct Item {
+  std::int64_t stamp_ns;
+  std::uint64_t seq;
+  char payload[48];
+};
+static_assert(sizeof(Item) == 64);
+
+constexpr std::size_t kCapacity = 1024;
+
+void pin(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+struct Ddmr {
+  ddmr::rt::SpscQueue<Item> q{kCapacity};
+  bool push(const Item& i) { return q.try_push(i); }
+  bool pop(Item& i) { return q.try_pop(i); }
+  static const char* name() { return "ddmr rt::SpscQueue"; }
+};
+struct Boost {
+  boost::lockfree::spsc_queue<Item, boost::lockfree::capacity<kCapacity>> q;
+  bool push(const Item& i) { return q.push(i); }
+  bool pop(Item& i) { return q.pop(i); }
+  static const char* name() { return "boost::lockfree::spsc_queue"; }
+};
+struct Moody {
+  moodycamel::ReaderWriterQueue<Item> q{kCapacity};
+  bool push(const Item& i) { return q.try_enqueue(i); }  // never allocates
+  bool pop(Item& i) { return q.try_dequeue(i); }
+  static const char* name() { return "moodycamel::ReaderWriterQueue"; }
+};
+
+template <typename Q>
+double throughput_mitems_s(std::size_t items) {
+  Q q;
+  std::atomic<bool> go{false};
+  std::uint64_t sum = 0;
+  std::thread consumer([&] {
+    pin(1);
+    while (!go.load()) {
+    }
+    Item it{};
+    for (std::size_t n = 0; n < items;) {
+      if (q.pop(it)) {
+        sum += it.seq;
+        ++n;
+      }
+    }
+  });
+  pin(0);
+  const auto start = std::chrono::steady_clock::now();
+  go = true;
+  Item it{};
+  for (std::size_t n = 0; n < items;) {
+    it.seq = n;
+    if (q.push(it)) {
+      ++n;
+    }
+  }
+  consumer.join();
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (sum != items * (items - 1) / 2) {
+    std::fprintf(stderr, "%s lost items\n", Q::name());
+  }
+  return static_cast<double>(items) / s / 1e6;
+}
+
+// One item in flight: the producer waits until the consumer has taken it, so the time is
+// the queue's hand-over, not queueing behind other items.
+template <typename Q>
+std::vector<double> one_way_ns(std::size_t samples) {
+  Q q;
+  std::atomic<std::uint64_t> received{0};
+  std::vector<double> lat(samples);
+  std::thread consumer([&] {
+    pin(1);
+    Item it{};
+    for (std::size_t n = 0; n < samples;) {
+      if (q.pop(it)) {
+        lat[n] = static_cast<double>(ddmr::rt::monotonic_ns() - it.stamp_ns);
+        received.store(++n, std::memory_order_release);
+      }
+    }
+  });
+  pin(0);
+  Item it{};
+  for (std::size_t n = 0; n < samples; ++n) {
+    it.seq = n;
+    it.stamp_ns = ddmr::rt::monotonic_ns();
+    while (!q.push(it)) {
+    }
+    while (received.load(std::memory_order_acquire) != n + 1) {
+    }
+  }
+  consumer.join();
+  return lat;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t items = 20'000'000;
+  std::size_t samples = 200'000;
+  std::string json;
+  CLI::App app{"SPSC queue throughput and one-way latency: ddmr vs boost vs moodycamel"};
+  app.add_option("--items", items);
+  app.add_option("--latency-samples", samples);
+  app.add_option("--json", json);
+  CLI11_PARSE(app, argc, argv);
+  std::vector<std::string> out;
+  std::printf("throughput (64-byte items, capacity %zu, threads pinned to CPUs 0 and 1)\n", kCapacity);
+  auto tp = [&](auto tag) {
+    using Q = decltype(tag);
+    // Best of three: the machine is shared, and the best run is the queue's own speed.
+    double best = 0;
+    for (int i = 0; i < 3; ++i) best = std::max(best, throughput_mitems_s<Q>(items));
+    std::printf("  %-32s %8.2f M items/s\n", Q::name(), best);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "{\"name\": \"%s throughput\", \"unit\": \"Mitems/s\", \"value\": %.3f}",
+                  Q::name(), best);
+    out.push_back(buf);
+    return best;
+  };
+  const double t_ddmr = tp(Ddmr{});
+  const double t_boost = tp(Boost{});
+  const double t_moody = tp(Moody{});
+  std::printf("\none-way latency, one item in flight\n");
+  ddmr::bench::print_header("ns");
+  auto lat = [&](auto tag) {
+    using Q = decltype(tag);
+    const auto s = ddmr::bench::stats_of(Q::name(), one_way_ns<Q>(samples));
+    ddmr::bench::print_row(s);
+    out.push_back(ddmr::bench::json_of(s, "ns"));
+    return s.p50;
+  };
+  const double l_ddmr = lat(Ddmr{});
+  const double l_boost = lat(Boost{});
+  const double l_moody = lat(Moody{});
+  const double best_t = std::max(t_boost, t_moody);
+  const double best_l = std::min(l_boost, l_moody);
+  std::printf("\ntargets: throughput >= the better of boost and moodycamel: %.2f vs %.2f -> %s\n"
+              "         one-way p50 <= the better of them: %.0f vs %.0f ns -> %s\n",
+              t_ddmr, best_t, t_ddmr >= best_t ? "met" : "MISSED", l_ddmr, best_l,
+              l_ddmr <= best_l ? "met" : "MISSED");
+  ddmr::bench::write_json(json, out);
+  return 0;
+}
