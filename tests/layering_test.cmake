@@ -1,6 +1,6 @@
 # Layers point one way (README "Architecture"). Each library may include only the
 # ddmr headers and third-party headers listed for it; this fails on the first stray one.
-set(allowed_trajectory "ddmr/trajectory;ddmr/kinematics;Eigen")
+set(allowed_trajectory "ddmr/trajectory;ddmr/kinematics;Eigen;curve_pose")
 set(allowed_kinematics "ddmr/kinematics")
 set(allowed_control "ddmr/control;ddmr/kinematics;ddmr/trajectory;Eigen")
 set(allowed_plant "ddmr/plant;ddmr/kinematics")

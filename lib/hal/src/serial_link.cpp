@@ -84,19 +84,23 @@ bool SerialLink::handshake(std::string& error) {
       rx_pos_ = static_cast<std::size_t>(i) + 1;
       std::copy(buf, buf + n, rx_.begin());
       handshaken_ = true;
-      need_handshake_ = false;
-      ++session_;
-      have_rx_sequence_ = false;
-      mcu_us_high_ = 0;
-      last_mcu_us_ = 0;
-      left_ext_ = right_ext_ = 0;
-      last_left_ = last_right_ = 0;
+      begin_session();
       return true;
     }
   }
   error = config_.device + ": no HELLO from the board within " +
           std::to_string(config_.hello_timeout_ns / 1'000'000) + " ms (wrong port, or no ddmr firmware?)";
   return false;
+}
+
+void SerialLink::begin_session() {
+  need_handshake_ = false;
+  ++session_;
+  have_rx_sequence_ = false;
+  mcu_us_high_ = 0;
+  last_mcu_us_ = 0;
+  left_ext_ = right_ext_ = 0;
+  last_left_ = last_right_ = 0;
 }
 
 void SerialLink::disconnect(const std::string& why) {
@@ -212,13 +216,7 @@ bool SerialLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
       if (e == Event::kHello) {
         // A HELLO: the answer to our request after a stall, or the board reset on its own.
         // Either way a new session starts; after a reset the counters restarted.
-        need_handshake_ = false;
-        ++session_;
-        have_rx_sequence_ = false;
-        mcu_us_high_ = 0;
-        last_mcu_us_ = 0;
-        left_ext_ = right_ext_ = 0;
-        last_left_ = last_right_ = 0;
+        begin_session();
       }
     }
     const std::int64_t left = deadline - rt::monotonic_ns();

@@ -13,6 +13,7 @@
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/io_worker.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
+#include "ddmr/sim/control_stack.hpp"
 #include "ddmr/sim/scenario_builder.hpp"
 
 namespace ddmr::runtime {
@@ -54,13 +55,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   const trajectory::NurbsCurve curve = sim::build_curve(scenario.trajectory, curve_warnings);
   const trajectory::ReferenceTable reference =
       sim::build_reference(curve, scenario.profile, scenario.robot);
-  const auto controller = control::make_controller(scenario.controller);
-  estimation::EstimatorConfig est_config = scenario.estimator;
-  est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
-  estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
-  loop::TrackingStep tracking(reference, *controller, estimator,
-                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
-                               scenario.controller.feedforward_lead_s});
+  sim::ControlStack stack(scenario, reference);
+  loop::TrackingStep& tracking = stack.tracking();
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
 
@@ -194,7 +190,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   outcome.stopped_by_request = cycle.stopped_by_request();
   outcome.summary = telemetry.summary();
   outcome.ground_truth = telemetry.had_truth();
-  outcome.summary.controller = std::string(controller->name());
+  outcome.summary.controller = std::string(stack.controller().name());
   outcome.summary.plant = std::string(link->name());
   outcome.summary.rate_hz = rc.rate_hz;
   outcome.loop = report();

@@ -7,6 +7,7 @@
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/kinematics/angle.hpp"
 #include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/sim/control_stack.hpp"
 #include "ddmr/sim/scenario_builder.hpp"
 
 namespace ddmr::sim {
@@ -34,14 +35,9 @@ RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve
   if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
     throw std::invalid_argument("sim.rate_hz must be > 0");
   }
-  const auto controller = control::make_controller(scenario.controller);
+  ControlStack stack(scenario, reference);
+  loop::TrackingStep& tracking = stack.tracking();
   const auto robot = make_plant(scenario);
-  estimation::EstimatorConfig est_config = scenario.estimator;
-  est_config.counts_per_rev = scenario.robot.encoder_counts_per_rev;
-  estimation::OdometryEstimator estimator(scenario.robot.geometry, est_config);
-  loop::TrackingStep tracking(reference, *controller, estimator,
-                              {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
-                               scenario.controller.feedforward_lead_s});
 
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m + scenario.sim.initial_offset.x_m,
@@ -69,7 +65,7 @@ RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve
     robot->step(r.wheel_command, dt);
   }
   RunSummary summary = metrics.summary();
-  summary.controller = std::string(controller->name());
+  summary.controller = std::string(stack.controller().name());
   summary.plant = std::string(robot->name());
   summary.rate_hz = scenario.sim.rate_hz;
   return summary;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ddmr/trajectory/arc_length.hpp"
+#include "curve_pose.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
 
 namespace ddmr::trajectory {
@@ -74,7 +75,6 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
   std::vector<ReferenceSample> table;
   table.reserve(steps + 1);
   std::size_t seg = 0;
-  double theta_prev = 0.0;
   for (std::size_t k = 0; k <= steps; ++k) {
     const double time = std::min(static_cast<double>(k) * period_s, duration);
     while (seg + 1 < n && t[seg + 1] < time) {
@@ -86,24 +86,16 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
     const double speed = v[seg] + tau * (v[seg + 1] - v[seg]);
     const double s_along = ds * static_cast<double>(seg) + 0.5 * (v[seg] + speed) * tau * dt;
     const double uk = k == steps ? curve.u_max() : arc.parameter_at(s_along);
-    const CurveDerivatives d = curve.derivatives(uk, 1);
     ReferenceSample s;
     s.t_s = static_cast<double>(k) * period_s;
-    s.x_m = d[0].x();
-    s.y_m = d[0].y();
-    const double theta = curve.heading(uk);
-    s.theta_rad = k == 0 ? theta
-                         : theta_prev + std::remainder(theta - theta_prev, 2.0 * std::numbers::pi);
-    theta_prev = s.theta_rad;
+    const CurveDerivatives d = fill_curve_pose(curve, uk, k == 0, k == 0 ? s : table.back(), s);
     s.v_m_s = k == steps ? 0.0 : speed;
     const double param_speed = d[1].norm();
     // omega = v kappa = heading_rate * du/dt, the form that stays finite where C' vanishes.
     s.omega_rad_s = param_speed > curve.vanishing_speed()
                         ? curve.heading_rate(uk) * s.v_m_s / param_speed
                         : 0.0;
-    s.kappa_1_m = curve.curvature(uk);
     s.s_m = k == steps ? length : s_along;
-    s.u = uk;
     table.push_back(s);
   }
   return ReferenceTable(std::move(table), period_s);

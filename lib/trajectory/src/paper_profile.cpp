@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ddmr/trajectory/arc_length.hpp"
+#include "curve_pose.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
 
 namespace ddmr::trajectory {
@@ -56,25 +57,16 @@ ReferenceTable make_paper_profile(const NurbsCurve& curve, double v_max_m_s, dou
   const auto steps = static_cast<std::size_t>(std::ceil(duration_s / period_s - 1e-9));
   std::vector<ReferenceSample> table;
   table.reserve(steps + 1);
-  double theta_prev = 0.0;
   for (std::size_t k = 0; k <= steps; ++k) {
     const double t = std::min(static_cast<double>(k) * period_s, duration_s);
     const double u = curve.u_min() + du_dt * t;
-    const CurveDerivatives d = curve.derivatives(u, 1);
     ReferenceSample s;
     s.t_s = static_cast<double>(k) * period_s;
-    s.x_m = d[0].x();
-    s.y_m = d[0].y();
-    // Unwrap: keep theta continuous with the previous sample.
-    const double theta = curve.heading(u);
-    s.theta_rad = k == 0 ? theta
-                         : theta_prev + std::remainder(theta - theta_prev, 2.0 * std::numbers::pi);
-    theta_prev = s.theta_rad;
+    const CurveDerivatives d =
+        fill_curve_pose(curve, u, k == 0, k == 0 ? s : table.back(), s);
     s.v_m_s = d[1].norm() * du_dt;
     s.omega_rad_s = curve.heading_rate(u) * du_dt;
-    s.kappa_1_m = curve.curvature(u);
     s.s_m = arc.length_at(u);
-    s.u = u;
     table.push_back(s);
   }
   return ReferenceTable(std::move(table), period_s);

@@ -52,6 +52,8 @@ class SerialLink final : public RobotLink {
   bool connect(std::string& error);
   bool handshake(std::string& error);
   void disconnect(const std::string& why);
+  /// A HELLO arrived: a new session (the board's clock and counters may have restarted).
+  void begin_session();
   Event process(const protocol::Frame& f, SensorFrame* out);
   bool send(std::uint8_t type, std::uint16_t sequence, const std::uint8_t* payload,
             std::uint8_t length);
