@@ -55,3 +55,12 @@ if(DDMR_BUILD_TESTS)
   add_subdirectory(tests)
   add_subdirectory(bench)  # uses the test fixtures (the emulated Arduino, the probe)
 endif()
+
+# Install: the binary, the report script, the configs, and the robot's service pieces.
+include(GNUInstallDirs)
+install(TARGETS ddmr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(PROGRAMS tools/report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ddmr)
+install(FILES config/pi.yaml config/sim.yaml config/paper.yaml DESTINATION /etc/ddmr)
+install(DIRECTORY config/dds config/tuned DESTINATION /etc/ddmr)
+install(FILES deploy/ddmr.service DESTINATION /etc/systemd/system)
+install(FILES deploy/99-ddmr-arduino.rules DESTINATION /etc/udev/rules.d)
