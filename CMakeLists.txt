@@ -56,7 +56,7 @@ if(DDMR_BUILD_TESTS)
   add_subdirectory(bench)  # uses the test fixtures (the emulated Arduino, the probe)
 endif()
 
-# Install (on the robot: cmake --install build/release --prefix /usr, so that the configs go
+# Install (on the robot, configure with -DCMAKE_INSTALL_PREFIX=/usr so that the configs go
 # to /etc/ddmr, the unit to /lib/systemd/system and the binary to /usr/bin, as the unit expects).
 include(GNUInstallDirs)
 install(TARGETS ddmr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -64,5 +64,5 @@ install(PROGRAMS tools/report.py DESTINATION ${CMAKE_INSTALL_DATADIR}/ddmr)
 install(FILES config/pi.yaml config/sim.yaml config/paper.yaml
         DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/ddmr)
 install(DIRECTORY config/dds config/tuned DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/ddmr)
-install(FILES deploy/ddmr.service DESTINATION ${CMAKE_INSTALL_LIBDIR}/../lib/systemd/system)
-install(FILES deploy/99-ddmr-arduino.rules DESTINATION ${CMAKE_INSTALL_LIBDIR}/../lib/udev/rules.d)
+install(FILES deploy/ddmr.service DESTINATION lib/systemd/system)
+install(FILES deploy/99-ddmr-arduino.rules DESTINATION lib/udev/rules.d)
