@@ -103,8 +103,7 @@ bool SimulatedLink::write_command(const WheelCommand& command) {
 }
 
 LinkHealth SimulatedLink::health(std::int64_t now_ns) const noexcept {
-  const std::int64_t last = last_frame_ns_.load(std::memory_order_relaxed);
-  return classify_link(last == 0 ? config_.health.lost_after_ns : now_ns - last, config_.health);
+  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns, config_.health);
 }
 
 LinkCounters SimulatedLink::counters() const noexcept {

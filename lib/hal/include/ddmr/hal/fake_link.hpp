@@ -44,7 +44,7 @@ class FakeLink final : public RobotLink {
     return open_;
   }
   [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override {
-    return classify_link(last_frame_ns_ == 0 ? INT64_MAX : now_ns - last_frame_ns_, {});
+    return health_from_last_frame(last_frame_ns_, now_ns, {});
   }
   [[nodiscard]] LinkCounters counters() const noexcept override { return counters_; }
   void close() override { open_ = false; }

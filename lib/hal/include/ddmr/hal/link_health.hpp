@@ -22,6 +22,14 @@ struct LinkHealthThresholds {
   return frame_age_ns >= t.degraded_after_ns ? LinkHealth::kDegraded : LinkHealth::kOk;
 }
 
+/// Health from the CLOCK_MONOTONIC time of the newest frame (0: none yet, so lost).
+/// Real-time safe.
+[[nodiscard]] constexpr LinkHealth health_from_last_frame(std::int64_t last_frame_ns,
+                                                          std::int64_t now_ns,
+                                                          const LinkHealthThresholds& t) noexcept {
+  return classify_link(last_frame_ns == 0 ? t.lost_after_ns : now_ns - last_frame_ns, t);
+}
+
 [[nodiscard]] constexpr std::string_view to_string(LinkHealth h) noexcept {
   switch (h) {
     case LinkHealth::kOk:
