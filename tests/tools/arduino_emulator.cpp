@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -407,6 +408,11 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
+  // The emulator stands in for a microcontroller, which no host load can starve: take a
+  // real-time priority when permitted (as root), and run as is otherwise.
+  sched_param param{};
+  param.sched_priority = 60;
+  (void)sched_setscheduler(0, SCHED_FIFO, &param);
   Emulator emulator(o);
   return emulator.run();
 }

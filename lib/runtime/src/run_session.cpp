@@ -1,5 +1,6 @@
 #include "ddmr/runtime/run_session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -164,6 +165,10 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   }
   rt::ThreadSpec io_spec;
   io_spec.name = "ddmr-io";
+  // The I/O thread feeds the control thread: real-time too when permitted, below it. If
+  // refused it runs at normal priority; the control thread's report already said why.
+  io_spec.policy = rt::SchedPolicy::kFifo;
+  io_spec.priority = std::max(1, rc.control_priority - 10);
   rt::RtThread io_thread(io_spec, [&] { io.run(io_stop); }, false);
   rt::ThreadSpec telemetry_spec;
   telemetry_spec.name = "ddmr-telemetry";
