@@ -147,6 +147,7 @@ def main():
     fig, axes = plt.subplots(3, 1, figsize=(7, 6), sharex=True)
     for ax, key, name in zip(axes, ["kp", "ki", "kd"], ["K_P (1/s)", "K_I (1/s^2)", "K_D (-)"]):
         ax.plot(t, c[key], label=name)
+        ax.ticklabel_format(axis="y", useOffset=False)
         ax.set_ylabel(name)
         ax.legend(loc="upper right")
         ax.grid(True, alpha=0.3)
