@@ -10,8 +10,8 @@
 namespace ddmr::app {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitRuntime = 1;  ///< the run failed (fault, I/O error)
-inline constexpr int kExitConfig = 2;   ///< bad command line, config or trajectory
+inline constexpr int kExitRuntime = 1;         ///< the run failed (fault, I/O error)
+inline constexpr int kExitConfig = 2;          ///< bad command line, config or trajectory
 inline constexpr int kExitRecoveredFault = 3;  ///< completed, but the link was lost and recovered
 
 /// Runs `body`, turning every exception into one line on stderr and an exit code.

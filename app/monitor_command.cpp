@@ -22,7 +22,9 @@ namespace ddmr::app {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_monitor_signal(int) { g_interrupted.store(true); }
+extern "C" void on_monitor_signal(int) {
+  g_interrupted.store(true);
+}
 
 struct MonitorOptions {
   int domain = 0;
@@ -35,8 +37,8 @@ struct MonitorOptions {
 
 constexpr const char* kLinkNames[] = {"ok", "degraded", "lost"};
 constexpr const char* kStateNames[] = {"waiting", "tracking", "holding", "done", "fault"};
-constexpr const char* kEventNames[] = {"start", "completed", "stopped", "fault", "link lost",
-                                       "link restored"};
+constexpr const char* kEventNames[] = {"start", "completed", "stopped",
+                                       "fault", "link lost", "link restored"};
 
 const char* name_of(const char* const* names, std::size_t n, unsigned v) {
   return v < n ? names[v] : "?";
@@ -86,21 +88,24 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
     std::printf("(no robot state yet)\n");
   }
   if (l) {
-    std::printf("\nloop       %llu cycles  %llu overruns  wake p50 %.0f p99 %.0f p99.9 %.0f max %.0f us"
-                "  exec p99 %.0f us\n",
-                static_cast<unsigned long long>(l->cycles()),
-                static_cast<unsigned long long>(l->overruns()), l->wake_p50_us(), l->wake_p99_us(),
-                l->wake_p999_us(), l->wake_max_us(), l->exec_p99_us());
-    std::printf("drops      sensor %llu  command %llu  telemetry %llu  dds %llu   link losses %llu\n",
-                static_cast<unsigned long long>(l->sensor_drops()),
-                static_cast<unsigned long long>(l->command_drops()),
-                static_cast<unsigned long long>(l->telemetry_drops()),
-                static_cast<unsigned long long>(l->dds_drops()),
-                static_cast<unsigned long long>(l->link_faults()));
+    std::printf(
+        "\nloop       %llu cycles  %llu overruns  wake p50 %.0f p99 %.0f p99.9 %.0f max %.0f us"
+        "  exec p99 %.0f us\n",
+        static_cast<unsigned long long>(l->cycles()),
+        static_cast<unsigned long long>(l->overruns()), l->wake_p50_us(), l->wake_p99_us(),
+        l->wake_p999_us(), l->wake_max_us(), l->exec_p99_us());
+    std::printf(
+        "drops      sensor %llu  command %llu  telemetry %llu  dds %llu   link losses %llu\n",
+        static_cast<unsigned long long>(l->sensor_drops()),
+        static_cast<unsigned long long>(l->command_drops()),
+        static_cast<unsigned long long>(l->telemetry_drops()),
+        static_cast<unsigned long long>(l->dds_drops()),
+        static_cast<unsigned long long>(l->link_faults()));
   }
   std::printf("\nevents\n");
   for (const auto& e : events) {
-    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, 6, e.kind()), e.text().c_str());
+    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, 6, e.kind()),
+                e.text().c_str());
   }
   std::fflush(stdout);
 }
@@ -160,7 +165,8 @@ int run_monitor(const MonitorOptions& opt) {
                       s->theta_rad(), s->ref_x_m(), s->ref_y_m(), s->ref_theta_rad(), s->e_x_m(),
                       s->e_y_m(), s->e_theta_rad(), s->e_m(), s->kp(), s->ki(), s->kd(), s->v_m_s(),
                       s->omega_rad_s(), s->wheel_left_cmd_rad_s(), s->wheel_right_cmd_rad_s(),
-                      s->wheel_left_rad_s(), s->wheel_right_rad_s(), s->link_health(), s->run_state());
+                      s->wheel_left_rad_s(), s->wheel_right_rad_s(), s->link_health(),
+                      s->run_state());
         csv << line;
       }
       if (!live) {

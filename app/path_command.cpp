@@ -37,9 +37,9 @@ int run_path(const PathOptions& opt) {
   for (long k = 0; k <= steps + 1; ++k) {
     const double t = std::min(static_cast<double>(k) * opt.period_s, reference.duration_s());
     const auto s = reference.sample(t);
-    const int n = std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t,
-                                s.x_m, s.y_m, s.theta_rad, s.v_m_s, s.omega_rad_s, s.kappa_1_m,
-                                s.s_m);
+    const int n =
+        std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t, s.x_m,
+                      s.y_m, s.theta_rad, s.v_m_s, s.omega_rad_s, s.kappa_1_m, s.s_m);
     csv.write(line, n);
     if (t >= reference.duration_s()) {
       break;

@@ -33,7 +33,8 @@ int run_report(const std::string& csv_path, const std::string& out_dir, const st
     args.push_back(title);
   }
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : args)
+    argv.push_back(a.data());
   argv.push_back(nullptr);
   std::fflush(stdout);  // keep our lines before the script's
   pid_t pid = 0;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -118,7 +118,8 @@ int run(RunCliOptions opt) {
   std::printf("errors measured from   %s\n",
               out.ground_truth ? "the simulated robot's ground truth"
                                : "the estimate (this backend has no ground truth)");
-  std::printf("scheduling            %s, memory %s\n", out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
+  std::printf("scheduling            %s, memory %s\n",
+              out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
               out.memory_locked ? "locked" : "not locked");
   if (!opt.summary_json_path.empty()) {
     std::ofstream json(opt.summary_json_path);
@@ -160,7 +161,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_flag("--quiet", opt->quiet, "No live status line");
   cmd->add_flag("--no-dds", opt->no_dds, "Do not publish telemetry on DDS");
   cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
-  cmd->add_option("--domain", opt->domain, "Override telemetry.domain_id")->check(CLI::Range(0, 232));
+  cmd->add_option("--domain", opt->domain, "Override telemetry.domain_id")
+      ->check(CLI::Range(0, 232));
   cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr run", [&] { return run(*opt); }); });
 }
 

@@ -16,7 +16,8 @@ void ScenarioOverrides::add_to(CLI::App& cmd, bool control_options) {
       ->check(CLI::IsMember({"ideal", "realistic"}));
   cmd.add_option("--profile", profile, "Override profile.kind")
       ->check(CLI::IsMember({"paper", "limited"}));
-  cmd.add_option("--rate-hz", rate_hz, "Override the control rate")->check(CLI::Range(1.0, 100000.0));
+  cmd.add_option("--rate-hz", rate_hz, "Override the control rate")
+      ->check(CLI::Range(1.0, 100000.0));
   cmd.add_option("--seed", seed, "Override plant.seed")->check(CLI::NonNegativeNumber);
 }
 

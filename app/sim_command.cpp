@@ -85,7 +85,8 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
   cmd->add_flag("--quiet", opt->quiet, "Do not print the summary");
   cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
-  cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr sim", [&] { return run_sim(*opt); }); });
+  cmd->callback(
+      [opt, &exit_code] { exit_code = guarded("ddmr sim", [&] { return run_sim(*opt); }); });
 }
 
 }  // namespace ddmr::app

@@ -30,12 +30,14 @@ struct TuneCliOptions {
 
 double mean(const tune::Evaluation& e, double sim::RunSummary::*field) {
   double s = 0.0;
-  for (const auto& r : e.runs) s += r.*field;
+  for (const auto& r : e.runs)
+    s += r.*field;
   return s / static_cast<double>(e.runs.size());
 }
 double worst(const tune::Evaluation& e, double sim::RunSummary::*field) {
   double m = 0.0;
-  for (const auto& r : e.runs) m = std::max(m, r.*field);
+  for (const auto& r : e.runs)
+    m = std::max(m, r.*field);
   return m;
 }
 
@@ -49,14 +51,16 @@ int run_tune(TuneCliOptions opt) {
   }
   const std::string kind = scenario.controller.kind;
   const tune::ParameterSpace space(kind, scenario.controller);
-  const int threads = opt.threads > 0 ? opt.threads
-                                      : std::max(1u, std::thread::hardware_concurrency());
+  const int threads =
+      opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
   const tune::TuningObjective train(scenario, tune::perturbation_set(opt.train_seed), threads);
-  const tune::TuningObjective validate(scenario, tune::perturbation_set(opt.validation_seed), threads);
-  std::printf("tuning %s: %zu coefficients, budget %d evaluations x %zu plants, %d threads, "
-              "%s plant at %.0f Hz\n",
-              kind.c_str(), space.size(), opt.budget, train.perturbations().size(), threads,
-              opt.scenario.plant.c_str(), scenario.sim.rate_hz);
+  const tune::TuningObjective validate(scenario, tune::perturbation_set(opt.validation_seed),
+                                       threads);
+  std::printf(
+      "tuning %s: %zu coefficients, budget %d evaluations x %zu plants, %d threads, "
+      "%s plant at %.0f Hz\n",
+      kind.c_str(), space.size(), opt.budget, train.perturbations().size(), threads,
+      opt.scenario.plant.c_str(), scenario.sim.rate_hz);
   std::fflush(stdout);
   tune::TuneOptions to;
   to.budget = opt.budget;
@@ -86,7 +90,8 @@ int run_tune(TuneCliOptions opt) {
            "|---|---:|---:|---:|---:|\n";
   auto row = [&](const char* name, const tune::Evaluation& e) {
     std::snprintf(line, sizeof line, "| %s | %.4f | %.3f | %.3f | %.3f |\n", name, e.cost,
-                  worst(e, &sim::RunSummary::e_max_m) * 1e3, mean(e, &sim::RunSummary::e_rms_m) * 1e3,
+                  worst(e, &sim::RunSummary::e_max_m) * 1e3,
+                  mean(e, &sim::RunSummary::e_rms_m) * 1e3,
                   worst(e, &sim::RunSummary::heading_err_max_rad) * 180.0 / std::numbers::pi);
     table << line;
   };
@@ -129,14 +134,17 @@ void add_tune_command(CLI::App& app, int& exit_code) {
       "tune", "Search the controller's coefficients on the simulator (NLopt BOBYQA)");
   opt->scenario.add_to(*cmd, true);
   cmd->add_option("--out", opt->out_path, "Write the config with the tuned coefficients");
-  cmd->add_option("--budget", opt->budget, "Objective evaluations in all")->check(CLI::Range(1, 100000));
+  cmd->add_option("--budget", opt->budget, "Objective evaluations in all")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--starts", opt->starts, "Starting points (the configured one first)")
       ->check(CLI::Range(1, 100));
   cmd->add_option("--threads", opt->threads, "Parallel simulations (default: all cores)");
   cmd->add_option("--search-seed", opt->search_seed, "Seed of the random starts");
   cmd->add_option("--train-seed", opt->train_seed, "First plant seed of the training set");
-  cmd->add_option("--validation-seed", opt->validation_seed, "First plant seed of the held-out set");
-  cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr tune", [&] { return run_tune(*opt); }); });
+  cmd->add_option("--validation-seed", opt->validation_seed,
+                  "First plant seed of the held-out set");
+  cmd->callback(
+      [opt, &exit_code] { exit_code = guarded("ddmr tune", [&] { return run_tune(*opt); }); });
 }
 
 }  // namespace ddmr::app

@@ -31,23 +31,26 @@ Fixture& fixture() {
 
 void report_allocations(benchmark::State& state, const ddmr::test::RtProbeCounts& before) {
   const auto after = ddmr::test::rt_probe_counts();
-  state.counters["allocs_per_iter"] = benchmark::Counter(
-      static_cast<double>(after.allocations - before.allocations) / static_cast<double>(state.iterations()));
+  state.counters["allocs_per_iter"] =
+      benchmark::Counter(static_cast<double>(after.allocations - before.allocations) /
+                         static_cast<double>(state.iterations()));
 }
 
 void BM_ControllerStep(benchmark::State& state) {
   Fixture& f = fixture();
   ddmr::control::VariablePidController controller(f.scenario.controller.variable_pid);
   ddmr::estimation::OdometryEstimator estimator(f.scenario.robot.geometry, f.scenario.estimator);
-  ddmr::loop::TrackingStep step(f.reference, controller, estimator,
-                                {f.scenario.robot.geometry, f.scenario.robot.wheel_speed_max_rad_s});
+  ddmr::loop::TrackingStep step(
+      f.reference, controller, estimator,
+      {f.scenario.robot.geometry, f.scenario.robot.wheel_speed_max_rad_s});
   ddmr::estimation::EstimatorInput in{0.0, 0, 0, 0.0, true};
   step.start({0, 0, 0}, in);
   double t = 0.0;
   const auto before = ddmr::test::rt_probe_counts();
   for (auto _ : state) {
     t += 0.01;
-    if (t > f.reference.duration_s()) t = 0.0;
+    if (t > f.reference.duration_s())
+      t = 0.0;
     in.t_s = t;
     in.left_counts += 37;
     in.right_counts += 41;
@@ -63,7 +66,8 @@ void BM_ReferenceLookup(benchmark::State& state) {
   double t = 0.0;
   for (auto _ : state) {
     t += 0.0037;
-    if (t > f.reference.duration_s()) t = 0.0;
+    if (t > f.reference.duration_s())
+      t = 0.0;
     benchmark::DoNotOptimize(f.reference.sample(t));
   }
 }
@@ -74,7 +78,8 @@ void BM_NurbsDerivatives(benchmark::State& state) {
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<double> us(4096);
-  for (auto& x : us) x = u(rng);
+  for (auto& x : us)
+    x = u(rng);
   std::size_t i = 0;
   const auto before = ddmr::test::rt_probe_counts();
   for (auto _ : state) {
@@ -89,7 +94,8 @@ void BM_NurbsPoint(benchmark::State& state) {
   double u = 0.0;
   for (auto _ : state) {
     u += 0.000123;
-    if (u > 1.0) u = 0.0;
+    if (u > 1.0)
+      u = 0.0;
     benchmark::DoNotOptimize(f.curve.point(u));
   }
 }
@@ -100,9 +106,11 @@ void BM_ClosestPointWindow(benchmark::State& state) {
   double u = 0.0;
   for (auto _ : state) {
     u += 0.001;
-    if (u > 1.0) u = 0.0;
+    if (u > 1.0)
+      u = 0.0;
     const Eigen::Vector2d p = f.curve.point(u) + Eigen::Vector2d(0.01, -0.01);
-    benchmark::DoNotOptimize(ddmr::trajectory::closest_point(f.curve, p, u - 0.05, u + 0.05, 24, u));
+    benchmark::DoNotOptimize(
+        ddmr::trajectory::closest_point(f.curve, p, u - 0.05, u + 0.05, 24, u));
   }
 }
 BENCHMARK(BM_ClosestPointWindow);

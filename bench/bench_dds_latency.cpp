@@ -42,7 +42,9 @@ class Listener : public DataReaderListener {
     SampleInfo info;
     while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) {
-        latencies.push_back(static_cast<double>(ddmr::rt::monotonic_ns() - static_cast<std::int64_t>(s.cycle())) / 1e3);
+        latencies.push_back(
+            static_cast<double>(ddmr::rt::monotonic_ns() - static_cast<std::int64_t>(s.cycle())) /
+            1e3);
         count.fetch_add(1);
       }
     }
@@ -55,7 +57,8 @@ int subscriber(const ddmr::telemetry::DdsConfig& c, std::size_t samples, const s
   ddmr::telemetry::DdsParticipant p(c, "bench subscriber");
   TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
   type.register_type(p.get());
-  Topic* topic = p.get()->create_topic(ddmr::telemetry::kStateTopic, type.get_type_name(), TOPIC_QOS_DEFAULT);
+  Topic* topic =
+      p.get()->create_topic(ddmr::telemetry::kStateTopic, type.get_type_name(), TOPIC_QOS_DEFAULT);
   Subscriber* sub = p.get()->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
   DataReaderQos q = DATAREADER_QOS_DEFAULT;
   q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
@@ -81,7 +84,8 @@ int subscriber(const ddmr::telemetry::DdsConfig& c, std::size_t samples, const s
   }
   reader->set_listener(nullptr);
   std::ofstream f(out);
-  for (double v : listener.latencies) f << v << '\n';
+  for (double v : listener.latencies)
+    f << v << '\n';
   return 0;
 }
 
@@ -104,7 +108,8 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   ddmr::bench::print_header("us");
   for (int mode = 0; mode < 2; ++mode) {
-    const std::string file = "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(mode);
+    const std::string file =
+        "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(mode);
     const pid_t child = fork();
     if (child == 0) {
       _exit(subscriber(config, samples, file));
@@ -123,7 +128,8 @@ int main(int argc, char** argv) {
         bare_p = std::make_unique<ddmr::telemetry::DdsParticipant>(config, "bench bare");
         TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
         type.register_type(bare_p->get());
-        Topic* topic = bare_p->get()->create_topic(ddmr::telemetry::kStateTopic, type.get_type_name(), TOPIC_QOS_DEFAULT);
+        Topic* topic = bare_p->get()->create_topic(ddmr::telemetry::kStateTopic,
+                                                   type.get_type_name(), TOPIC_QOS_DEFAULT);
         Publisher* pub = bare_p->get()->create_publisher(PUBLISHER_QOS_DEFAULT);
         DataWriterQos q = DATAWRITER_QOS_DEFAULT;
         q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
@@ -155,11 +161,14 @@ int main(int argc, char** argv) {
     waitpid(child, &status, 0);
     std::vector<double> v;
     std::ifstream f(file);
-    for (double x; f >> x;) v.push_back(x);
+    for (double x; f >> x;)
+      v.push_back(x);
     std::remove(file.c_str());
     // The first 200 samples are warm-up (matching, first-touch allocations).
-    if (v.size() > 200) v.erase(v.begin(), v.begin() + 200);
-    const auto st = ddmr::bench::stats_of(label + (mode == 0 ? ": ddmr publisher" : ": bare Fast DDS"), v);
+    if (v.size() > 200)
+      v.erase(v.begin(), v.begin() + 200);
+    const auto st =
+        ddmr::bench::stats_of(label + (mode == 0 ? ": ddmr publisher" : ": bare Fast DDS"), v);
     ddmr::bench::print_row(st);
     objects.push_back(ddmr::bench::json_of(st, "us"));
   }

@@ -30,8 +30,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   ddmr::rt::ProcessSetup process({true, false});
-  ddmr::rt::PeriodicLoop loop({static_cast<std::int64_t>(1e9 / rate_hz),
-                               ddmr::rt::OverrunPolicy::kSkipKeepPhase, 100000});
+  ddmr::rt::PeriodicLoop loop(
+      {static_cast<std::int64_t>(1e9 / rate_hz), ddmr::rt::OverrunPolicy::kSkipKeepPhase, 100000});
   std::vector<double> wake_us;
   wake_us.reserve(static_cast<std::size_t>(cycles));
   std::atomic<bool> stop{false};
@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
       },
       false);
   t.join();
-  const auto s = ddmr::bench::stats_of(label + " @ " + std::to_string(static_cast<int>(rate_hz)) + " Hz",
-                                       wake_us);
+  const auto s = ddmr::bench::stats_of(
+      label + " @ " + std::to_string(static_cast<int>(rate_hz)) + " Hz", wake_us);
   ddmr::bench::print_row(s);
   if (!t.report().realtime) {
     std::printf("  (not SCHED_FIFO: %s)\n", t.report().warning.c_str());

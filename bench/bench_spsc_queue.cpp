@@ -4,6 +4,7 @@
 // Usage: bench_spsc_queue [--items N] [--latency-samples N] [--json FILE]
 
 #include <pthread.h>
+#include <readerwriterqueue/readerwriterqueue.h>
 #include <sched.h>
 
 #include <CLI/CLI.hpp>
@@ -11,7 +12,6 @@
 #include <boost/lockfree/spsc_queue.hpp>
 #include <chrono>
 #include <cstdio>
-#include <readerwriterqueue/readerwriterqueue.h>
 #include <thread>
 #include <vector>
 
@@ -134,15 +134,18 @@ int main(int argc, char** argv) {
   app.add_option("--json", json);
   CLI11_PARSE(app, argc, argv);
   std::vector<std::string> out;
-  std::printf("throughput (64-byte items, capacity %zu, threads pinned to CPUs 0 and 1)\n", kCapacity);
+  std::printf("throughput (64-byte items, capacity %zu, threads pinned to CPUs 0 and 1)\n",
+              kCapacity);
   auto tp = [&](auto tag) {
     using Q = decltype(tag);
     // Best of three: the machine is shared, and the best run is the queue's own speed.
     double best = 0;
-    for (int i = 0; i < 3; ++i) best = std::max(best, throughput_mitems_s<Q>(items));
+    for (int i = 0; i < 3; ++i)
+      best = std::max(best, throughput_mitems_s<Q>(items));
     std::printf("  %-32s %8.2f M items/s\n", Q::name(), best);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "{\"name\": \"%s throughput\", \"unit\": \"Mitems/s\", \"value\": %.3f}",
+    std::snprintf(buf, sizeof buf,
+                  "{\"name\": \"%s throughput\", \"unit\": \"Mitems/s\", \"value\": %.3f}",
                   Q::name(), best);
     out.push_back(buf);
     return best;
@@ -164,10 +167,11 @@ int main(int argc, char** argv) {
   const double l_moody = lat(Moody{});
   const double best_t = std::max(t_boost, t_moody);
   const double best_l = std::min(l_boost, l_moody);
-  std::printf("\ntargets: throughput >= the better of boost and moodycamel: %.2f vs %.2f -> %s\n"
-              "         one-way p50 <= the better of them: %.0f vs %.0f ns -> %s\n",
-              t_ddmr, best_t, t_ddmr >= best_t ? "met" : "MISSED", l_ddmr, best_l,
-              l_ddmr <= best_l ? "met" : "MISSED");
+  std::printf(
+      "\ntargets: throughput >= the better of boost and moodycamel: %.2f vs %.2f -> %s\n"
+      "         one-way p50 <= the better of them: %.0f vs %.0f ns -> %s\n",
+      t_ddmr, best_t, t_ddmr >= best_t ? "met" : "MISSED", l_ddmr, best_l,
+      l_ddmr <= best_l ? "met" : "MISSED");
   ddmr::bench::write_json(json, out);
   return 0;
 }

@@ -36,7 +36,8 @@ inline Stats stats_of(const std::string& name, std::vector<double> v) {
 }
 
 inline void print_header(const char* unit) {
-  std::printf("%-44s %10s %10s %10s %10s %10s\n", "benchmark", "p50", "p99", "p99.9", "max", "count");
+  std::printf("%-44s %10s %10s %10s %10s %10s\n", "benchmark", "p50", "p99", "p99.9", "max",
+              "count");
   std::printf("%-44s %10s %10s %10s %10s %10s\n", "", unit, unit, unit, unit, "");
 }
 
@@ -47,10 +48,11 @@ inline void print_row(const Stats& s) {
 
 inline std::string json_of(const Stats& s, const char* unit) {
   char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"name\": \"%s\", \"unit\": \"%s\", \"p50\": %.3f, \"p99\": %.3f, \"p999\": %.3f, "
-                "\"max\": %.3f, \"count\": %zu}",
-                s.name.c_str(), unit, s.p50, s.p99, s.p999, s.max, s.count);
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"name\": \"%s\", \"unit\": \"%s\", \"p50\": %.3f, \"p99\": %.3f, \"p999\": %.3f, "
+      "\"max\": %.3f, \"count\": %zu}",
+      s.name.c_str(), unit, s.p50, s.p99, s.p999, s.max, s.count);
   return buf;
 }
 

@@ -26,16 +26,18 @@ namespace {
 
 const uint8_t kFirmwareMajor = 0;
 const uint8_t kFirmwareMinor = 1;
-const uint32_t kCountsPerRev = 28000;             // 500 CPR x 4 edges x 14:1
-const uint16_t kReportPeriodMs = 10;              // 100 Hz sensor reports
-const uint16_t kControlPeriodMs = 5;              // 200 Hz wheel PI
-const uint16_t kCommandTimeoutMs = 200;           // no command: motors off
-const uint16_t kPwmTop = 799;                     // 16 MHz / 800 = 20 kHz fast PWM
+const uint32_t kCountsPerRev = 28000;    // 500 CPR x 4 edges x 14:1
+const uint16_t kReportPeriodMs = 10;     // 100 Hz sensor reports
+const uint16_t kControlPeriodMs = 5;     // 200 Hz wheel PI
+const uint16_t kCommandTimeoutMs = 200;  // no command: motors off
+const uint16_t kPwmTop = 799;            // 16 MHz / 800 = 20 kHz fast PWM
 const float kRadPerCount = 6.2831853f / kCountsPerRev;
 
 // ---- time: Timer1 CTC at 1 kHz ----
 volatile uint32_t g_ms = 0;
-ISR(TIMER1_COMPA_vect) { ++g_ms; }
+ISR(TIMER1_COMPA_vect) {
+  ++g_ms;
+}
 
 uint32_t millis() {
   uint8_t s = SREG;
@@ -65,13 +67,15 @@ struct Ring {
   volatile uint8_t tail;
   bool push(uint8_t b) {
     const uint8_t next = static_cast<uint8_t>((head + 1) % N);
-    if (next == tail) return false;
+    if (next == tail)
+      return false;
     data[head] = b;
     head = next;
     return true;
   }
   bool pop(uint8_t* b) {
-    if (head == tail) return false;
+    if (head == tail)
+      return false;
     *b = data[tail];
     tail = static_cast<uint8_t>((tail + 1) % N);
     return true;
@@ -82,8 +86,12 @@ Ring<128> g_rx0;
 Ring<200> g_tx0;
 Ring<64> g_rx1;
 
-ISR(USART0_RX_vect) { g_rx0.push(UDR0); }
-ISR(USART1_RX_vect) { g_rx1.push(UDR1); }
+ISR(USART0_RX_vect) {
+  g_rx0.push(UDR0);
+}
+ISR(USART1_RX_vect) {
+  g_rx1.push(UDR1);
+}
 ISR(USART0_UDRE_vect) {
   uint8_t b;
   if (g_tx0.pop(&b)) {
@@ -115,8 +123,10 @@ bool send_bytes(const uint8_t* p, uint8_t n) {
     free_slots = static_cast<uint8_t>((g_tx0.tail + 200 - g_tx0.head - 1) % 200);
     SREG = s;
   }
-  if (free_slots < n) return false;
-  for (uint8_t i = 0; i < n; ++i) g_tx0.push(p[i]);
+  if (free_slots < n)
+    return false;
+  for (uint8_t i = 0; i < n; ++i)
+    g_tx0.push(p[i]);
   UCSR0B |= _BV(UDRIE0);
   return true;
 }
@@ -124,8 +134,10 @@ bool send_bytes(const uint8_t* p, uint8_t n) {
 uint16_t g_tx_sequence = 0;
 void send_message(uint8_t type, const uint8_t* payload, uint8_t length) {
   uint8_t wire[kMaxWireFrame];
-  const uint8_t n = static_cast<uint8_t>(encode_frame(type, g_tx_sequence, payload, length, wire, sizeof wire));
-  if (n > 0 && send_bytes(wire, n)) ++g_tx_sequence;
+  const uint8_t n =
+      static_cast<uint8_t>(encode_frame(type, g_tx_sequence, payload, length, wire, sizeof wire));
+  if (n > 0 && send_bytes(wire, n))
+    ++g_tx_sequence;
 }
 
 // ---- encoders: left on INT4/INT5 (PE4, PE5 = pins 2, 3), right on INT0/INT1 (PD0, PD1 =
@@ -133,9 +145,13 @@ void send_message(uint8_t type, const uint8_t* payload, uint8_t length) {
 QuadratureCounter g_left = {0, 0};
 QuadratureCounter g_right = {0, 0};
 
-ISR(INT4_vect) { quadrature_step(g_left, PINE & _BV(PE4), PINE & _BV(PE5)); }
+ISR(INT4_vect) {
+  quadrature_step(g_left, PINE & _BV(PE4), PINE & _BV(PE5));
+}
 ISR(INT5_vect, ISR_ALIASOF(INT4_vect));
-ISR(INT0_vect) { quadrature_step(g_right, PIND & _BV(PD0), PIND & _BV(PD1)); }
+ISR(INT0_vect) {
+  quadrature_step(g_right, PIND & _BV(PD0), PIND & _BV(PD1));
+}
 ISR(INT1_vect, ISR_ALIASOF(INT0_vect));
 
 int32_t read_count(QuadratureCounter& q) {
@@ -179,10 +195,16 @@ void set_motor(bool left, float duty) {
   const float magnitude = reverse ? -duty : duty;
   const uint16_t ocr = static_cast<uint16_t>(magnitude * kPwmTop + 0.5f);
   if (left) {
-    if (reverse) PORTA |= _BV(PA0); else PORTA &= static_cast<uint8_t>(~_BV(PA0));
+    if (reverse)
+      PORTA |= _BV(PA0);
+    else
+      PORTA &= static_cast<uint8_t>(~_BV(PA0));
     OCR3A = ocr;
   } else {
-    if (reverse) PORTA |= _BV(PA1); else PORTA &= static_cast<uint8_t>(~_BV(PA1));
+    if (reverse)
+      PORTA |= _BV(PA1);
+    else
+      PORTA &= static_cast<uint8_t>(~_BV(PA1));
     OCR4A = ocr;
   }
 }
@@ -190,7 +212,7 @@ void set_motor(bool left, float duty) {
 void timer1_init() {
   TCCR1A = 0;
   TCCR1B = _BV(WGM12) | _BV(CS11) | _BV(CS10);  // CTC, prescaler 64
-  OCR1A = 249;                                   // 16 MHz / 64 / 250 = 1 kHz
+  OCR1A = 249;                                  // 16 MHz / 64 / 250 = 1 kHz
   TIMSK1 = _BV(OCIE1A);
 }
 
@@ -229,7 +251,8 @@ void send_status() {
 }
 
 void handle_frame(const Frame& f) {
-  if (f.version != kProtocolVersion) return;
+  if (f.version != kProtocolVersion)
+    return;
   if (f.type == kMsgHelloRequest) {
     send_hello();
   } else if (f.type == kMsgWheelCommand) {
@@ -260,7 +283,8 @@ int main() {
     g_fault = kFaultWatchdogReset;
   }
   send_hello();
-  if (g_fault != kFaultNone) send_status();
+  if (g_fault != kFaultNone)
+    send_status();
 
   FrameDecoder decoder;
   uint32_t next_control = millis() + kControlPeriodMs;
@@ -274,10 +298,12 @@ int main() {
     wdt_reset();
     uint8_t b;
     while (g_rx0.pop(&b)) {
-      if (decoder.feed(b) == kDecodeFrame) handle_frame(decoder.frame());
+      if (decoder.feed(b) == kDecodeFrame)
+        handle_frame(decoder.frame());
     }
     while (g_rx1.pop(&b)) {
-      if (g_imu.feed(b)) g_last_imu_ms = millis();
+      if (g_imu.feed(b))
+        g_last_imu_ms = millis();
     }
     const uint32_t now = millis();
     if (static_cast<int32_t>(now - next_control) >= 0) {
@@ -297,10 +323,12 @@ int main() {
         g_pi_right.reset();
         set_motor(true, 0.0f);
         set_motor(false, 0.0f);
-        if (g_have_command) g_fault = kFaultCommandTimeout;
+        if (g_have_command)
+          g_fault = kFaultCommandTimeout;
       } else {
         g_status &= static_cast<uint16_t>(~kStatCommandTimeout);
-        if (g_fault == kFaultCommandTimeout) g_fault = kFaultNone;
+        if (g_fault == kFaultCommandTimeout)
+          g_fault = kFaultNone;
         set_motor(true, g_pi_left.update(g_target_left, speed_left, dt));
         set_motor(false, g_pi_right.update(g_target_right, speed_right, dt));
       }
@@ -309,7 +337,8 @@ int main() {
       } else {
         g_status &= static_cast<uint16_t>(~kStatImuValid);
       }
-      if (g_status != before) send_status();
+      if (g_status != before)
+        send_status();
     }
     if (static_cast<int32_t>(now - next_report) >= 0) {
       next_report += kReportPeriodMs;

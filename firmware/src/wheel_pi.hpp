@@ -8,19 +8,23 @@ namespace ddmr {
 namespace firmware {
 
 struct WheelPi {
-  float kp;               ///< duty per rad/s of error
-  float ki;               ///< duty per rad of accumulated error
-  float feedforward;      ///< duty per rad/s of target (1 / no-load speed at full duty)
+  float kp;           ///< duty per rad/s of error
+  float ki;           ///< duty per rad of accumulated error
+  float feedforward;  ///< duty per rad/s of target (1 / no-load speed at full duty)
   float integral;
 
   float update(float target_rad_s, float measured_rad_s, float dt_s) {
     const float error = target_rad_s - measured_rad_s;
     integral += ki * error * dt_s;
-    if (integral > 0.5f) integral = 0.5f;
-    if (integral < -0.5f) integral = -0.5f;
+    if (integral > 0.5f)
+      integral = 0.5f;
+    if (integral < -0.5f)
+      integral = -0.5f;
     float duty = feedforward * target_rad_s + kp * error + integral;
-    if (duty > 1.0f) duty = 1.0f;
-    if (duty < -1.0f) duty = -1.0f;
+    if (duty > 1.0f)
+      duty = 1.0f;
+    if (duty < -1.0f)
+      duty = -1.0f;
     return duty;
   }
   void reset() { integral = 0.0f; }

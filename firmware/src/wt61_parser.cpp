@@ -4,12 +4,18 @@ namespace ddmr {
 namespace firmware {
 namespace {
 
-int16_t le16(const uint8_t* p) { return static_cast<int16_t>(p[0] | (p[1] << 8)); }
+int16_t le16(const uint8_t* p) {
+  return static_cast<int16_t>(p[0] | (p[1] << 8));
+}
 
 // 180 deg / 32768 in micro-radians: pi / 32768 * 1e6 = 95.8738 urad per count.
-int32_t angle_urad(int16_t raw) { return static_cast<int32_t>((static_cast<int32_t>(raw) * 3141593L) / 32768L); }
+int32_t angle_urad(int16_t raw) {
+  return static_cast<int32_t>((static_cast<int32_t>(raw) * 3141593L) / 32768L);
+}
 // 2000 deg/s / 32768 in micro-radians per second: 1065.264 urad/s per count.
-int32_t rate_urad_s(int16_t raw) { return static_cast<int32_t>((static_cast<int32_t>(raw) * 34906585L) / 32768L); }
+int32_t rate_urad_s(int16_t raw) {
+  return static_cast<int32_t>((static_cast<int32_t>(raw) * 34906585L) / 32768L);
+}
 
 }  // namespace
 

@@ -13,8 +13,13 @@ namespace firmware {
 
 class Wt61Parser {
  public:
-  Wt61Parser() : length_(0), yaw_urad_(0), yaw_rate_urad_s_(0), packets_(0), bad_checksums_(0),
-                 fresh_angle_(false) {}
+  Wt61Parser()
+      : length_(0),
+        yaw_urad_(0),
+        yaw_rate_urad_s_(0),
+        packets_(0),
+        bad_checksums_(0),
+        fresh_angle_(false) {}
 
   /// Feed one byte. Returns true when it completed a valid angle packet.
   bool feed(uint8_t byte);

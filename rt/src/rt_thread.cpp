@@ -25,7 +25,9 @@ void* trampoline(void* arg) {
   return nullptr;
 }
 
-std::string errno_text(int err) { return std::string(std::strerror(err)); }
+std::string errno_text(int err) {
+  return std::string(std::strerror(err));
+}
 
 }  // namespace
 
@@ -40,8 +42,8 @@ void prefault_stack(std::size_t bytes) noexcept {
 RtThread::RtThread(const ThreadSpec& spec, std::function<void()> body, bool require_rt) {
   auto start = std::make_unique<Start>();
   start->body = std::move(body);
-  start->prefault_bytes = spec.prefault_bytes < spec.stack_bytes ? spec.prefault_bytes
-                                                                 : spec.stack_bytes / 2;
+  start->prefault_bytes =
+      spec.prefault_bytes < spec.stack_bytes ? spec.prefault_bytes : spec.stack_bytes / 2;
   start->name = spec.name;
 
   const bool want_fifo = spec.policy == SchedPolicy::kFifo;
@@ -87,8 +89,8 @@ RtThread::RtThread(const ThreadSpec& spec, std::function<void()> body, bool requ
       continue;
     }
     if (pin && err == EINVAL) {
-      warning += (warning.empty() ? "" : "; ") + std::string("thread '") + spec.name +
-                 "': CPU " + std::to_string(spec.cpu) + " is not available; not pinned";
+      warning += (warning.empty() ? "" : "; ") + std::string("thread '") + spec.name + "': CPU " +
+                 std::to_string(spec.cpu) + " is not available; not pinned";
       continue;
     }
     throw RtError("cannot start thread '" + spec.name + "': " + errno_text(err));
@@ -96,7 +98,9 @@ RtThread::RtThread(const ThreadSpec& spec, std::function<void()> body, bool requ
   throw RtError("cannot start thread '" + spec.name + "'");
 }
 
-RtThread::~RtThread() { join(); }
+RtThread::~RtThread() {
+  join();
+}
 
 void RtThread::join() {
   if (joinable_) {

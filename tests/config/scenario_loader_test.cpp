@@ -28,8 +28,8 @@ TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
   EXPECT_DOUBLE_EQ(s.robot.geometry.wheel_radius_m, 0.0475);
   EXPECT_DOUBLE_EQ(s.robot.geometry.wheel_separation_m, 0.3);
   ASSERT_EQ(s.trajectory.points.size(), 14u);
-  EXPECT_EQ(s.trajectory.points[6], Eigen::Vector2d(1.2, 3.0));   // A7
-  EXPECT_EQ(s.trajectory.points[12], s.trajectory.points[13]);    // A13 = A14
+  EXPECT_EQ(s.trajectory.points[6], Eigen::Vector2d(1.2, 3.0));  // A7
+  EXPECT_EQ(s.trajectory.points[12], s.trajectory.points[13]);   // A13 = A14
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.x.b1, 1550.0);
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.theta.c2, 144.0);
   EXPECT_DOUBLE_EQ(s.profile.limits.v_max_m_s, 0.3);
@@ -84,7 +84,8 @@ TEST(ScenarioLoader, SyntaxErrorAndMissingFile) {
     (void)load_scenario("/nonexistent/ddmr.yaml");
     FAIL();
   } catch (const ConfigError& err) {
-    EXPECT_STREQ(err.what(), "/nonexistent/ddmr.yaml: cannot open config file: No such file or directory");
+    EXPECT_STREQ(err.what(),
+                 "/nonexistent/ddmr.yaml: cannot open config file: No such file or directory");
   }
 }
 

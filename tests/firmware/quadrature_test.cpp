@@ -10,7 +10,8 @@ TEST(Quadrature, FourCountsPerCycleBothWays) {
   QuadratureCounter q{0, 0};
   const std::uint8_t forward[][2] = {{1, 0}, {1, 1}, {0, 1}, {0, 0}};
   for (int cycle = 0; cycle < 500; ++cycle) {
-    for (const auto& s : forward) quadrature_step(q, s[0], s[1]);
+    for (const auto& s : forward)
+      quadrature_step(q, s[0], s[1]);
   }
   EXPECT_EQ(q.count, 2000);  // 500 CPR x 4
   for (int cycle = 0; cycle < 500; ++cycle) {

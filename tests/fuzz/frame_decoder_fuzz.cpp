@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)unpack_status(f.payload, f.length, &s);
     if (f.version == kProtocolVersion) {
       std::uint8_t wire[kMaxWireFrame];
-      const std::size_t n = encode_frame(f.type, f.sequence, f.payload, f.length, wire, sizeof wire);
+      const std::size_t n =
+          encode_frame(f.type, f.sequence, f.payload, f.length, wire, sizeof wire);
       FrameDecoder again;
       DecodeResult last = kDecodeNone;
       for (std::size_t k = 0; k < n; ++k) {

@@ -80,7 +80,7 @@ TEST(SerialLink, HandshakesThenDeliversReportsWithWrapsUndone) {
   t.join();
   // Counts cross the i32 wrap and the microsecond clock wraps: the host extends both.
   board.report(0xFFFFFF00u, INT32_MAX - 10, -5, 1);
-  board.report(0x00000100u, INT32_MIN + 9, -6, 2);  // +20 counts, +512 us
+  board.report(0x00000100u, INT32_MIN + 9, -6, 2);   // +20 counts, +512 us
   board.report(0x00000200u, INT32_MIN + 19, -7, 5);  // sequence 3 and 4 missing
   SensorFrame f1, f2, f3;
   ASSERT_TRUE(link.read_sensor(f1, 500'000'000));
@@ -106,7 +106,8 @@ TEST(SerialLink, RefusesAnotherProtocolVersion) {
   std::string error;
   EXPECT_FALSE(link.open(error));
   t.join();
-  EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 1"), std::string::npos) << error;
+  EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 1"), std::string::npos)
+      << error;
 }
 
 TEST(SerialLink, NoHelloTimesOutWithAClearError) {

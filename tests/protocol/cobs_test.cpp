@@ -26,7 +26,8 @@ TEST(Cobs, PublishedExamples) {
   EXPECT_EQ(encode({0x11, 0x00, 0x00, 0x00}),
             (std::vector<std::uint8_t>{0x02, 0x11, 0x01, 0x01, 0x01}));
   std::vector<std::uint8_t> run(254);
-  for (int i = 0; i < 254; ++i) run[i] = static_cast<std::uint8_t>(i + 1);
+  for (int i = 0; i < 254; ++i)
+    run[i] = static_cast<std::uint8_t>(i + 1);
   const auto e = encode(run);
   ASSERT_EQ(e.size(), 256u);  // 0xFF, 254 bytes, then a final 0x01
   EXPECT_EQ(e[0], 0xFF);
@@ -37,9 +38,11 @@ TEST(Cobs, RoundTripsRandomData) {
   std::mt19937 rng(3);
   for (int trial = 0; trial < 2000; ++trial) {
     std::vector<std::uint8_t> in(rng() % 600);
-    for (auto& b : in) b = static_cast<std::uint8_t>(rng() % 4 == 0 ? 0 : rng());
+    for (auto& b : in)
+      b = static_cast<std::uint8_t>(rng() % 4 == 0 ? 0 : rng());
     const auto e = encode(in);
-    for (auto b : e) ASSERT_NE(b, 0);
+    for (auto b : e)
+      ASSERT_NE(b, 0);
     std::vector<std::uint8_t> out(in.size() + 1);
     const int n = cobs_decode(e.data(), e.size(), out.data(), out.size());
     ASSERT_EQ(n, static_cast<int>(in.size()));

@@ -83,7 +83,8 @@ TEST(Frame, AStreamSplitAtEveryByteBoundaryDecodesIdentically) {
 TEST(Frame, TheNextFrameDecodesAfterAGarbageBurst) {
   std::mt19937 rng(11);
   std::vector<std::uint8_t> stream(1024);
-  for (auto& b : stream) b = static_cast<std::uint8_t>(rng());
+  for (auto& b : stream)
+    b = static_cast<std::uint8_t>(rng());
   const auto f = report_frame(42);
   stream.push_back(0);  // a receiver resyncs at the first delimiter
   stream.insert(stream.end(), f.begin(), f.end());
@@ -96,12 +97,14 @@ TEST(Frame, TheNextFrameDecodesAfterAGarbageBurst) {
 
 TEST(Frame, OversizeAndBadCrcAreCounted) {
   FrameDecoder d;
-  for (int i = 0; i < 200; ++i) (void)d.feed(0x55);
+  for (int i = 0; i < 200; ++i)
+    (void)d.feed(0x55);
   EXPECT_EQ(d.feed(0), kDecodeOversize);
   auto f = report_frame(5);
   f[3] ^= 0x40;  // one flipped bit
   DecodeResult last = kDecodeNone;
-  for (auto b : f) last = d.feed(b);
+  for (auto b : f)
+    last = d.feed(b);
   EXPECT_EQ(last, kDecodeCrcError);
   EXPECT_EQ(d.counters().oversize, 1u);
   EXPECT_EQ(d.counters().crc_errors, 1u);

@@ -8,9 +8,9 @@ namespace {
 TEST(Messages, SensorReportLayoutIsLittleEndianAsDocumented) {
   SensorReportMsg m{};
   m.mcu_time_us = 0x11223344u;
-  m.left_counts = -2;             // FE FF FF FF
-  m.right_counts = 28000;         // 60 6D 00 00
-  m.imu_yaw_urad = -3141593;      // 27 10 D0 FF
+  m.left_counts = -2;         // FE FF FF FF
+  m.right_counts = 28000;     // 60 6D 00 00
+  m.imu_yaw_urad = -3141593;  // 27 10 D0 FF
   m.imu_yaw_rate_urad_s = 1;
   m.status = kStatImuValid | kStatCommandTimeout;
   m.last_command_seq = 0xBEEF;
@@ -19,7 +19,8 @@ TEST(Messages, SensorReportLayoutIsLittleEndianAsDocumented) {
   const std::uint8_t expected[24] = {0x44, 0x33, 0x22, 0x11, 0xFE, 0xFF, 0xFF, 0xFF,
                                      0x60, 0x6D, 0x00, 0x00, 0x27, 0x10, 0xD0, 0xFF,
                                      0x01, 0x00, 0x00, 0x00, 0x03, 0x00, 0xEF, 0xBE};
-  for (int i = 0; i < 24; ++i) EXPECT_EQ(p[i], expected[i]) << "byte " << i;
+  for (int i = 0; i < 24; ++i)
+    EXPECT_EQ(p[i], expected[i]) << "byte " << i;
   SensorReportMsg back{};
   ASSERT_TRUE(unpack_sensor_report(p, 24, &back));
   EXPECT_EQ(back.left_counts, -2);

@@ -8,9 +8,9 @@ namespace {
 TEST(LatencyHistogram, OneMicrosecondBucketsAndOverflow) {
   LatencyHistogram h(100);
   h.record_ns(0);
-  h.record_ns(999);     // bucket 0
-  h.record_ns(1000);    // bucket 1
-  h.record_ns(99'999);  // bucket 99
+  h.record_ns(999);      // bucket 0
+  h.record_ns(1000);     // bucket 1
+  h.record_ns(99'999);   // bucket 99
   h.record_ns(100'000);  // overflow
   h.record_ns(-5);       // early: counts as 0
   EXPECT_EQ(h.count(), 6u);
@@ -25,11 +25,14 @@ TEST(LatencyHistogram, OneMicrosecondBucketsAndOverflow) {
 TEST(LatencyHistogram, PercentilesOfAKnownDistribution) {
   LatencyHistogram h(1000);
   // 1000 samples: 10 us x 900, 50 us x 90, 200 us x 9, 900 us x 1.
-  for (int i = 0; i < 900; ++i) h.record_ns(10'500);
-  for (int i = 0; i < 90; ++i) h.record_ns(50'500);
-  for (int i = 0; i < 9; ++i) h.record_ns(200'500);
+  for (int i = 0; i < 900; ++i)
+    h.record_ns(10'500);
+  for (int i = 0; i < 90; ++i)
+    h.record_ns(50'500);
+  for (int i = 0; i < 9; ++i)
+    h.record_ns(200'500);
   h.record_ns(900'500);
-  EXPECT_EQ(h.percentile_us(0.5), 11.0);    // upper edge of the 10 us bucket
+  EXPECT_EQ(h.percentile_us(0.5), 11.0);  // upper edge of the 10 us bucket
   EXPECT_EQ(h.percentile_us(0.9), 11.0);
   EXPECT_EQ(h.percentile_us(0.99), 51.0);
   EXPECT_EQ(h.percentile_us(0.999), 201.0);

@@ -25,10 +25,13 @@ TEST(RtThread, NamesAndRunsTheBody) {
   spec.name = "ddmr-test-worker-long-name";
   std::atomic<bool> ran{false};
   char name[16] = {};
-  RtThread t(spec, [&] {
-    pthread_getname_np(pthread_self(), name, sizeof name);
-    ran = true;
-  }, false);
+  RtThread t(
+      spec,
+      [&] {
+        pthread_getname_np(pthread_self(), name, sizeof name);
+        ran = true;
+      },
+      false);
   t.join();
   EXPECT_TRUE(ran);
   EXPECT_STREQ(name, "ddmr-test-worke");  // 15 characters kept
@@ -43,7 +46,8 @@ TEST(RtThread, FifoWhenPermittedOtherwiseAWarning) {
   spec.priority = 10;
   int policy = -1;
   sched_param param{};
-  RtThread t(spec, [&] { pthread_getschedparam(pthread_self(), &policy, &param); }, false);
+  RtThread t(
+      spec, [&] { pthread_getschedparam(pthread_self(), &policy, &param); }, false);
   t.join();
   if (fifo_permitted()) {
     EXPECT_TRUE(t.report().realtime);
@@ -72,14 +76,16 @@ TEST(RtThread, RefusedRealTimeInAnUnprivilegedChild) {
     spec.priority = 80;
     int code = 0;
     {
-      RtThread t(spec, [] {}, false);
+      RtThread t(
+          spec, [] {}, false);
       t.join();
       if (t.report().realtime || t.report().warning.find("refused") == std::string::npos) {
         code |= 1;
       }
     }
     try {
-      RtThread t(spec, [] {}, true);
+      RtThread t(
+          spec, [] {}, true);
       code |= 2;  // should have thrown
     } catch (const RtError& e) {
       if (std::strstr(e.what(), "SCHED_FIFO priority 80 refused") == nullptr) {
@@ -98,7 +104,8 @@ TEST(RtThread, PinsToACpu) {
   ThreadSpec spec;
   spec.cpu = 0;
   int cpu = -1;
-  RtThread t(spec, [&] { cpu = sched_getcpu(); }, false);
+  RtThread t(
+      spec, [&] { cpu = sched_getcpu(); }, false);
   t.join();
   EXPECT_TRUE(t.report().pinned);
   EXPECT_EQ(cpu, 0);

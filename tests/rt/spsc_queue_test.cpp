@@ -66,7 +66,9 @@ TEST(SpscQueue, PopLatestKeepsTheNewest) {
   EXPECT_EQ(out, 4);
 }
 
-TEST(SpscQueue, RejectsZeroCapacity) { EXPECT_THROW(SpscQueue<int>(0), std::invalid_argument); }
+TEST(SpscQueue, RejectsZeroCapacity) {
+  EXPECT_THROW(SpscQueue<int>(0), std::invalid_argument);
+}
 
 // Two threads, a small queue, a million items: every item arrives once, in order.
 // Run under the tsan preset as well (ctest --preset tsan -L rt).
@@ -88,8 +90,8 @@ TEST(SpscQueue, TwoThreadsDeliverEverythingInOrder) {
   Item item{};
   while (expected < kItems) {
     if (q.try_pop(item)) {
-      in_order = in_order && item.value == expected &&
-                 item.payload[0] == static_cast<char>(expected);
+      in_order =
+          in_order && item.value == expected && item.payload[0] == static_cast<char>(expected);
       ++expected;
     }
   }

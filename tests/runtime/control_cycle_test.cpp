@@ -111,7 +111,7 @@ TEST(ControlCycle, ALinkThatStaysLostEndsTheRun) {
   Fixture f(cc);
   f.frame(0);
   EXPECT_TRUE(f.at(0, 0));
-  EXPECT_TRUE(f.at(1, 300));   // lost at 300 ms
+  EXPECT_TRUE(f.at(1, 300));  // lost at 300 ms
   EXPECT_TRUE(f.at(2, 700));
   EXPECT_FALSE(f.at(3, 900));  // 600 ms > 500 ms
   EXPECT_EQ(f.cycle.state(), RunState::kFault);

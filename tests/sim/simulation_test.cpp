@@ -13,7 +13,9 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Scenario paper() { return config::load_scenario(DDMR_SOURCE_DIR "/config/paper.yaml"); }
+Scenario paper() {
+  return config::load_scenario(DDMR_SOURCE_DIR "/config/paper.yaml");
+}
 
 // Paper, Table III: over the motion, e < 0.1114 mm... the largest entry is 0.1163 mm, and
 // the heading error stays below 0.1163 deg. The issue asks for e_max <= 0.1114 mm and
@@ -43,9 +45,8 @@ Convergence from_offset(const std::string& controller, control::SignConvention s
   Convergence c;
   double duration = 0.0;
   std::vector<std::pair<double, double>> errors;
-  const SimulationResult r = run_simulation(s, [&](const StepRecord& rec) {
-    errors.emplace_back(rec.t_s, rec.position_error_m);
-  });
+  const SimulationResult r = run_simulation(
+      s, [&](const StepRecord& rec) { errors.emplace_back(rec.t_s, rec.position_error_m); });
   duration = r.summary.duration_s;
   for (const auto& [t, e] : errors) {
     if (!std::isfinite(e)) {
@@ -63,8 +64,8 @@ Convergence from_offset(const std::string& controller, control::SignConvention s
 
 TEST(Simulation, VariablePidConvergesFromAnOffset) {
   const Convergence c = from_offset("variable_pid", control::SignConvention::kStable);
-  EXPECT_LT(c.e_max_m, 0.11);        // never much worse than the 0.1 m start
-  EXPECT_LT(c.tail_max_m, 1e-4);     // and gone well before the end
+  EXPECT_LT(c.e_max_m, 0.11);     // never much worse than the 0.1 m start
+  EXPECT_LT(c.tail_max_m, 1e-4);  // and gone well before the end
   EXPECT_LT(c.final_m, 1e-4);
 }
 

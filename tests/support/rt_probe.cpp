@@ -73,7 +73,9 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
   *out = __libc_memalign(alignment, n);
   return *out == nullptr ? 12 /* ENOMEM */ : 0;
 }
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+  __libc_free(p);
+}
 
 int pthread_mutex_lock(pthread_mutex_t* m) {
   ++t_mutex_locks;
@@ -95,7 +97,9 @@ void* operator new(std::size_t n) {
   }
   return p;
 }
-void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   ++t_allocations;
   void* p = __libc_memalign(static_cast<std::size_t>(a), n == 0 ? 1 : n);
@@ -104,7 +108,9 @@ void* operator new(std::size_t n, std::align_val_t a) {
   }
   return p;
 }
-void* operator new[](std::size_t n, std::align_val_t a) { return operator new(n, a); }
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return operator new(n, a);
+}
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   ++t_allocations;
   return __libc_malloc(n == 0 ? 1 : n);
@@ -113,11 +119,27 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
   ++t_allocations;
   return __libc_malloc(n == 0 ? 1 : n);
 }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p) noexcept {
+  __libc_free(p);
+}
+void operator delete[](void* p) noexcept {
+  __libc_free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  __libc_free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  __libc_free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  __libc_free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  __libc_free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  __libc_free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  __libc_free(p);
+}

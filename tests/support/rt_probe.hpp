@@ -10,9 +10,9 @@
 namespace ddmr::test {
 
 struct RtProbeCounts {
-  std::uint64_t allocations = 0;  ///< operator new + malloc/calloc/realloc/aligned allocs
-  std::uint64_t mutex_locks = 0;  ///< pthread_mutex_lock/trylock (std::mutex goes through it)
-  std::uint64_t minor_faults = 0; ///< getrusage(RUSAGE_THREAD).ru_minflt
+  std::uint64_t allocations = 0;   ///< operator new + malloc/calloc/realloc/aligned allocs
+  std::uint64_t mutex_locks = 0;   ///< pthread_mutex_lock/trylock (std::mutex goes through it)
+  std::uint64_t minor_faults = 0;  ///< getrusage(RUSAGE_THREAD).ru_minflt
 };
 
 /// The calling thread's counts so far. Real-time safe (no allocation, no locks).

@@ -31,17 +31,22 @@ TEST(Ros2Cdr, PoseStampedMatchesHandComputedBytes) {
   msg.pose().orientation().w(1.0);
 
   std::vector<std::uint8_t> expected{0x00, 0x01, 0x00, 0x00};  // encapsulation: CDR_LE
-  for (auto b : le32(1)) expected.push_back(b);                // stamp.sec      @0
-  for (auto b : le32(2)) expected.push_back(b);                // stamp.nanosec  @4
-  for (auto b : le32(5)) expected.push_back(b);                // frame_id length with NUL @8
-  for (char c : {'o', 'd', 'o', 'm', '\0'}) expected.push_back(static_cast<std::uint8_t>(c));
-  while ((expected.size() - 4) % 8 != 0) expected.push_back(0);  // pad @17 to 24 for a double
-  const std::uint8_t x[8] = {0, 0, 0, 0, 0, 0, 0xF8, 0x3F};   // 1.5
-  const std::uint8_t y[8] = {0, 0, 0, 0, 0, 0, 0x00, 0xC0};   // -2.0
-  const std::uint8_t w[8] = {0, 0, 0, 0, 0, 0, 0xF0, 0x3F};   // 1.0
+  for (auto b : le32(1))
+    expected.push_back(b);  // stamp.sec      @0
+  for (auto b : le32(2))
+    expected.push_back(b);  // stamp.nanosec  @4
+  for (auto b : le32(5))
+    expected.push_back(b);  // frame_id length with NUL @8
+  for (char c : {'o', 'd', 'o', 'm', '\0'})
+    expected.push_back(static_cast<std::uint8_t>(c));
+  while ((expected.size() - 4) % 8 != 0)
+    expected.push_back(0);                                   // pad @17 to 24 for a double
+  const std::uint8_t x[8] = {0, 0, 0, 0, 0, 0, 0xF8, 0x3F};  // 1.5
+  const std::uint8_t y[8] = {0, 0, 0, 0, 0, 0, 0x00, 0xC0};  // -2.0
+  const std::uint8_t w[8] = {0, 0, 0, 0, 0, 0, 0xF0, 0x3F};  // 1.0
   expected.insert(expected.end(), x, x + 8);
   expected.insert(expected.end(), y, y + 8);
-  expected.insert(expected.end(), 8, 0);  // z
+  expected.insert(expected.end(), 8, 0);   // z
   expected.insert(expected.end(), 24, 0);  // orientation x, y, z
   expected.insert(expected.end(), w, w + 8);
   ASSERT_EQ(expected.size(), 84u);
@@ -57,7 +62,8 @@ TEST(Ros2Cdr, PoseStampedMatchesHandComputedBytes) {
 }
 
 TEST(Ros2Cdr, TypeNamesAreRosidls) {
-  EXPECT_STREQ(nav_msgs::msg::dds_::Odometry_PubSubType().getName(), "nav_msgs::msg::dds_::Odometry_");
+  EXPECT_STREQ(nav_msgs::msg::dds_::Odometry_PubSubType().getName(),
+               "nav_msgs::msg::dds_::Odometry_");
   EXPECT_STREQ(builtin_interfaces::msg::dds_::Time_PubSubType().getName(),
                "builtin_interfaces::msg::dds_::Time_");
 }

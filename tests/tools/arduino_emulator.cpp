@@ -31,7 +31,9 @@ using namespace ddmr;
 using namespace ddmr::protocol;
 
 volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
+extern "C" void on_signal(int) {
+  g_stop = 1;
+}
 
 struct Options {
   std::string link;
@@ -46,7 +48,7 @@ struct Options {
   double stall_for_s = 1.0;
   std::vector<double> disconnect_at;
   double disconnect_for_s = 0.5;
-  int disconnect_cycles = 0;        ///< repeat: disconnect every disconnect_period_s
+  int disconnect_cycles = 0;  ///< repeat: disconnect every disconnect_period_s
   double disconnect_period_s = 1.0;
   double duration_s = 0.0;
   std::string command_log;
@@ -97,9 +99,7 @@ class Pty {
 class Emulator {
  public:
   explicit Emulator(const Options& o)
-      : opt_(o),
-        rng_(o.seed),
-        plant_({0.0475, 0.3}, plant_params(o.seed)) {
+      : opt_(o), rng_(o.seed), plant_({0.0475, 0.3}, plant_params(o.seed)) {
     if (!opt_.command_log.empty()) {
       log_.open(opt_.command_log);
       log_ << "t,seq,left_rad_s,right_rad_s\n";
@@ -131,13 +131,15 @@ class Emulator {
         break;
       }
       // Scheduled disconnects: the device node goes away and comes back.
-      const bool planned = disconnect_index < opt_.disconnect_at.size() &&
-                           t >= opt_.disconnect_at[disconnect_index];
+      const bool planned =
+          disconnect_index < opt_.disconnect_at.size() && t >= opt_.disconnect_at[disconnect_index];
       const bool cyclic = cycles_done < opt_.disconnect_cycles && connected_ &&
                           t >= last_connect_s_ + opt_.disconnect_period_s;
       if (planned || cyclic) {
-        if (planned) ++disconnect_index;
-        if (cyclic) ++cycles_done;
+        if (planned)
+          ++disconnect_index;
+        if (cyclic)
+          ++cycles_done;
         std::fprintf(stderr, "ddmr-arduino-emulator: %.3f s: unplugged\n", t);
         pty_.destroy();
         connected_ = false;
@@ -183,7 +185,8 @@ class Emulator {
       if (opt_.garbage_every_s > 0.0 && now >= next_garbage) {
         next_garbage += static_cast<std::int64_t>(opt_.garbage_every_s * 1e9);
         std::vector<std::uint8_t> junk(static_cast<std::size_t>(opt_.garbage_bytes));
-        for (auto& b : junk) b = static_cast<std::uint8_t>(rng_());
+        for (auto& b : junk)
+          b = static_cast<std::uint8_t>(rng_());
         write_raw(junk.data(), junk.size());
       }
     }
@@ -250,7 +253,8 @@ class Emulator {
             if (latency_.is_open() && last_report_sent_ns_ != 0) {
               // The first command after a report is the one computed from it:
               // sensor frame out -> command frame in.
-              latency_ << static_cast<double>(rt::monotonic_ns() - last_report_sent_ns_) / 1e3 << '\n';
+              latency_ << static_cast<double>(rt::monotonic_ns() - last_report_sent_ns_) / 1e3
+                       << '\n';
               last_report_sent_ns_ = 0;
             }
             if (log_.is_open()) {
@@ -300,8 +304,12 @@ class Emulator {
   }
 
   void send_hello() {
-    HelloMsg h{static_cast<std::uint8_t>(opt_.protocol_version), 0, 1, 28000,
-               kCapImu | kCapCommandWatchdog, static_cast<std::uint16_t>(opt_.report_rate_hz)};
+    HelloMsg h{static_cast<std::uint8_t>(opt_.protocol_version),
+               0,
+               1,
+               28000,
+               kCapImu | kCapCommandWatchdog,
+               static_cast<std::uint16_t>(opt_.report_rate_hz)};
     std::uint8_t p[kHelloBytes];
     send(kMsgHello, p, pack_hello(h, p));
   }
@@ -312,7 +320,8 @@ class Emulator {
     // The board's clock is the emulated physical time (the plant's), not the wall clock:
     // if this loop is descheduled and catches up, stamps and counts stay consistent.
     (void)now;
-    r.mcu_time_us = static_cast<std::uint32_t>(std::llround((plant_.time_s() - boot_plant_s_) * 1e6));
+    r.mcu_time_us =
+        static_cast<std::uint32_t>(std::llround((plant_.time_s() - boot_plant_s_) * 1e6));
     r.left_counts = static_cast<std::int32_t>(s.left_counts - base_left_);
     r.right_counts = static_cast<std::int32_t>(s.right_counts - base_right_);
     r.imu_yaw_urad = static_cast<std::int32_t>(std::lround(s.imu_yaw_rad * 1e6));
@@ -380,8 +389,10 @@ std::size_t Emulator::encode_foreign(std::uint8_t type, const std::uint8_t* payl
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"ddmr-arduino-emulator: the wheel board's protocol on a pty, with the realistic plant"};
-  app.add_option("--link", o.link, "Path of the symlink to the pty (the host's device)")->required();
+  CLI::App app{
+      "ddmr-arduino-emulator: the wheel board's protocol on a pty, with the realistic plant"};
+  app.add_option("--link", o.link, "Path of the symlink to the pty (the host's device)")
+      ->required();
   app.add_option("--protocol-version", o.protocol_version, "Speak this protocol version");
   app.add_option("--report-rate-hz", o.report_rate_hz, "Sensor report rate");
   app.add_option("--boot-s", o.boot_s, "Bootloader time after a reset");

@@ -23,8 +23,8 @@ TEST(LimitedProfile, StraightLineIsATrapezoid) {
   EXPECT_NEAR(table.duration_s(), 10.6, 2e-3);
   EXPECT_EQ(table.samples().front().v_m_s, 0.0);
   EXPECT_EQ(table.samples().back().v_m_s, 0.0);
-  EXPECT_NEAR(table.sample(0.3).v_m_s, 0.15, 1e-3);   // accelerating at 0.5 m/s^2
-  EXPECT_NEAR(table.sample(5.0).v_m_s, 0.3, 1e-9);    // cruising
+  EXPECT_NEAR(table.sample(0.3).v_m_s, 0.15, 1e-3);  // accelerating at 0.5 m/s^2
+  EXPECT_NEAR(table.sample(5.0).v_m_s, 0.3, 1e-9);   // cruising
   EXPECT_NEAR(table.sample(0.3).x_m, 0.5 * 0.5 * 0.09, 1e-5);
   EXPECT_NEAR(table.samples().back().x_m, 3.0, 1e-12);
 }
@@ -34,8 +34,8 @@ TEST(LimitedProfile, TightCornerReversesTheInnerWheelWithinTheWheelLimit) {
   // v = r w_max / (1 + l/R) = 0.05 * 5 / 2.5 = 0.1 m/s, and the inner wheel turns at
   // (v/r)(1 - l/R) = -1 rad/s: backwards.
   const double radius = 0.1;
-  const NurbsCurve arc = NurbsCurve::create(
-      2, {{radius, 0}, {radius, radius}, {0, radius}}, {1, std::sqrt(0.5), 1}, {0, 0, 0, 1, 1, 1});
+  const NurbsCurve arc = NurbsCurve::create(2, {{radius, 0}, {radius, radius}, {0, radius}},
+                                            {1, std::sqrt(0.5), 1}, {0, 0, 0, 1, 1, 1});
   SpeedLimits limits;
   limits.v_max_m_s = 1.0;
   limits.a_max_m_s2 = 10.0;
@@ -55,16 +55,28 @@ TEST(LimitedProfile, TightCornerReversesTheInnerWheelWithinTheWheelLimit) {
   EXPECT_NEAR(outer, 5.0, 2e-3);
   for (const auto& s : table.samples()) {
     const double peak = std::max(std::abs(s.v_m_s - 0.15 * s.omega_rad_s),
-                                 std::abs(s.v_m_s + 0.15 * s.omega_rad_s)) / 0.05;
+                                 std::abs(s.v_m_s + 0.15 * s.omega_rad_s)) /
+                        0.05;
     ASSERT_LE(peak, 5.0 + 1e-6) << "t=" << s.t_s;
   }
 }
 
 TEST(LimitedProfile, RespectsEveryLimitOnTableI) {
-  const NurbsCurve c = curve_from_control_points(
-      {{0, 0}, {0.6, 0}, {0.6, 1}, {1.2, 1}, {1.2, 2}, {0.6, 2}, {1.2, 3}, {-0.6, 3}, {-0.6, 2},
-       {-1.2, 2}, {-1.2, 1}, {-0.6, 1}, {-0.6, 0}, {-0.6, 0}},
-      3);
+  const NurbsCurve c = curve_from_control_points({{0, 0},
+                                                  {0.6, 0},
+                                                  {0.6, 1},
+                                                  {1.2, 1},
+                                                  {1.2, 2},
+                                                  {0.6, 2},
+                                                  {1.2, 3},
+                                                  {-0.6, 3},
+                                                  {-0.6, 2},
+                                                  {-1.2, 2},
+                                                  {-1.2, 1},
+                                                  {-0.6, 1},
+                                                  {-0.6, 0},
+                                                  {-0.6, 0}},
+                                                 3);
   SpeedLimits limits;  // defaults: 0.3 m/s, 0.5 m/s^2, 1 m/s^2 lateral, 2 rad/s, 10 rad/s
   const ReferenceTable table = make_limited_profile(c, limits, 0.001);
   const auto& s = table.samples();

@@ -58,7 +58,8 @@ TEST(NurbsCurve, QuarterCircleCurvatureIsOneAndHeadingIsTangent) {
 }
 
 TEST(NurbsCurve, ClockwiseCurvatureIsNegative) {
-  const NurbsCurve c = NurbsCurve::create(2, {{0, 1}, {1, 1}, {1, 0}}, {2, 1, 1}, {0, 0, 0, 1, 1, 1});
+  const NurbsCurve c =
+      NurbsCurve::create(2, {{0, 1}, {1, 1}, {1, 0}}, {2, 1, 1}, {0, 0, 0, 1, 1, 1});
   EXPECT_NEAR(c.curvature(0.3), -1.0, 1e-12);
 }
 

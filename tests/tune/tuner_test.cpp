@@ -30,8 +30,8 @@ TEST(Tuner, SmallBudgetBeatsTheStartingCoefficients) {
   const TuneResult r = tune(space, objective, o, [&](int, double, double) { ++calls; });
   EXPECT_EQ(calls, 60);
   EXPECT_LT(r.best_cost, r.start_cost);
-  EXPECT_DOUBLE_EQ(r.start_values[0], 12.0);   // x.a1 of Table II
-  EXPECT_DOUBLE_EQ(r.start_values[2], 1550.0); // x.b1
+  EXPECT_DOUBLE_EQ(r.start_values[0], 12.0);    // x.a1 of Table II
+  EXPECT_DOUBLE_EQ(r.start_values[2], 1550.0);  // x.b1
   // The tuned config really is better when simulated again.
   EXPECT_NEAR(objective.evaluate(r.best).cost, r.best_cost, 1e-12);
 }
@@ -54,12 +54,12 @@ TEST(Tuner, FeedforwardHasNothingToTune) {
 
 TEST(TuningObjective, CostAddsTheNormalisedTerms) {
   sim::RunSummary r;
-  r.e_max_m = 0.005;                 // 1
-  r.e_rms_m = 0.002;                 // 1
-  r.heading_err_max_rad = 0.05;      // 1
+  r.e_max_m = 0.005;             // 1
+  r.e_rms_m = 0.002;             // 1
+  r.heading_err_max_rad = 0.05;  // 1
   r.steps = 100;
-  r.saturated_steps = 50;            // 2 * 0.5 = 1
-  r.command_rate_rms_rad_s2 = 200;   // 1
+  r.saturated_steps = 50;           // 2 * 0.5 = 1
+  r.command_rate_rms_rad_s2 = 200;  // 1
   EXPECT_NEAR(cost_of(r), 5.0, 1e-12);
   r.e_max_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(cost_of(r), 1e9);

@@ -57,9 +57,9 @@ void read_trajectory(YamlMapReader r, sim::TrajectoryConfig& t) {
   if (r.has("weights")) {
     const YAML::Node w = r.node("weights", true);
     if (!w.IsSequence() || w.size() != t.points.size()) {
-      r.fail(w, r.key_path("weights"),
-             "expected a sequence of " + std::to_string(t.points.size()) +
-                 " weights, one per point");
+      r.fail(
+          w, r.key_path("weights"),
+          "expected a sequence of " + std::to_string(t.points.size()) + " weights, one per point");
     }
     for (std::size_t i = 0; i < w.size(); ++i) {
       double v = 0.0;
@@ -78,7 +78,8 @@ void read_trajectory(YamlMapReader r, sim::TrajectoryConfig& t) {
 
 void read_profile(YamlMapReader r, sim::ProfileConfig& p) {
   const std::string kind = r.choice("kind", "paper", {"paper", "limited"});
-  p.kind = kind == "limited" ? sim::ProfileConfig::Kind::kLimited : sim::ProfileConfig::Kind::kPaper;
+  p.kind =
+      kind == "limited" ? sim::ProfileConfig::Kind::kLimited : sim::ProfileConfig::Kind::kPaper;
   p.limits.v_max_m_s = r.number("v_max_m_s", 0.3, {0.0, 10.0, true});
   p.limits.a_max_m_s2 = r.number("a_max_m_s2", 0.5, kPositive);
   p.limits.a_lat_max_m_s2 = r.number("a_lat_max_m_s2", 1.0, kPositive);
@@ -171,8 +172,7 @@ void read_plant(YamlMapReader r, sim::Scenario& s) {
 void read_estimator(YamlMapReader r, sim::Scenario& s) {
   s.estimator.yaw_fusion_time_constant_s =
       r.number("yaw_fusion_time_constant_s", s.estimator.yaw_fusion_time_constant_s, {-1.0, 1e6});
-  const std::string source =
-      r.choice("state_source", "auto", {"auto", "ground_truth", "odometry"});
+  const std::string source = r.choice("state_source", "auto", {"auto", "ground_truth", "odometry"});
   s.sim.state_source = source == "ground_truth" ? sim::StateSource::kGroundTruth
                        : source == "odometry"   ? sim::StateSource::kOdometry
                                                 : sim::StateSource::kAuto;
@@ -215,15 +215,15 @@ void read_run(YamlMapReader r, sim::RunConfig& c) {
   c.start_timeout_s = r.number("start_timeout_s", c.start_timeout_s, {0.0, 600.0, true});
   c.settle_s = r.number("settle_s", c.settle_s, {0.0, 60.0});
   c.status_period_s = r.number("status_period_s", c.status_period_s, {0.05, 3600.0});
-  c.telemetry_queue =
-      static_cast<std::size_t>(r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
+  c.telemetry_queue = static_cast<std::size_t>(
+      r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
   r.finish();
 }
 
 void read_hal(YamlMapReader r, sim::HalConfig& c) {
   const std::string backend = r.choice("backend", "simulated", {"simulated", "serial"});
-  c.backend = backend == "serial" ? sim::HalConfig::Backend::kSerial
-                                  : sim::HalConfig::Backend::kSimulated;
+  c.backend =
+      backend == "serial" ? sim::HalConfig::Backend::kSerial : sim::HalConfig::Backend::kSimulated;
   {
     YamlMapReader s = r.map("simulated", true);
     c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
@@ -243,9 +243,10 @@ void read_hal(YamlMapReader r, sim::HalConfig& c) {
     }
     const long long baud = s.integer("baud", c.baud, 9600, 4000000);
     if (baud != 9600 && baud != 19200 && baud != 38400 && baud != 57600 && baud != 115200 &&
-        baud != 230400 && baud != 460800 && baud != 500000 && baud != 921600 &&
-        baud != 1000000 && baud != 2000000 && baud != 4000000) {
-      s.fail(s.node("baud", true), s.key_path("baud"), "unsupported baud rate " + std::to_string(baud));
+        baud != 230400 && baud != 460800 && baud != 500000 && baud != 921600 && baud != 1000000 &&
+        baud != 2000000 && baud != 4000000) {
+      s.fail(s.node("baud", true), s.key_path("baud"),
+             "unsupported baud rate " + std::to_string(baud));
     }
     c.baud = static_cast<int>(baud);
     c.hello_timeout_s = s.number("hello_timeout_s", c.hello_timeout_s, {0.1, 60.0});

@@ -50,9 +50,13 @@ void YamlMapReader::fail(const YAML::Node& at, const std::string& key,
   throw ConfigError(located(file_, at, key, why));
 }
 
-void YamlMapReader::fail_here(const std::string& why) const { fail(node_, path_, why); }
+void YamlMapReader::fail_here(const std::string& why) const {
+  fail(node_, path_, why);
+}
 
-bool YamlMapReader::has(const std::string& key) const { return node_[key].IsDefined(); }
+bool YamlMapReader::has(const std::string& key) const {
+  return node_[key].IsDefined();
+}
 
 YAML::Node YamlMapReader::node(const std::string& key, bool optional) {
   read_.insert(key);
@@ -73,7 +77,11 @@ double YamlMapReader::number(const std::string& key, std::optional<double> fallb
   }
   double value = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, value) || !std::isfinite(value)) {
-    fail(n, key_path(key), "expected a finite number, got '" + (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "mapping" : "sequence")) + "'");
+    fail(
+        n, key_path(key),
+        "expected a finite number, got '" +
+            (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "mapping" : "sequence")) +
+            "'");
   }
   const bool below = range.min_exclusive ? value <= range.min : value < range.min;
   if (below || value > range.max) {
@@ -93,7 +101,9 @@ long long YamlMapReader::integer(const std::string& key, std::optional<long long
   }
   long long value = 0;
   if (!n.IsScalar() || !YAML::convert<long long>::decode(n, value)) {
-    fail(n, key_path(key), "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) + "'");
+    fail(n, key_path(key),
+         "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) +
+             "'");
   }
   if (value < min || value > max) {
     fail(n, key_path(key),

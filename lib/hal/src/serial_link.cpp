@@ -74,8 +74,8 @@ bool SerialLink::handshake(std::string& error) {
       if (hello.protocol_version != protocol::kProtocolVersion ||
           f.version != protocol::kProtocolVersion) {
         error = config_.device + ": firmware speaks protocol " +
-                std::to_string(static_cast<int>(hello.protocol_version)) +
-                ", this host speaks " + std::to_string(static_cast<int>(protocol::kProtocolVersion)) +
+                std::to_string(static_cast<int>(hello.protocol_version)) + ", this host speaks " +
+                std::to_string(static_cast<int>(protocol::kProtocolVersion)) +
                 "; flash the firmware built from this tree (make -C firmware flash)";
         return false;
       }
@@ -89,7 +89,8 @@ bool SerialLink::handshake(std::string& error) {
     }
   }
   error = config_.device + ": no HELLO from the board within " +
-          std::to_string(config_.hello_timeout_ns / 1'000'000) + " ms (wrong port, or no ddmr firmware?)";
+          std::to_string(config_.hello_timeout_ns / 1'000'000) +
+          " ms (wrong port, or no ddmr firmware?)";
   return false;
 }
 
@@ -255,7 +256,8 @@ bool SerialLink::write_command(const WheelCommand& command) {
 }
 
 LinkHealth SerialLink::health(std::int64_t now_ns) const noexcept {
-  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns, config_.health);
+  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns,
+                                config_.health);
 }
 
 LinkCounters SerialLink::counters() const noexcept {

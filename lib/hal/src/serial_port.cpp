@@ -14,19 +14,32 @@ namespace ddmr::hal {
 
 unsigned baud_constant(int baud) noexcept {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 2000000: return B2000000;
-    case 4000000: return B4000000;
-    default: return 0;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 2000000:
+      return B2000000;
+    case 4000000:
+      return B4000000;
+    default:
+      return 0;
   }
 }
 
@@ -73,7 +86,8 @@ void SerialPort::close() noexcept {
   }
 }
 
-ssize_t SerialPort::read_some(std::uint8_t* buf, std::size_t cap, std::int64_t timeout_ns) noexcept {
+ssize_t SerialPort::read_some(std::uint8_t* buf, std::size_t cap,
+                              std::int64_t timeout_ns) noexcept {
   if (fd_ < 0) {
     return -1;
   }
@@ -102,7 +116,8 @@ ssize_t SerialPort::read_some(std::uint8_t* buf, std::size_t cap, std::int64_t t
   return 0;
 }
 
-bool SerialPort::write_all(const std::uint8_t* data, std::size_t n, std::int64_t timeout_ns) noexcept {
+bool SerialPort::write_all(const std::uint8_t* data, std::size_t n,
+                           std::int64_t timeout_ns) noexcept {
   if (fd_ < 0) {
     return false;
   }

@@ -103,7 +103,8 @@ bool SimulatedLink::write_command(const WheelCommand& command) {
 }
 
 LinkHealth SimulatedLink::health(std::int64_t now_ns) const noexcept {
-  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns, config_.health);
+  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns,
+                                config_.health);
 }
 
 LinkCounters SimulatedLink::counters() const noexcept {
@@ -113,6 +114,8 @@ LinkCounters SimulatedLink::counters() const noexcept {
   return c;
 }
 
-void SimulatedLink::close() { open_ = false; }
+void SimulatedLink::close() {
+  open_ = false;
+}
 
 }  // namespace ddmr::hal

@@ -16,7 +16,8 @@ void IdealPlant::reset(const kinematics::Pose2& pose) {
 
 void IdealPlant::step(const kinematics::WheelSpeeds& command, double dt_s) noexcept {
   wheels_ = command;
-  pose_ = kinematics::integrate_arc(pose_, kinematics::forward_kinematics(geometry_, command), dt_s);
+  pose_ =
+      kinematics::integrate_arc(pose_, kinematics::forward_kinematics(geometry_, command), dt_s);
   left_angle_rad_ += command.left_rad_s * dt_s;
   right_angle_rad_ += command.right_rad_s * dt_s;
   t_s_ += dt_s;

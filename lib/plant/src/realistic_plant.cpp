@@ -98,9 +98,9 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
     const double r = geometry_.wheel_radius_m;
     const double ground_left = d_left * r * params_.wheel_radius_scale_left * slip_left;
     const double ground_right = d_right * r * params_.wheel_radius_scale_right * slip_right;
-    pose_ = kinematics::integrate_displacement(pose_, 0.5 * (ground_left + ground_right),
-                                               (ground_right - ground_left) /
-                                                   geometry_.wheel_separation_m);
+    pose_ = kinematics::integrate_displacement(
+        pose_, 0.5 * (ground_left + ground_right),
+        (ground_right - ground_left) / geometry_.wheel_separation_m);
   }
   t_s_ += dt_s;
   sample_sensors();
@@ -111,14 +111,15 @@ void RealisticPlant::sample_sensors() noexcept {
   reading_.t_s = t_s_;
   reading_.left_counts = static_cast<std::int64_t>(std::floor(left_angle_rad_ * scale));
   reading_.right_counts = static_cast<std::int64_t>(std::floor(right_angle_rad_ * scale));
-  reading_.imu_yaw_rad = kinematics::wrap_angle(pose_.theta_rad + params_.imu_yaw_drift_rad_s * t_s_ +
-                                                params_.imu_yaw_noise_rad * normal_(rng_));
+  reading_.imu_yaw_rad =
+      kinematics::wrap_angle(pose_.theta_rad + params_.imu_yaw_drift_rad_s * t_s_ +
+                             params_.imu_yaw_noise_rad * normal_(rng_));
   const double r = geometry_.wheel_radius_m;
   const double yaw_rate = (wheels_.right_rad_s * r * params_.wheel_radius_scale_right -
                            wheels_.left_rad_s * r * params_.wheel_radius_scale_left) /
                           geometry_.wheel_separation_m;
-  reading_.imu_yaw_rate_rad_s = yaw_rate + params_.imu_yaw_drift_rad_s +
-                                params_.imu_yaw_rate_noise_rad_s * normal_(rng_);
+  reading_.imu_yaw_rate_rad_s =
+      yaw_rate + params_.imu_yaw_drift_rad_s + params_.imu_yaw_rate_noise_rad_s * normal_(rng_);
 }
 
 }  // namespace ddmr::plant

@@ -141,9 +141,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   control_spec.name = "ddmr-control";
   control_spec.policy = rt::SchedPolicy::kFifo;
   control_spec.priority = rc.control_priority;
-  control_spec.cpu = rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency())
-                         ? rc.control_cpu
-                         : -1;
+  control_spec.cpu =
+      rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency()) ? rc.control_cpu : -1;
   std::atomic<bool> go{false};
   rt::RtThread control_thread(
       control_spec,
@@ -169,10 +168,12 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   // refused it runs at normal priority; the control thread's report already said why.
   io_spec.policy = rt::SchedPolicy::kFifo;
   io_spec.priority = std::max(1, rc.control_priority - 10);
-  rt::RtThread io_thread(io_spec, [&] { io.run(io_stop); }, false);
+  rt::RtThread io_thread(
+      io_spec, [&] { io.run(io_stop); }, false);
   rt::ThreadSpec telemetry_spec;
   telemetry_spec.name = "ddmr-telemetry";
-  rt::RtThread telemetry_thread(telemetry_spec, [&] { telemetry.run(control_done); }, false);
+  rt::RtThread telemetry_thread(
+      telemetry_spec, [&] { telemetry.run(control_done); }, false);
   go.store(true, std::memory_order_release);
 
   // The main thread watches for a stop signal.
@@ -211,7 +212,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
       const auto& exec = loop.exec_time();
       std::size_t last = 0;
       for (std::size_t i = 0; i <= wake.bucket_count(); ++i) {
-        if (wake.bucket(i) != 0 || exec.bucket(i) != 0) last = i;
+        if (wake.bucket(i) != 0 || exec.bucket(i) != 0)
+          last = i;
       }
       for (std::size_t i = 0; i <= last; ++i) {
         std::fprintf(f, "%zu,%llu,%llu\n", i, static_cast<unsigned long long>(wake.bucket(i)),

@@ -4,12 +4,18 @@ namespace ddmr::runtime {
 
 const char* to_string(EventKind k) noexcept {
   switch (k) {
-    case EventKind::kStart: return "start";
-    case EventKind::kCompleted: return "completed";
-    case EventKind::kStopped: return "stopped";
-    case EventKind::kFault: return "fault";
-    case EventKind::kLinkLost: return "link lost";
-    case EventKind::kLinkRestored: return "link restored";
+    case EventKind::kStart:
+      return "start";
+    case EventKind::kCompleted:
+      return "completed";
+    case EventKind::kStopped:
+      return "stopped";
+    case EventKind::kFault:
+      return "fault";
+    case EventKind::kLinkLost:
+      return "link lost";
+    case EventKind::kLinkRestored:
+      return "link restored";
   }
   return "?";
 }

@@ -13,9 +13,8 @@
 
 namespace ddmr::runtime {
 
-TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples,
-                                 const rt::PeriodicLoop& loop, const trajectory::NurbsCurve& curve,
-                                 const TelemetryConfig& config)
+TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::PeriodicLoop& loop,
+                                 const trajectory::NurbsCurve& curve, const TelemetryConfig& config)
     : queue_(samples),
       loop_(loop),
       config_(config),
@@ -38,14 +37,15 @@ void TelemetryWorker::derive_events(const StateSample& s) {
   char text[160];
   if (!started_) {
     started_ = true;
-    std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m", config_.reference_duration_s,
-                  config_.reference_length_m);
+    std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m",
+                  config_.reference_duration_s, config_.reference_length_m);
     sink->on_event(EventKind::kStart, text);
   }
   const auto holding = static_cast<std::uint8_t>(RunState::kHolding);
   const auto tracking = static_cast<std::uint8_t>(RunState::kTracking);
   if (s.run_state == holding && last_run_state_ != holding) {
-    std::snprintf(text, sizeof text, "link lost at t = %.2f s: wheels commanded to zero", s.record.t_s);
+    std::snprintf(text, sizeof text, "link lost at t = %.2f s: wheels commanded to zero",
+                  s.record.t_s);
     sink->on_event(EventKind::kLinkLost, text);
   } else if (s.run_state == tracking && last_run_state_ == holding) {
     std::snprintf(text, sizeof text, "link restored at t = %.2f s: tracking resumed", s.record.t_s);
@@ -75,7 +75,8 @@ void TelemetryWorker::consume(const StateSample& s) {
   ++samples_;
   last_ = s;
   had_truth_ = had_truth_ || s.has_truth;
-  if (config_.sink != nullptr && state_counter_++ % static_cast<std::uint64_t>(std::max(1, config_.state_every_n)) == 0) {
+  if (config_.sink != nullptr &&
+      state_counter_++ % static_cast<std::uint64_t>(std::max(1, config_.state_every_n)) == 0) {
     const double total = config_.reference_duration_s;
     config_.sink->on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
   }
@@ -96,8 +97,7 @@ void TelemetryWorker::print_status(bool final_line) {
   std::fprintf(config_.status_out,
                "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
                "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s",
-               status_is_tty_ ? "\r" : "", t, total, progress,
-               last_.record.position_error_m * 1e3,
+               status_is_tty_ ? "\r" : "", t, total, progress, last_.record.position_error_m * 1e3,
                last_.record.heading_error_rad * 180.0 / std::numbers::pi,
                loop_.wake_latency().percentile_us(0.99),
                static_cast<double>(loop_.exec_time().max_ns()) / 1e3,

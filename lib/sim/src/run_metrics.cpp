@@ -50,9 +50,9 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   }
   // Contour error: distance to the curve near the reference's own parameter.
   const double window = 0.05 * (curve_.u_max() - curve_.u_min());
-  const auto proj = trajectory::closest_point(curve_, {r.truth.x_m, r.truth.y_m},
-                                              r.reference.u - window, r.reference.u + window, 24,
-                                              r.reference.u);
+  const auto proj =
+      trajectory::closest_point(curve_, {r.truth.x_m, r.truth.y_m}, r.reference.u - window,
+                                r.reference.u + window, 24, r.reference.u);
   s_.contour_err_max_m = std::max(s_.contour_err_max_m, proj.distance_m);
 }
 

@@ -40,10 +40,9 @@ RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve
   const auto robot = make_plant(scenario);
 
   const trajectory::ReferenceSample first = reference.sample(0.0);
-  const kinematics::Pose2 start{first.x_m + scenario.sim.initial_offset.x_m,
-                                first.y_m + scenario.sim.initial_offset.y_m,
-                                kinematics::wrap_angle(first.theta_rad +
-                                                       scenario.sim.initial_offset.theta_rad)};
+  const kinematics::Pose2 start{
+      first.x_m + scenario.sim.initial_offset.x_m, first.y_m + scenario.sim.initial_offset.y_m,
+      kinematics::wrap_angle(first.theta_rad + scenario.sim.initial_offset.theta_rad)};
   robot->reset(start);
   tracking.start(start, to_input(robot->read_sensors()));
   const bool truth = uses_ground_truth(scenario);
@@ -51,7 +50,8 @@ RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve
   const double dt = 1.0 / scenario.sim.rate_hz;
   const auto steps = static_cast<long>(
       std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
-  RunMetrics metrics(curve, reference.duration_s(), reference.length_m(), scenario.sim.contour_error);
+  RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
+                     scenario.sim.contour_error);
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const kinematics::Pose2 true_pose = robot->true_pose();

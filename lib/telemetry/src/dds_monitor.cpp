@@ -39,8 +39,7 @@ struct DdsMonitor::Impl {
   DataReader* events = nullptr;
   WaitSet waitset;
 
-  Impl(const DdsConfig& c, std::string f)
-      : participant(c, "ddmr monitor"), filter(std::move(f)) {
+  Impl(const DdsConfig& c, std::string f) : participant(c, "ddmr monitor"), filter(std::move(f)) {
     subscriber = participant.get()->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
     if (subscriber == nullptr) {
       throw DdsError("cannot create a DDS subscriber");
@@ -87,14 +86,20 @@ DdsMonitor::DdsMonitor(const DdsConfig& config, std::string robot_filter)
 
 DdsMonitor::~DdsMonitor() = default;
 
-std::optional<RobotState> DdsMonitor::take_state() { return impl_->take<RobotState>(impl_->state); }
-std::optional<LoopStats> DdsMonitor::take_stats() { return impl_->take<LoopStats>(impl_->stats); }
-std::optional<Event> DdsMonitor::take_event() { return impl_->take<Event>(impl_->events); }
+std::optional<RobotState> DdsMonitor::take_state() {
+  return impl_->take<RobotState>(impl_->state);
+}
+std::optional<LoopStats> DdsMonitor::take_stats() {
+  return impl_->take<LoopStats>(impl_->stats);
+}
+std::optional<Event> DdsMonitor::take_event() {
+  return impl_->take<Event>(impl_->events);
+}
 
 bool DdsMonitor::wait(int timeout_ms) {
   ConditionSeq active;
-  const eprosima::fastrtps::Duration_t timeout(timeout_ms / 1000,
-                                               static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u);
+  const eprosima::fastrtps::Duration_t timeout(
+      timeout_ms / 1000, static_cast<std::uint32_t>(timeout_ms % 1000) * 1'000'000u);
   return impl_->waitset.wait(active, timeout) == ReturnCode_t::RETCODE_OK;
 }
 

@@ -1,12 +1,13 @@
 #include "ddmr/telemetry/dds_telemetry.hpp"
 
+#include <time.h>
+
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <time.h>
 
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetryPubSubTypes.h"
@@ -20,7 +21,8 @@ using namespace eprosima::fastdds::dds;
 std::uint64_t wall_clock_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u + static_cast<std::uint64_t>(ts.tv_nsec);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000u +
+         static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
 namespace {
@@ -56,9 +58,12 @@ struct DdsTelemetry::Impl {
     if (publisher == nullptr) {
       throw DdsError("cannot create a DDS publisher");
     }
-    state = make_writer(new ddmr::telemetry::RobotStatePubSubType(), kStateTopic, writer_qos(false, false, 8));
-    stats = make_writer(new ddmr::telemetry::LoopStatsPubSubType(), kLoopStatsTopic, writer_qos(true, false, 4));
-    events = make_writer(new ddmr::telemetry::EventPubSubType(), kEventsTopic, writer_qos(true, true, 32));
+    state = make_writer(new ddmr::telemetry::RobotStatePubSubType(), kStateTopic,
+                        writer_qos(false, false, 8));
+    stats = make_writer(new ddmr::telemetry::LoopStatsPubSubType(), kLoopStatsTopic,
+                        writer_qos(true, false, 4));
+    events = make_writer(new ddmr::telemetry::EventPubSubType(), kEventsTopic,
+                         writer_qos(true, true, 32));
     if (c.ros2_compat) {
       // Reliable with keep-last 1 matches both reliable and best-effort ROS 2 readers.
       odom = make_writer(new nav_msgs::msg::dds_::Odometry_PubSubType(), kRos2OdomTopic,

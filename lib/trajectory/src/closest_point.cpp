@@ -29,8 +29,8 @@ double refine(const NurbsCurve& curve, const Eigen::Vector2d& p, double u, doubl
     if (!(next >= lo && next <= hi)) {
       next = bracketed ? 0.5 * (lo + hi) : std::clamp(next, lo, hi);
     }
-    const bool done = std::abs(next - u) <= 1e-15 * std::max(1.0, std::abs(u)) ||
-                      (bracketed && hi - lo <= 1e-15);
+    const bool done =
+        std::abs(next - u) <= 1e-15 * std::max(1.0, std::abs(u)) || (bracketed && hi - lo <= 1e-15);
     u = next;
     if (done || (!bracketed && !(df > 0.0))) {
       break;

@@ -55,14 +55,13 @@ NurbsCurve curve_from_control_points(const std::vector<Eigen::Vector2d>& points,
 }
 
 NurbsCurve interpolate_points(const std::vector<Eigen::Vector2d>& input, int degree,
-                              Parametrization parametrization,
-                              std::vector<std::string>& warnings) {
+                              Parametrization parametrization, std::vector<std::string>& warnings) {
   std::vector<Eigen::Vector2d> q;
   q.reserve(input.size());
   for (std::size_t i = 0; i < input.size(); ++i) {
     if (!q.empty() && input[i] == q.back()) {
-      warnings.push_back("point " + std::to_string(i + 1) + " repeats point " +
-                         std::to_string(i) + " and was removed (interpolation needs distinct "
+      warnings.push_back("point " + std::to_string(i + 1) + " repeats point " + std::to_string(i) +
+                         " and was removed (interpolation needs distinct "
                          "consecutive points)");
       continue;
     }

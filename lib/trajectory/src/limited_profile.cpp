@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <limits>
+#include <numbers>
 #include <vector>
 
-#include "ddmr/trajectory/arc_length.hpp"
 #include "curve_pose.hpp"
+#include "ddmr/trajectory/arc_length.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
 
 namespace ddmr::trajectory {

@@ -26,8 +26,7 @@ NurbsCurve NurbsCurve::create(int degree, std::vector<Eigen::Vector2d> control_p
   const std::size_t count = control_points.size();
   if (count < static_cast<std::size_t>(degree) + 1) {
     throw CurveError("a degree-" + std::to_string(degree) + " curve needs at least " +
-                     std::to_string(degree + 1) + " control points, got " +
-                     std::to_string(count));
+                     std::to_string(degree + 1) + " control points, got " + std::to_string(count));
   }
   for (std::size_t i = 0; i < count; ++i) {
     if (!control_points[i].allFinite()) {
@@ -47,8 +46,8 @@ NurbsCurve NurbsCurve::create(int degree, std::vector<Eigen::Vector2d> control_p
   }
   const std::size_t expected_knots = count + static_cast<std::size_t>(degree) + 1;
   if (knots.size() != expected_knots) {
-    throw CurveError("expected " + std::to_string(expected_knots) + " knots (points + degree + 1), got " +
-                     std::to_string(knots.size()));
+    throw CurveError("expected " + std::to_string(expected_knots) +
+                     " knots (points + degree + 1), got " + std::to_string(knots.size()));
   }
   for (std::size_t i = 0; i < knots.size(); ++i) {
     if (!std::isfinite(knots[i])) {
@@ -98,7 +97,9 @@ double NurbsCurve::clamp_u(double u) const noexcept {
   return std::clamp(u, u_min(), u_max());
 }
 
-Eigen::Vector2d NurbsCurve::point(double u) const noexcept { return derivatives(u, 0)[0]; }
+Eigen::Vector2d NurbsCurve::point(double u) const noexcept {
+  return derivatives(u, 0)[0];
+}
 
 CurveDerivatives NurbsCurve::derivatives(double u, int order) const noexcept {
   u = clamp_u(u);

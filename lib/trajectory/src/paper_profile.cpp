@@ -4,8 +4,8 @@
 #include <numbers>
 #include <vector>
 
-#include "ddmr/trajectory/arc_length.hpp"
 #include "curve_pose.hpp"
+#include "ddmr/trajectory/arc_length.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
 
 namespace ddmr::trajectory {
@@ -62,8 +62,7 @@ ReferenceTable make_paper_profile(const NurbsCurve& curve, double v_max_m_s, dou
     const double u = curve.u_min() + du_dt * t;
     ReferenceSample s;
     s.t_s = static_cast<double>(k) * period_s;
-    const CurveDerivatives d =
-        fill_curve_pose(curve, u, k == 0, k == 0 ? s : table.back(), s);
+    const CurveDerivatives d = fill_curve_pose(curve, u, k == 0, k == 0 ? s : table.back(), s);
     s.v_m_s = d[1].norm() * du_dt;
     s.omega_rad_s = curve.heading_rate(u) * du_dt;
     s.s_m = arc.length_at(u);

@@ -7,7 +7,9 @@
 namespace ddmr::tune {
 namespace {
 
-double clamp_to(double v, double lo, double hi) { return std::clamp(v, lo, hi); }
+double clamp_to(double v, double lo, double hi) {
+  return std::clamp(v, lo, hi);
+}
 
 }  // namespace
 
@@ -51,17 +53,20 @@ ParameterSpace::ParameterSpace(const std::string& kind, const control::Controlle
 
 std::vector<double> ParameterSpace::start_point() const {
   std::vector<double> x;
-  for (const auto& p : params_) x.push_back(std::log10(p.start));
+  for (const auto& p : params_)
+    x.push_back(std::log10(p.start));
   return x;
 }
 std::vector<double> ParameterSpace::lower_bounds() const {
   std::vector<double> x;
-  for (const auto& p : params_) x.push_back(std::log10(p.lower));
+  for (const auto& p : params_)
+    x.push_back(std::log10(p.lower));
   return x;
 }
 std::vector<double> ParameterSpace::upper_bounds() const {
   std::vector<double> x;
-  for (const auto& p : params_) x.push_back(std::log10(p.upper));
+  for (const auto& p : params_)
+    x.push_back(std::log10(p.upper));
   return x;
 }
 
@@ -77,7 +82,8 @@ control::ControllerConfig ParameterSpace::apply(const std::vector<double>& x) co
   const std::vector<double> v = values(x);
   control::ControllerConfig c = base_;
   if (kind_ == "variable_pid") {
-    control::GainSchedule* channels[3] = {&c.variable_pid.x, &c.variable_pid.y, &c.variable_pid.theta};
+    control::GainSchedule* channels[3] = {&c.variable_pid.x, &c.variable_pid.y,
+                                          &c.variable_pid.theta};
     for (int ch = 0; ch < 3; ++ch) {
       const std::size_t o = static_cast<std::size_t>(ch) * 6;
       *channels[ch] = {v[o], v[o + 1], v[o + 2], v[o + 3], v[o + 4], v[o + 5]};

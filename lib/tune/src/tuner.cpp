@@ -1,8 +1,7 @@
 #include "ddmr/tune/tuner.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
+#include <nlopt.hpp>
 #include <random>
 
 namespace ddmr::tune {

@@ -19,8 +19,8 @@ trajectory::NurbsCurve curve_of(const sim::Scenario& s) {
 }  // namespace
 
 std::vector<Perturbation> perturbation_set(std::uint64_t first_seed) {
-  return {{first_seed, 1.0, 1.0, 1.0},     {first_seed + 1, 1.3, 1.0, 1.0},
-          {first_seed + 2, 0.7, 1.0, 1.0}, {first_seed + 3, 1.0, 1.02, 3.0},
+  return {{first_seed, 1.0, 1.0, 1.0},       {first_seed + 1, 1.3, 1.0, 1.0},
+          {first_seed + 2, 0.7, 1.0, 1.0},   {first_seed + 3, 1.0, 1.02, 3.0},
           {first_seed + 4, 1.0, 0.98, -1.0}, {first_seed + 5, 1.3, 0.98, -3.0}};
 }
 

@@ -22,9 +22,13 @@ class LatencyHistogram {
   /// Writer only, while no one records. Not for the control loop (O(buckets)).
   void reset() noexcept;
 
-  [[nodiscard]] std::uint64_t count() const noexcept { return count_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t count() const noexcept {
+    return count_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::uint64_t overflow() const noexcept;
-  [[nodiscard]] std::int64_t max_ns() const noexcept { return max_ns_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::int64_t max_ns() const noexcept {
+    return max_ns_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::int64_t min_ns() const noexcept;
   [[nodiscard]] double mean_ns() const noexcept;
   /// The upper edge (in us) of the bucket holding quantile q in [0, 1]; overflow reports

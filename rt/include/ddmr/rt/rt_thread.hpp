@@ -19,8 +19,8 @@ enum class SchedPolicy { kOther, kFifo };
 struct ThreadSpec {
   std::string name = "ddmr";  ///< at most 15 characters are kept (Linux limit)
   SchedPolicy policy = SchedPolicy::kOther;
-  int priority = 0;           ///< 1..99 for SCHED_FIFO
-  int cpu = -1;               ///< pin to this CPU; -1 = any
+  int priority = 0;  ///< 1..99 for SCHED_FIFO
+  int cpu = -1;      ///< pin to this CPU; -1 = any
   std::size_t stack_bytes = 1 << 20;
   std::size_t prefault_bytes = 256 << 10;  ///< touched at start; < stack_bytes
 };

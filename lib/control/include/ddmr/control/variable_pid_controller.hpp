@@ -18,10 +18,10 @@ struct VariablePidConfig {
   GainSchedule x;
   GainSchedule y;
   GainSchedule theta;
-  PidChannelLimits x_limits{0.5, 0.5, 0.05, 0.01};         ///< e_v in m/s
-  PidChannelLimits y_limits{3.0, 3.0, 0.05, 0.01};         ///< part of e_theta, rad/s
-  PidChannelLimits theta_limits{3.0, 3.0, 0.05, 0.01};     ///< part of e_theta, rad/s
-  double omega_correction_limit_rad_s = 3.0;               ///< |e_theta| after the sum
+  PidChannelLimits x_limits{0.5, 0.5, 0.05, 0.01};      ///< e_v in m/s
+  PidChannelLimits y_limits{3.0, 3.0, 0.05, 0.01};      ///< part of e_theta, rad/s
+  PidChannelLimits theta_limits{3.0, 3.0, 0.05, 0.01};  ///< part of e_theta, rad/s
+  double omega_correction_limit_rad_s = 3.0;            ///< |e_theta| after the sum
   SignConvention sign = SignConvention::kStable;
 };
 

@@ -28,7 +28,7 @@ struct EstimatorInput {
 
 struct EstimatedState {
   kinematics::Pose2 pose;
-  kinematics::Twist twist;             ///< from the last count deltas
+  kinematics::Twist twist;               ///< from the last count deltas
   kinematics::WheelSpeeds wheel_speeds;  ///< measured, from the last count deltas
 };
 

@@ -17,14 +17,14 @@ enum SensorStatus : std::uint16_t {
 /// an SPSC queue from the I/O thread to the control thread.
 struct SensorFrame {
   std::uint32_t sequence = 0;
-  std::uint64_t mcu_time_us = 0;       ///< the board's clock
-  std::int64_t left_counts = 0;        ///< cumulative encoder counts
+  std::uint64_t mcu_time_us = 0;  ///< the board's clock
+  std::int64_t left_counts = 0;   ///< cumulative encoder counts
   std::int64_t right_counts = 0;
   double imu_yaw_rad = 0.0;
   double imu_yaw_rate_rad_s = 0.0;
-  std::uint16_t status = 0;            ///< SensorStatus bits
+  std::uint16_t status = 0;  ///< SensorStatus bits
   std::uint32_t last_command_sequence = 0;
-  std::int64_t host_receive_ns = 0;    ///< CLOCK_MONOTONIC when the host decoded it
+  std::int64_t host_receive_ns = 0;  ///< CLOCK_MONOTONIC when the host decoded it
   /// Incremented by the link at every successful handshake. A new session means the board
   /// may have rebooted: its counters restarted, so the estimator must re-baseline.
   std::uint32_t session = 0;

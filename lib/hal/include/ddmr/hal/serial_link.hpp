@@ -18,7 +18,7 @@
 namespace ddmr::hal {
 
 struct SerialLinkConfig {
-  std::string device;                          ///< e.g. /dev/serial/by-id/usb-Arduino...
+  std::string device;  ///< e.g. /dev/serial/by-id/usb-Arduino...
   int baud = 115200;
   std::int64_t hello_timeout_ns = 2'500'000'000;  ///< the Mega's bootloader takes ~1 s
   std::int64_t hello_retry_ns = 200'000'000;

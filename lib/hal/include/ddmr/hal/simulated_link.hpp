@@ -59,8 +59,8 @@ class SimulatedLink final : public RobotLink {
   std::int64_t sim_ns_ = 0;          ///< how far the plant has been advanced (absolute)
   std::int64_t next_report_ns_ = 0;  ///< absolute time of the next report
   std::array<Pending, kPendingSlots> pending_{};
-  std::size_t pending_head_ = 0;     ///< next to apply
-  std::size_t pending_tail_ = 0;     ///< next free
+  std::size_t pending_head_ = 0;  ///< next to apply
+  std::size_t pending_tail_ = 0;  ///< next free
   kinematics::WheelSpeeds applied_;
   std::uint32_t applied_sequence_ = 0;
   std::uint32_t report_sequence_ = 0;

@@ -10,8 +10,8 @@
 namespace ddmr::kinematics {
 
 struct DiffDriveGeometry {
-  double wheel_radius_m = 0.0475;     ///< r
-  double wheel_separation_m = 0.3;    ///< 2 l
+  double wheel_radius_m = 0.0475;   ///< r
+  double wheel_separation_m = 0.3;  ///< 2 l
   [[nodiscard]] double half_track_m() const noexcept { return 0.5 * wheel_separation_m; }
 };
 

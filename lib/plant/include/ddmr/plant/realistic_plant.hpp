@@ -22,15 +22,15 @@ struct RealisticPlantParams {
   double motor_time_constant_s = 0.05;
   double wheel_speed_max_rad_s = 10.0;
   double wheel_accel_max_rad_s2 = 40.0;
-  int command_latency_steps = 1;            ///< 0..8 control periods
+  int command_latency_steps = 1;  ///< 0..8 control periods
   double counts_per_rev = 28000.0;
-  double imu_yaw_noise_rad = 0.002;         ///< white noise std on yaw
-  double imu_yaw_drift_rad_s = 0.0002;      ///< yaw drift from an uncorrected gyro bias
+  double imu_yaw_noise_rad = 0.002;     ///< white noise std on yaw
+  double imu_yaw_drift_rad_s = 0.0002;  ///< yaw drift from an uncorrected gyro bias
   double imu_yaw_rate_noise_rad_s = 0.01;
-  double slip_std = 0.0;                    ///< relative ground-speed noise per wheel
-  double wheel_radius_scale_left = 1.0;     ///< true radius / nominal radius
+  double slip_std = 0.0;                 ///< relative ground-speed noise per wheel
+  double wheel_radius_scale_left = 1.0;  ///< true radius / nominal radius
   double wheel_radius_scale_right = 1.0;
-  double integration_step_s = 0.0005;       ///< internal substep of the motor and pose
+  double integration_step_s = 0.0005;  ///< internal substep of the motor and pose
   std::uint64_t seed = 1;
 };
 

@@ -11,7 +11,9 @@ namespace ddmr {
 namespace protocol {
 
 /// Largest encoding of n bytes.
-inline size_t cobs_max_encoded(size_t n) { return n + n / 254 + 1; }
+inline size_t cobs_max_encoded(size_t n) {
+  return n + n / 254 + 1;
+}
 
 /// Encodes `len` bytes into `out` (no delimiter). Returns the encoded length, or 0 when
 /// `out_cap` is too small. Real-time safe.

@@ -37,12 +37,12 @@ size_t encode_frame(uint8_t type, uint16_t sequence, const uint8_t* payload, uin
 
 /// What feeding one byte produced.
 enum DecodeResult {
-  kDecodeNone = 0,      ///< inside a frame, or an empty frame between two delimiters
-  kDecodeFrame,         ///< frame() holds a valid frame
-  kDecodeCobsError,     ///< the bytes between delimiters are not valid COBS
-  kDecodeCrcError,      ///< valid COBS, wrong CRC
-  kDecodeOversize,      ///< longer than kMaxEncodedFrame before its delimiter
-  kDecodeBadLength,     ///< the length field disagrees with the frame size
+  kDecodeNone = 0,   ///< inside a frame, or an empty frame between two delimiters
+  kDecodeFrame,      ///< frame() holds a valid frame
+  kDecodeCobsError,  ///< the bytes between delimiters are not valid COBS
+  kDecodeCrcError,   ///< valid COBS, wrong CRC
+  kDecodeOversize,   ///< longer than kMaxEncodedFrame before its delimiter
+  kDecodeBadLength,  ///< the length field disagrees with the frame size
 };
 
 struct DecoderCounters {

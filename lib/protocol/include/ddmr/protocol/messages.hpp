@@ -19,9 +19,22 @@ enum MessageType {
   kMsgStatus = 0x40,
 };
 
-enum Capability { kCapImu = 1u << 0, kCapCommandWatchdog = 1u << 1, kCapHardwareWatchdog = 1u << 2 };
-enum StatusBit { kStatImuValid = 1u << 0, kStatCommandTimeout = 1u << 1, kStatMotorFault = 1u << 2 };
-enum FaultCode { kFaultNone = 0, kFaultCommandTimeout = 1, kFaultImuLost = 2, kFaultWatchdogReset = 3 };
+enum Capability {
+  kCapImu = 1u << 0,
+  kCapCommandWatchdog = 1u << 1,
+  kCapHardwareWatchdog = 1u << 2
+};
+enum StatusBit {
+  kStatImuValid = 1u << 0,
+  kStatCommandTimeout = 1u << 1,
+  kStatMotorFault = 1u << 2
+};
+enum FaultCode {
+  kFaultNone = 0,
+  kFaultCommandTimeout = 1,
+  kFaultImuLost = 2,
+  kFaultWatchdogReset = 3
+};
 
 struct HelloMsg {
   uint8_t protocol_version;

@@ -19,8 +19,6 @@
 
 namespace ddmr::runtime {
 
-
-
 struct ControlCycleConfig {
   hal::LinkHealthThresholds link;
   std::int64_t start_timeout_ns = 5'000'000'000;
@@ -34,8 +32,8 @@ struct ControlCycleConfig {
 class ControlCycle {
  public:
   ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
-               rt::SpscQueue<hal::WheelCommand>& commands,
-               rt::SpscQueue<StateSample>& telemetry, const ControlCycleConfig& config) noexcept;
+               rt::SpscQueue<hal::WheelCommand>& commands, rt::SpscQueue<StateSample>& telemetry,
+               const ControlCycleConfig& config) noexcept;
 
   /// One period. Returns false when the run is over (completed, stopped or faulted); the
   /// last command it pushed is then zero. Real-time safe.

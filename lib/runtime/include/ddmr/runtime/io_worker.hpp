@@ -21,7 +21,9 @@ class IoWorker {
   /// Runs until `stop`; then sends the commands still queued, and a final zero command.
   void run(const std::atomic<bool>& stop);
 
-  [[nodiscard]] std::uint64_t frames() const noexcept { return frames_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t frames() const noexcept {
+    return frames_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] std::uint64_t write_failures() const noexcept {
     return write_failures_.load(std::memory_order_relaxed);
   }

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/runtime/loop_report.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
-#include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/sim/run_metrics.hpp"
 #include "ddmr/sim/scenario.hpp"
 
@@ -29,12 +29,11 @@ struct RunOptions {
   int state_every_n = 1;
 };
 
-
 struct RunOutcome {
   RunState state = RunState::kWaitingForSensor;
   Fault fault = Fault::kNone;
   bool stopped_by_request = false;
-  bool realtime = false;      ///< the control thread ran under SCHED_FIFO
+  bool realtime = false;  ///< the control thread ran under SCHED_FIFO
   bool memory_locked = false;
   bool ground_truth = false;  ///< errors are against the simulator's truth, else the estimate
   std::string rt_warning;     ///< one line, empty when everything was granted
@@ -54,6 +53,5 @@ class RunError : public std::runtime_error {
 /// throws RunError or rt::RtError instead). Throws RunError on a start-up failure.
 [[nodiscard]] RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
                                      void (*on_warning)(const std::string&));
-
 
 }  // namespace ddmr::runtime

@@ -15,10 +15,10 @@ struct StateSample {
   bool has_truth = false;  ///< record.truth is the simulator's ground truth
   hal::LinkHealth link = hal::LinkHealth::kOk;
   std::uint32_t sensor_sequence = 0;
-  std::uint8_t run_state = 1;     ///< RunState: 1 tracking, 2 holding, 3 done, 4 fault
-  std::uint8_t fault = 0;         ///< Fault
-  bool stop_requested = false;    ///< the run ended on SIGINT/SIGTERM
-  bool final = false;             ///< the last sample of the run
+  std::uint8_t run_state = 1;   ///< RunState: 1 tracking, 2 holding, 3 done, 4 fault
+  std::uint8_t fault = 0;       ///< Fault
+  bool stop_requested = false;  ///< the run ended on SIGINT/SIGTERM
+  bool final = false;           ///< the last sample of the run
 };
 
 }  // namespace ddmr::runtime

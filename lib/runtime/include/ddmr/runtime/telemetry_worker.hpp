@@ -25,8 +25,8 @@ struct TelemetryConfig {
   double reference_duration_s = 0.0;
   double reference_length_m = 0.0;
   std::FILE* status_out = stdout;
-  TelemetrySink* sink = nullptr;     ///< e.g. DDS; null: none
-  int state_every_n = 1;             ///< send every n-th state sample to the sink
+  TelemetrySink* sink = nullptr;           ///< e.g. DDS; null: none
+  int state_every_n = 1;                   ///< send every n-th state sample to the sink
   std::function<LoopReport()> loop_stats;  ///< for the 1 Hz statistics
 };
 

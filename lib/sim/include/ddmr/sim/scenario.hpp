@@ -57,22 +57,22 @@ struct SimConfig {
   kinematics::Pose2 initial_offset;  ///< start pose minus the reference's first pose (world)
   double settle_s = 0.0;             ///< extra time simulated after the reference ends
   StateSource state_source = StateSource::kAuto;
-  bool contour_error = true;         ///< compute the contour error (costs a projection per step)
+  bool contour_error = true;  ///< compute the contour error (costs a projection per step)
 };
 
 /// `ddmr run`: the real-time app (ignored by `ddmr sim`).
 struct RunConfig {
-  double rate_hz = 100.0;           ///< control rate, 1..1000 Hz
-  int control_priority = 80;        ///< SCHED_FIFO priority of the control thread
-  int control_cpu = 1;              ///< pin the control thread to this CPU (-1: any)
-  bool require_rt = false;          ///< refusal of SCHED_FIFO or mlockall is fatal
-  bool lock_memory = true;          ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  double rate_hz = 100.0;     ///< control rate, 1..1000 Hz
+  int control_priority = 80;  ///< SCHED_FIFO priority of the control thread
+  int control_cpu = 1;        ///< pin the control thread to this CPU (-1: any)
+  bool require_rt = false;    ///< refusal of SCHED_FIFO or mlockall is fatal
+  bool lock_memory = true;    ///< mlockall(MCL_CURRENT | MCL_FUTURE)
   bool hold_cpu_dma_latency = false;
-  double link_timeout_s = 0.25;     ///< no sensor frame for this long: zero command, fault
-  double max_outage_s = 30.0;       ///< a lost link not back within this ends the run
+  double link_timeout_s = 0.25;  ///< no sensor frame for this long: zero command, fault
+  double max_outage_s = 30.0;    ///< a lost link not back within this ends the run
   double link_degraded_s = 0.05;
-  double start_timeout_s = 5.0;     ///< no first sensor frame within this: fault
-  double settle_s = 0.5;            ///< keep controlling at rest after the reference ends
+  double start_timeout_s = 5.0;  ///< no first sensor frame within this: fault
+  double settle_s = 0.5;         ///< keep controlling at rest after the reference ends
   double status_period_s = 1.0;
   std::size_t telemetry_queue = 4096;
 };
@@ -81,11 +81,11 @@ struct RunConfig {
 struct HalConfig {
   enum class Backend { kSimulated, kSerial };
   Backend backend = Backend::kSimulated;
-  std::string device;               ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
-  int baud = 115200;                ///< serial
-  double hello_timeout_s = 2.5;     ///< serial: wait this long for HELLO after opening
-  double report_rate_hz = 200.0;    ///< simulated: sensor report rate of the board
-  double link_latency_s = 0.002;    ///< simulated: one-way latency of the serial link
+  std::string device;             ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
+  int baud = 115200;              ///< serial
+  double hello_timeout_s = 2.5;   ///< serial: wait this long for HELLO after opening
+  double report_rate_hz = 200.0;  ///< simulated: sensor report rate of the board
+  double link_latency_s = 0.002;  ///< simulated: one-way latency of the serial link
 };
 
 /// `ddmr run`'s DDS telemetry (docs/telemetry.md).
@@ -93,8 +93,8 @@ struct TelemetryConfig {
   bool dds = true;
   int domain_id = 0;
   std::string robot_id = "ddmr";
-  double state_rate_hz = 50.0;      ///< robot-state topic rate, up to the loop rate
-  std::string profile_file;         ///< Fast DDS XML profile, relative to the config file
+  double state_rate_hz = 50.0;  ///< robot-state topic rate, up to the loop rate
+  std::string profile_file;     ///< Fast DDS XML profile, relative to the config file
   bool ros2_compat = false;
 };
 

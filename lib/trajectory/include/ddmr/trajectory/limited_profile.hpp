@@ -9,13 +9,13 @@ namespace ddmr::trajectory {
 
 struct SpeedLimits {
   double v_max_m_s = 0.3;
-  double a_max_m_s2 = 0.5;        ///< tangential acceleration and braking
-  double a_lat_max_m_s2 = 1.0;    ///< v^2 |kappa|
-  double omega_max_rad_s = 2.0;   ///< v |kappa|
+  double a_max_m_s2 = 0.5;       ///< tangential acceleration and braking
+  double a_lat_max_m_s2 = 1.0;   ///< v^2 |kappa|
+  double omega_max_rad_s = 2.0;  ///< v |kappa|
   double wheel_speed_max_rad_s = 10.0;
   double wheel_radius_m = 0.0475;
-  double half_track_m = 0.15;     ///< l: half the wheel separation
-  double ds_m = 0.001;            ///< arc-length grid of the forward and backward passes
+  double half_track_m = 0.15;  ///< l: half the wheel separation
+  double ds_m = 0.001;         ///< arc-length grid of the forward and backward passes
 };
 
 /// Starts and ends at rest. At every arc-length grid point, v is capped by v_max,

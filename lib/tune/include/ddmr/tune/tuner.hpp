@@ -15,9 +15,9 @@
 namespace ddmr::tune {
 
 struct TuneOptions {
-  int budget = 300;          ///< objective evaluations in all
-  int starts = 3;            ///< the configured point plus starts-1 random ones
-  std::uint64_t seed = 1;    ///< of the random starts
+  int budget = 300;        ///< objective evaluations in all
+  int starts = 3;          ///< the configured point plus starts-1 random ones
+  std::uint64_t seed = 1;  ///< of the random starts
 };
 
 struct TuneResult {

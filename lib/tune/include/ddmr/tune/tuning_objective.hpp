@@ -29,18 +29,18 @@ struct Perturbation {
 
 /// Cost weights, each term normalised by a scale a good controller reaches.
 struct CostWeights {
-  double e_max_per_m = 1.0 / 0.005;         ///< 5 mm max error costs 1
-  double e_rms_per_m = 1.0 / 0.002;         ///< 2 mm RMS costs 1
-  double heading_per_rad = 1.0 / 0.05;      ///< 2.9 deg costs 1
-  double saturation = 2.0;                  ///< all periods saturated costs 2
-  double effort_per_rad_s2 = 1.0 / 200.0;   ///< 200 rad/s^2 RMS command rate costs 1
+  double e_max_per_m = 1.0 / 0.005;        ///< 5 mm max error costs 1
+  double e_rms_per_m = 1.0 / 0.002;        ///< 2 mm RMS costs 1
+  double heading_per_rad = 1.0 / 0.05;     ///< 2.9 deg costs 1
+  double saturation = 2.0;                 ///< all periods saturated costs 2
+  double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
 };
 
 [[nodiscard]] double cost_of(const sim::RunSummary& s, const CostWeights& w = {});
 
 struct Evaluation {
-  double cost = 0.0;                     ///< mean over the set
-  std::vector<sim::RunSummary> runs;     ///< one per perturbation
+  double cost = 0.0;                  ///< mean over the set
+  std::vector<sim::RunSummary> runs;  ///< one per perturbation
 };
 
 class TuningObjective {
