@@ -153,18 +153,26 @@ int main(int argc, char** argv) {
   const double t_ddmr = tp(Ddmr{});
   const double t_boost = tp(Boost{});
   const double t_moody = tp(Moody{});
-  std::printf("\none-way latency, one item in flight\n");
+  std::printf("\none-way latency, one item in flight (the run with the lowest p50 of three, the\n"
+              "queues interleaved so that they share the machine's moods)\n");
   ddmr::bench::print_header("ns");
-  auto lat = [&](auto tag) {
-    using Q = decltype(tag);
-    const auto s = ddmr::bench::stats_of(Q::name(), one_way_ns<Q>(samples));
-    ddmr::bench::print_row(s);
-    out.push_back(ddmr::bench::json_of(s, "ns"));
-    return s.p50;
-  };
-  const double l_ddmr = lat(Ddmr{});
-  const double l_boost = lat(Boost{});
-  const double l_moody = lat(Moody{});
+  ddmr::bench::Stats best[3];
+  for (int round = 0; round < 3; ++round) {
+    const ddmr::bench::Stats runs[3] = {
+        ddmr::bench::stats_of(Ddmr::name(), one_way_ns<Ddmr>(samples)),
+        ddmr::bench::stats_of(Boost::name(), one_way_ns<Boost>(samples)),
+        ddmr::bench::stats_of(Moody::name(), one_way_ns<Moody>(samples))};
+    for (int q = 0; q < 3; ++q) {
+      if (round == 0 || runs[q].p50 < best[q].p50) best[q] = runs[q];
+    }
+  }
+  for (const auto& b : best) {
+    ddmr::bench::print_row(b);
+    out.push_back(ddmr::bench::json_of(b, "ns"));
+  }
+  const double l_ddmr = best[0].p50;
+  const double l_boost = best[1].p50;
+  const double l_moody = best[2].p50;
   const double best_t = std::max(t_boost, t_moody);
   const double best_l = std::min(l_boost, l_moody);
   std::printf(

@@ -7,8 +7,9 @@
 //   consumer do not invalidate each other's line on every operation (false sharing); each
 //   side also keeps a cached copy of the other's index and reloads it only when the queue
 //   looks full (producer) or empty (consumer), which saves a cache miss per call.
-// - The slot array is padded by a cache line on both sides so that its first and last slots
-//   do not share a line with neighbouring heap objects.
+// - The slot array starts on a cache line and is padded by a line on both sides, so that a
+//   64-byte item occupies exactly one line (an unaligned one would straddle two, and cost two
+//   misses per hand-over) and the end slots share no line with neighbouring heap objects.
 // - T must be trivially copyable: slots are plain storage, copied with operator=.
 // - Counters: drops (try_push on a full queue) and the high-water mark of the backlog. The
 //   consumer measures the backlog when it reloads the write index (whenever its cached view
@@ -25,9 +26,12 @@
 
 namespace ddmr::rt {
 
-/// 64 bytes on x86-64 and the Cortex-A72 of the Raspberry Pi 4. (GCC's
-/// std::hardware_destructive_interference_size warns that it may change between builds.)
-inline constexpr std::size_t kCacheLineBytes = 64;
+/// The distance that keeps two hot variables from interfering: 128 bytes, two 64-byte lines,
+/// because x86 cores prefetch the adjacent line of a pair and so share 128-byte blocks
+/// between cores (the Raspberry Pi 4's Cortex-A72 has 64-byte lines; 128 costs it only
+/// memory). GCC's std::hardware_destructive_interference_size warns that it may change
+/// between builds, so it is not used.
+inline constexpr std::size_t kCacheLineBytes = 128;
 
 template <typename T>
 class SpscQueue {
@@ -41,7 +45,9 @@ class SpscQueue {
     if (capacity == 0) {
       throw std::invalid_argument("SpscQueue capacity must be > 0");
     }
-    storage_ = std::make_unique<T[]>(slots_);
+    storage_.reset(static_cast<T*>(
+        ::operator new(sizeof(T) * slots_, std::align_val_t{kCacheLineBytes})));
+    std::uninitialized_value_construct_n(storage_.get(), slots_);  // touches every page now
   }
 
   SpscQueue(const SpscQueue&) = delete;
@@ -58,7 +64,7 @@ class SpscQueue {
         return false;
       }
     }
-    storage_[write + kPadding] = item;
+    storage_.get()[write + kPadding] = item;
     write_index_.store(next, std::memory_order_release);
     return true;
   }
@@ -77,7 +83,7 @@ class SpscQueue {
         high_water_.store(backlog, std::memory_order_relaxed);
       }
     }
-    out = storage_[read + kPadding];
+    out = storage_.get()[read + kPadding];
     read_index_.store(read + 1 == ring_size() ? 0 : read + 1, std::memory_order_release);
     return true;
   }
@@ -114,9 +120,15 @@ class SpscQueue {
     return write >= read ? write - read : write + ring_size() - read;
   }
 
+  struct AlignedDelete {
+    void operator()(T* p) const noexcept {
+      ::operator delete(p, std::align_val_t{kCacheLineBytes});
+    }
+  };
+
   const std::size_t capacity_;
   const std::size_t slots_;
-  std::unique_ptr<T[]> storage_;
+  std::unique_ptr<T, AlignedDelete> storage_;
 
   // Producer's line: its index and its cache of the consumer's.
   alignas(kCacheLineBytes) std::atomic<std::size_t> write_index_{0};
