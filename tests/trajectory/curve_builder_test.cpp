@@ -7,13 +7,12 @@
 
 #include "ddmr/trajectory/closest_point.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
+#include "table_one.hpp"
 
 namespace ddmr::trajectory {
 namespace {
 
-const std::vector<Eigen::Vector2d> kTableI{{0, 0},    {0.6, 0},  {0.6, 1},  {1.2, 1},  {1.2, 2},
-                                           {0.6, 2},  {1.2, 3},  {-0.6, 3}, {-0.6, 2}, {-1.2, 2},
-                                           {-1.2, 1}, {-0.6, 1}, {-0.6, 0}, {-0.6, 0}};
+const std::vector<Eigen::Vector2d>& kTableI = test::table_one();
 
 TEST(CurveBuilder, ControlPointsGiveClampedUniformKnots) {
   const NurbsCurve c = curve_from_control_points(kTableI, 3);

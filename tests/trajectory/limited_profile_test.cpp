@@ -8,6 +8,7 @@
 
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
+#include "table_one.hpp"
 
 namespace ddmr::trajectory {
 namespace {
@@ -62,21 +63,7 @@ TEST(LimitedProfile, TightCornerReversesTheInnerWheelWithinTheWheelLimit) {
 }
 
 TEST(LimitedProfile, RespectsEveryLimitOnTableI) {
-  const NurbsCurve c = curve_from_control_points({{0, 0},
-                                                  {0.6, 0},
-                                                  {0.6, 1},
-                                                  {1.2, 1},
-                                                  {1.2, 2},
-                                                  {0.6, 2},
-                                                  {1.2, 3},
-                                                  {-0.6, 3},
-                                                  {-0.6, 2},
-                                                  {-1.2, 2},
-                                                  {-1.2, 1},
-                                                  {-0.6, 1},
-                                                  {-0.6, 0},
-                                                  {-0.6, 0}},
-                                                 3);
+  const NurbsCurve c = curve_from_control_points(test::table_one(), 3);
   SpeedLimits limits;  // defaults: 0.3 m/s, 0.5 m/s^2, 1 m/s^2 lateral, 2 rad/s, 10 rad/s
   const ReferenceTable table = make_limited_profile(c, limits, 0.001);
   const auto& s = table.samples();

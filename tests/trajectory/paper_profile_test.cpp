@@ -7,6 +7,7 @@
 
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
+#include "table_one.hpp"
 
 namespace ddmr::trajectory {
 namespace {
@@ -48,21 +49,7 @@ TEST(PaperProfile, OmegaKeepsTheSignOfTheTurn) {
 }
 
 TEST(PaperProfile, TableIPeaksAtVmax) {
-  const NurbsCurve c = curve_from_control_points({{0, 0},
-                                                  {0.6, 0},
-                                                  {0.6, 1},
-                                                  {1.2, 1},
-                                                  {1.2, 2},
-                                                  {0.6, 2},
-                                                  {1.2, 3},
-                                                  {-0.6, 3},
-                                                  {-0.6, 2},
-                                                  {-1.2, 2},
-                                                  {-1.2, 1},
-                                                  {-0.6, 1},
-                                                  {-0.6, 0},
-                                                  {-0.6, 0}},
-                                                 3);
+  const NurbsCurve c = curve_from_control_points(test::table_one(), 3);
   const ReferenceTable table = make_paper_profile(c, 0.3, 0.001);
   double v_peak = 0.0;
   double omega_min = 0.0;
