@@ -60,13 +60,18 @@ uint32_t micros() {
 }
 
 // ---- UART0 (host) and UART1 (IMU): interrupt-driven rings ----
+// Power-of-two sizes: the index wrap is a mask. A `% 200` compiled to a 200-cycle division
+// inside the UDRE interrupt, which delayed the encoder interrupts past the next edge at
+// ~30 000 counts/s (found by the firmware-in-the-loop test, docs/protocol.md).
 template <uint8_t N>
 struct Ring {
+  static_assert((N & (N - 1)) == 0 && N >= 2, "a power of two");
+  static const uint8_t kMask = N - 1;
   volatile uint8_t data[N];
   volatile uint8_t head;
   volatile uint8_t tail;
   bool push(uint8_t b) {
-    const uint8_t next = static_cast<uint8_t>((head + 1) % N);
+    const uint8_t next = static_cast<uint8_t>((head + 1) & kMask);
     if (next == tail)
       return false;
     data[head] = b;
@@ -77,13 +82,14 @@ struct Ring {
     if (head == tail)
       return false;
     *b = data[tail];
-    tail = static_cast<uint8_t>((tail + 1) % N);
+    tail = static_cast<uint8_t>((tail + 1) & kMask);
     return true;
   }
+  uint8_t free_slots() const { return static_cast<uint8_t>((tail - head - 1) & kMask); }
 };
 
 Ring<128> g_rx0;
-Ring<200> g_tx0;
+Ring<128> g_tx0;
 Ring<64> g_rx1;
 
 ISR(USART0_RX_vect) {
@@ -120,7 +126,7 @@ bool send_bytes(const uint8_t* p, uint8_t n) {
   {
     uint8_t s = SREG;
     cli();
-    free_slots = static_cast<uint8_t>((g_tx0.tail + 200 - g_tx0.head - 1) % 200);
+    free_slots = g_tx0.free_slots();
     SREG = s;
   }
   if (free_slots < n)
@@ -145,12 +151,15 @@ void send_message(uint8_t type, const uint8_t* payload, uint8_t length) {
 QuadratureCounter g_left = {0, 0};
 QuadratureCounter g_right = {0, 0};
 
+// One read of the port: A and B from the same instant.
 ISR(INT4_vect) {
-  quadrature_step(g_left, PINE & _BV(PE4), PINE & _BV(PE5));
+  const uint8_t pins = PINE;
+  quadrature_step(g_left, pins & _BV(PE4), pins & _BV(PE5));
 }
 ISR(INT5_vect, ISR_ALIASOF(INT4_vect));
 ISR(INT0_vect) {
-  quadrature_step(g_right, PIND & _BV(PD0), PIND & _BV(PD1));
+  const uint8_t pins = PIND;
+  quadrature_step(g_right, pins & _BV(PD0), pins & _BV(PD1));
 }
 ISR(INT1_vect, ISR_ALIASOF(INT0_vect));
 

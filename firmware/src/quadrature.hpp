@@ -19,7 +19,15 @@ struct QuadratureCounter {
   uint8_t state;
 };
 
-inline void quadrature_step(QuadratureCounter& q, uint8_t a, uint8_t b) {
+#if defined(__GNUC__)
+#define DDMR_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define DDMR_ALWAYS_INLINE
+#endif
+
+/// Inlined into the encoder interrupts: a call would make them save every call-clobbered
+/// register, and their length is the latency the other wheel's edges see.
+inline DDMR_ALWAYS_INLINE void quadrature_step(QuadratureCounter& q, uint8_t a, uint8_t b) {
   const uint8_t next = static_cast<uint8_t>((a ? 2 : 0) | (b ? 1 : 0));
   q.count = q.count + kQuadratureStep[(q.state << 2) | next];
   q.state = next;

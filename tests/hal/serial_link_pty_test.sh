@@ -66,13 +66,18 @@ sed 's/^run:$/run:\n  max_outage_s: 60/' "$work/paper.yaml" >"$work/cycles.yaml"
 "$ddmr" run --config "$work/cycles.yaml" --quiet >"$work/run3.log" 2>"$work/run3.err" &
 pid=$!
 sleep 1.0
-fds_before=$(ls /proc/$pid/fd | wc -l)
+# Descriptors other than the port itself (which is open or not depending on where in its
+# cycle the emulator is), and never more than one port descriptor.
+other_fds() { ls -l /proc/$pid/fd 2>/dev/null | grep -c -v /dev/pts; }
+port_fds() { ls -l /proc/$pid/fd 2>/dev/null | grep -c /dev/pts; }
+fds_before=$(other_fds)
 for _ in $(seq 400); do
   [ "$(grep -c replugged "$work/emulator.log")" -ge 20 ] && break
   sleep 0.1
 done
 sleep 1.5  # let the last reconnect and handshake finish
-fds_after=$(ls /proc/$pid/fd 2>/dev/null | wc -l)
+fds_after=$(other_fds)
+ports_after=$(port_fds)
 kill -INT $pid
 wait $pid
 rc=$?
@@ -82,6 +87,7 @@ stop_emulator
 reconnects=$(sed -nE 's/^link .*reconnects ([0-9]+).*/\1/p' "$work/run3.log")
 [ "${reconnects:-0}" -ge 20 ] || fail "reconnects counted: ${reconnects:-none}"
 [ "$fds_before" -eq "$fds_after" ] || fail "file descriptors: $fds_before before, $fds_after after"
+[ "$ports_after" -le 1 ] || fail "$ports_after port descriptors open at once"
 echo "ok: 20 unplug/replug cycles, $reconnects reconnects, $fds_after descriptors before and after"
 
 # 4. A firmware that speaks another protocol version is refused with a clear error.

@@ -24,6 +24,7 @@
 #include "ddmr/protocol/frame.hpp"
 #include "ddmr/protocol/messages.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
+#include "support/pty_device.hpp"
 
 namespace {
 
@@ -57,45 +58,6 @@ struct Options {
   std::uint64_t seed = 1;
 };
 
-class Pty {
- public:
-  bool create(const std::string& link) {
-    master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-    if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) {
-      std::perror("ddmr-arduino-emulator: posix_openpt");
-      return false;
-    }
-    const char* name = ptsname(master_);
-    unlink(link.c_str());
-    if (symlink(name, link.c_str()) != 0) {
-      std::perror("ddmr-arduino-emulator: symlink");
-      return false;
-    }
-    link_ = link;
-    return true;
-  }
-  void destroy() {
-    if (master_ >= 0) {
-      close(master_);
-      master_ = -1;
-    }
-    if (!link_.empty()) {
-      unlink(link_.c_str());
-    }
-  }
-  /// True while the host holds the slave open (the master reports no hang-up).
-  bool connected() const {
-    pollfd p{master_, 0, 0};
-    poll(&p, 1, 0);
-    return (p.revents & POLLHUP) == 0;
-  }
-  int fd() const { return master_; }
-
- private:
-  int master_ = -1;
-  std::string link_;
-};
-
 class Emulator {
  public:
   explicit Emulator(const Options& o)
@@ -110,7 +72,7 @@ class Emulator {
   }
 
   int run() {
-    if (!pty_.create(opt_.link)) {
+    if (!pty_.create(opt_.link, "ddmr-arduino-emulator")) {
       return 1;
     }
     std::fprintf(stderr, "ddmr-arduino-emulator: listening on %s\n", opt_.link.c_str());
@@ -144,7 +106,7 @@ class Emulator {
         pty_.destroy();
         connected_ = false;
         rt::sleep_until_ns(now + static_cast<std::int64_t>(opt_.disconnect_for_s * 1e9));
-        if (!pty_.create(opt_.link)) {
+        if (!pty_.create(opt_.link, "ddmr-arduino-emulator")) {
           return 1;
         }
         std::fprintf(stderr, "ddmr-arduino-emulator: replugged\n");
@@ -345,7 +307,7 @@ class Emulator {
   Options opt_;
   std::mt19937_64 rng_;
   plant::RealisticPlant plant_;
-  Pty pty_;
+  testing::PtyDevice pty_;
   FrameDecoder decoder_;
   std::ofstream log_;
   std::ofstream latency_;

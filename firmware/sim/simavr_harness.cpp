@@ -1,0 +1,616 @@
+// SPDX-License-Identifier: GPL-3.0-or-later (this folder links simavr; see README.md)
+//
+// ddmr-simavr-harness: the production firmware ELF on a simulated ATmega2560 (simavr), with
+// the world around the board emulated: UART0 bridged to a pseudo-terminal that `ddmr run`
+// opens as its serial port, the SEN0386 IMU on UART1, and two motors with quadrature
+// encoders whose A/B edges are raised on the INT pins at their simulated times. The motors
+// are driven by what the firmware writes to its timer and port registers (OCR3A/OCR4A,
+// COM3A1/COM4A1, ICR3/ICR4, PORTA). The simulation is throttled to wall-clock time.
+//
+// On exit (SIGTERM, SIGINT or --duration-s) it writes --summary: the ground truth, the
+// firmware's counts against the model's, the command watchdog's timing, and link counters.
+
+#include <sched.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <deque>
+#include <fstream>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include <simavr/avr_extint.h>
+#include <simavr/avr_ioport.h>
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_elf.h>
+}
+
+#include "ddmr/protocol/frame.hpp"
+#include "ddmr/protocol/messages.hpp"
+#include "ddmr/rt/monotonic_clock.hpp"
+#include "support/pty_device.hpp"
+#include "wheel_model.hpp"
+#include "wt61_packets.hpp"
+
+namespace {
+
+using namespace ddmr;
+using namespace ddmr::firmware::sim;
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) {
+  g_stop = 1;
+}
+
+// ATmega2560 data-space addresses (avr-libc iomxx0_1.h: _SFR_IO8(x) is at x + 0x20).
+constexpr std::uint16_t kPortA = 0x22;
+constexpr std::uint16_t kPinD = 0x29;
+constexpr std::uint16_t kPinE = 0x2C;
+constexpr std::uint16_t kMcusr = 0x54;
+constexpr std::uint8_t kWdrf = 1u << 3;
+constexpr std::uint16_t kTccr1b = 0x81;
+constexpr std::uint16_t kTccr3a = 0x90;
+constexpr std::uint16_t kIcr3 = 0x96;
+constexpr std::uint16_t kOcr3a = 0x98;
+constexpr std::uint16_t kTccr4a = 0xA0;
+constexpr std::uint16_t kIcr4 = 0xA6;
+constexpr std::uint16_t kOcr4a = 0xA8;
+constexpr std::uint8_t kComA1 = 1u << 7;
+// Firmware pins (firmware/README.md): left A/B = PE4/PE5 (INT4/INT5), right A/B = PD0/PD1
+// (INT0/INT1), direction left PA0, right PA1 (high = reverse).
+constexpr int kLeftA = 4;
+constexpr int kLeftB = 5;
+constexpr int kRightA = 0;
+constexpr int kRightB = 1;
+
+constexpr std::uint32_t kCpuHz = 16'000'000;
+constexpr avr_cycle_count_t kModelStepCycles = 80;  // 5 us: edge times to 5 us
+constexpr avr_cycle_count_t kByteCycles = 1600;     // 100 us per byte into each UART
+constexpr avr_cycle_count_t kPollCycles = 16'000;   // 1 ms: pty, throttle
+
+struct Options {
+  std::string firmware;
+  std::string link;
+  std::string summary;
+  std::string pwm_log;
+  std::string trace;
+  double boot_s = 1.0;
+  double duration_s = 0.0;
+  double speed = 1.0;
+  double imu_rate_hz = 100.0;
+  int fifo_priority = 0;
+  MotorParams left{28.0, 0.04};
+  MotorParams right{27.0, 0.05};
+  double wheel_radius_m = 0.0475;
+  double wheel_separation_m = 0.3;
+  std::uint32_t counts_per_rev = 28000;
+};
+
+/// The wheel's edges since the last boot, to read the model's count at any recent cycle.
+class CountHistory {
+ public:
+  void reset(std::int64_t count) {
+    edges_.clear();
+    before_ = count;
+  }
+  void push(avr_cycle_count_t cycle, std::int64_t count) {
+    edges_.push_back({cycle, count});
+    while (edges_.size() > 1 && cycle - edges_.front().cycle > kCpuHz) {
+      before_ = edges_.front().count;
+      edges_.pop_front();
+    }
+  }
+  std::int64_t at(avr_cycle_count_t cycle) const {
+    auto it = std::upper_bound(edges_.begin(), edges_.end(), cycle,
+                               [](avr_cycle_count_t c, const Edge& e) { return c < e.cycle; });
+    return it == edges_.begin() ? before_ : std::prev(it)->count;
+  }
+
+ private:
+  struct Edge {
+    avr_cycle_count_t cycle;
+    std::int64_t count;
+  };
+  std::deque<Edge> edges_;
+  std::int64_t before_ = 0;
+};
+
+struct Wheel {
+  Wheel(const MotorParams& p, std::uint32_t cpr) : motor(p), encoder(cpr) {}
+  MotorModel motor;
+  QuadratureEncoder encoder;
+  CountHistory history;
+  std::int64_t base = 0;  // the model's count when the firmware started counting
+  long max_diff = 0;
+};
+
+class Harness {
+ public:
+  explicit Harness(const Options& o)
+      : opt_(o), left_(o.left, o.counts_per_rev), right_(o.right, o.counts_per_rev) {}
+
+  int run() {
+    if (!load()) {
+      return 1;
+    }
+    if (!pty_.create(opt_.link, "ddmr-simavr-harness")) {
+      return 1;
+    }
+    if (!opt_.pwm_log.empty()) {
+      pwm_log_.open(opt_.pwm_log);
+      pwm_log_ << "t_s,ocr3a,ocr4a,porta_dir\n";
+    }
+    std::fprintf(stderr, "ddmr-simavr-harness: %s on a simulated atmega2560, port %s\n",
+                 opt_.firmware.c_str(), opt_.link.c_str());
+    wall0_ns_ = rt::monotonic_ns();
+    cycle0_ = avr_->cycle;
+    avr_cycle_count_t next_model = avr_->cycle + kModelStepCycles;
+    avr_cycle_count_t next_poll = avr_->cycle + kPollCycles;
+    avr_cycle_count_t next_host_byte = avr_->cycle;
+    avr_cycle_count_t next_imu_byte = avr_->cycle;
+    const auto imu_period = static_cast<avr_cycle_count_t>(kCpuHz / opt_.imu_rate_hz);
+    avr_cycle_count_t next_imu_packet = avr_->cycle + imu_period;
+    if (!opt_.trace.empty()) {
+      trace_.open(opt_.trace);
+      trace_ << "t_s,duty_left,duty_right,speed_left_rad_s,speed_right_rad_s,counts_left,"
+                "counts_right,x_m,y_m,theta_rad\n";
+    }
+    avr_cycle_count_t next_trace = avr_->cycle;
+    int exit_code = 0;
+    while (!g_stop) {
+      if (avr_->cycle < hold_until_) {
+        avr_->cycle = std::min(hold_until_, next_model);  // in reset: the bootloader's time
+      } else {
+        if (avr_->pc == 0) {
+          on_boot();
+        }
+        const int state = avr_run(avr_);
+        if (state == cpu_Done || state == cpu_Crashed) {
+          std::fprintf(stderr, "ddmr-simavr-harness: the firmware %s at %.6f s\n",
+                       state == cpu_Done ? "stopped (sleep with interrupts off)" : "crashed",
+                       sim_s());
+          exit_code = state == cpu_Done ? 0 : 1;
+          break;
+        }
+        if (!timer1_started_ && avr_->data[kTccr1b] != 0) {
+          timer1_started_ = true;
+          timer1_start_cycle_ = avr_->cycle;
+          left_.base = left_.encoder.count();
+          right_.base = right_.encoder.count();
+        }
+      }
+      while (avr_->cycle >= next_model) {
+        model_step(static_cast<double>(kModelStepCycles) / kCpuHz);
+        next_model += kModelStepCycles;
+      }
+      if (avr_->cycle >= next_host_byte) {
+        next_host_byte = avr_->cycle + kByteCycles;
+        feed_host_byte();
+      }
+      if (avr_->cycle >= next_imu_byte) {
+        next_imu_byte = avr_->cycle + kByteCycles;
+        if (!imu_pending_.empty()) {
+          avr_raise_irq(uart1_in_, imu_pending_.front());
+          imu_pending_.pop_front();
+        }
+      }
+      if (avr_->cycle >= next_imu_packet) {
+        next_imu_packet += imu_period;
+        const double yaw_rate = opt_.wheel_radius_m *
+                                (right_.motor.speed_rad_s() - left_.motor.speed_rad_s()) /
+                                opt_.wheel_separation_m;
+        for (const auto& p : {wt61_rate_packet(yaw_rate), wt61_angle_packet(truth_.theta_rad)}) {
+          imu_pending_.insert(imu_pending_.end(), p.begin(), p.end());
+        }
+      }
+      if (trace_.is_open() && avr_->cycle >= next_trace) {
+        next_trace += kCpuHz / 100;
+        write_trace();
+      }
+      if (avr_->cycle >= next_poll) {
+        next_poll += kPollCycles;
+        poll_host();
+        throttle();
+        if (opt_.duration_s > 0.0 && sim_s() >= opt_.duration_s) {
+          break;
+        }
+      }
+    }
+    write_summary();
+    pty_.destroy();
+    return exit_code;
+  }
+
+ private:
+  bool load() {
+    elf_firmware_t f{};
+    if (elf_read_firmware(opt_.firmware.c_str(), &f) != 0) {
+      std::fprintf(stderr, "ddmr-simavr-harness: cannot read the ELF %s\n", opt_.firmware.c_str());
+      return false;
+    }
+    std::snprintf(f.mmcu, sizeof f.mmcu, "%s", "atmega2560");
+    f.frequency = kCpuHz;
+    avr_ = avr_make_mcu_by_name(f.mmcu);
+    if (avr_ == nullptr) {
+      return false;
+    }
+    avr_init(avr_);
+    avr_load_firmware(avr_, &f);
+    avr_->frequency = kCpuHz;
+    for (char u : {'0', '1'}) {
+      std::uint32_t flags = 0;  // no console echo of the binary stream, no poll sleeps
+      avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS(u), &flags);
+    }
+    uart0_in_ = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+    uart1_in_ = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('1'), UART_IRQ_INPUT);
+    avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT),
+                            &Harness::on_uart0_byte, this);
+    left_a_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('E'), kLeftA);
+    left_b_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('E'), kLeftB);
+    right_a_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), kRightA);
+    right_b_ = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), kRightB);
+    if (uart0_in_ == nullptr || uart1_in_ == nullptr || left_a_ == nullptr || right_a_ == nullptr) {
+      std::fprintf(stderr, "ddmr-simavr-harness: this simavr has no UART0/1 or ports D/E\n");
+      return false;
+    }
+    return true;
+  }
+
+  double sim_s() const { return static_cast<double>(avr_->cycle - cycle0_) / kCpuHz; }
+  double cycle_s(avr_cycle_count_t c) const { return static_cast<double>(c - cycle0_) / kCpuHz; }
+
+  /// Runs before the first instruction after any reset (power-on, the host's DTR, the AVR
+  /// watchdog): simavr's reset turns level-interrupt polling back on and clears the PIN
+  /// registers, which the encoders are still driving.
+  void on_boot() {
+    ++boots_;
+    if (avr_->data[kMcusr] & kWdrf) {
+      ++watchdog_resets_;
+      std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: watchdog reset\n", sim_s());
+    }
+    for (int i : {0, 1, 4, 5}) {
+      avr_extint_set_strict_lvl_trig(avr_, static_cast<std::uint8_t>(i), 0);
+    }
+    drive_encoder_pins(/*write_pin_registers=*/true);
+    timer1_started_ = false;
+    left_.history.reset(left_.encoder.count());
+    right_.history.reset(right_.encoder.count());
+    fw_decoder_.reset();
+  }
+
+  /// The encoders own these pins: declared external, so that the firmware's port writes
+  /// (pull-ups) do not drive them, with the levels of the model's channels.
+  void drive_encoder_pins(bool write_pin_registers) {
+    const auto bit = [](bool level, int pin) { return level ? (1u << pin) : 0u; };
+    const std::uint8_t e_mask = (1u << kLeftA) | (1u << kLeftB);
+    const std::uint8_t d_mask = (1u << kRightA) | (1u << kRightB);
+    const auto e_value =
+        static_cast<std::uint8_t>(bit(left_.encoder.a(), kLeftA) | bit(left_.encoder.b(), kLeftB));
+    const auto d_value = static_cast<std::uint8_t>(bit(right_.encoder.a(), kRightA) |
+                                                   bit(right_.encoder.b(), kRightB));
+    avr_ioport_external_t e{};
+    e.name = 'E';
+    e.mask = e_mask;
+    e.value = e_value;
+    avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('E'), &e);
+    avr_ioport_external_t d{};
+    d.name = 'D';
+    d.mask = d_mask;
+    d.value = d_value;
+    avr_ioctl(avr_, AVR_IOCTL_IOPORT_SET_EXTERNAL('D'), &d);
+    if (write_pin_registers) {
+      avr_->data[kPinE] = static_cast<std::uint8_t>((avr_->data[kPinE] & ~e_mask) | e_value);
+      avr_->data[kPinD] = static_cast<std::uint8_t>((avr_->data[kPinD] & ~d_mask) | d_value);
+    }
+  }
+
+  static std::uint16_t reg16(const avr_t* avr, std::uint16_t low) {
+    return static_cast<std::uint16_t>(avr->data[low] | (avr->data[low + 1] << 8));
+  }
+
+  /// Duty in [-1, 1] from fast PWM mode 14: OCR / ICR (TOP) while COMnA1 connects the pin,
+  /// the sign from the direction pin.
+  double duty(std::uint16_t tccra, std::uint16_t icr, std::uint16_t ocr, int dir_bit) const {
+    if ((avr_->data[tccra] & kComA1) == 0) {
+      return 0.0;
+    }
+    const std::uint16_t top = reg16(avr_, icr);
+    if (top == 0) {
+      return 0.0;
+    }
+    const double d = std::min<double>(reg16(avr_, ocr), top) / top;
+    return (avr_->data[kPortA] & (1u << dir_bit)) ? -d : d;
+  }
+
+  void model_step(double dt_s) {
+    const double duty_left = duty(kTccr3a, kIcr3, kOcr3a, 0);
+    const double duty_right = duty(kTccr4a, kIcr4, kOcr4a, 1);
+    log_pwm(duty_left, duty_right);
+    left_.motor.step(duty_left, dt_s);
+    right_.motor.step(duty_right, dt_s);
+    integrate_pose(truth_, left_.motor.speed_rad_s(), right_.motor.speed_rad_s(),
+                   opt_.wheel_radius_m, opt_.wheel_separation_m, dt_s);
+    const bool l = left_.encoder.step_towards(left_.motor.angle_rad());
+    const bool r = right_.encoder.step_towards(right_.motor.angle_rad());
+    if (!l && !r) {
+      return;
+    }
+    drive_encoder_pins(/*write_pin_registers=*/false);
+    if (l) {
+      avr_raise_irq(left_a_, left_.encoder.a());
+      avr_raise_irq(left_b_, left_.encoder.b());  // one of the two changed
+      left_.history.push(avr_->cycle, left_.encoder.count());
+    }
+    if (r) {
+      avr_raise_irq(right_a_, right_.encoder.a());
+      avr_raise_irq(right_b_, right_.encoder.b());
+      right_.history.push(avr_->cycle, right_.encoder.count());
+    }
+  }
+
+  void write_trace() {
+    trace_ << sim_s() << ',' << duty(kTccr3a, kIcr3, kOcr3a, 0) << ','
+           << duty(kTccr4a, kIcr4, kOcr4a, 1) << ',' << left_.motor.speed_rad_s() << ','
+           << right_.motor.speed_rad_s() << ',' << left_.encoder.count() - left_.base << ','
+           << right_.encoder.count() - right_.base << ',' << truth_.x_m << ',' << truth_.y_m << ','
+           << truth_.theta_rad << '\n';
+  }
+
+  void log_pwm(double duty_left, double duty_right) {
+    const std::uint16_t o3 = reg16(avr_, kOcr3a);
+    const std::uint16_t o4 = reg16(avr_, kOcr4a);
+    const std::uint8_t dir = avr_->data[kPortA] & 3u;
+    const bool zero = duty_left == 0.0 && duty_right == 0.0;
+    if (zero && !pwm_zero_) {
+      pwm_zero_since_ = avr_->cycle;
+    }
+    pwm_zero_ = zero;
+    if (o3 == last_ocr3a_ && o4 == last_ocr4a_ && dir == last_dir_) {
+      return;
+    }
+    last_ocr3a_ = o3;
+    last_ocr4a_ = o4;
+    last_dir_ = dir;
+    if (pwm_log_.is_open()) {
+      pwm_log_ << sim_s() << ',' << o3 << ',' << o4 << ',' << static_cast<int>(dir) << '\n';
+    }
+  }
+
+  /// One byte of the host's stream into UART0, paced slower than simavr's receiver drains
+  /// it (its FIFO would otherwise overflow: our firmware never polls UCSR0A, so the UART's
+  /// XON is never signalled). The harness decodes the stream too, to time the commands.
+  void feed_host_byte() {
+    if (host_pending_.empty()) {
+      return;
+    }
+    const std::uint8_t b = host_pending_.front();
+    host_pending_.pop_front();
+    avr_raise_irq(uart0_in_, b);
+    if (host_decoder_.feed(b) == protocol::kDecodeFrame &&
+        host_decoder_.frame().type == protocol::kMsgWheelCommand) {
+      ++commands_;
+      last_command_cycle_ = avr_->cycle;
+      wheel_speed_at_last_command_ =
+          std::max(std::fabs(left_.motor.speed_rad_s()), std::fabs(right_.motor.speed_rad_s()));
+    }
+  }
+
+  static void on_uart0_byte(avr_irq_t*, std::uint32_t value, void* param) {
+    static_cast<Harness*>(param)->from_firmware(static_cast<std::uint8_t>(value));
+  }
+
+  void from_firmware(std::uint8_t b) {
+    ++fw_bytes_;
+    if (connected_) {
+      to_host_.push_back(b);
+    } else {
+      ++dropped_bytes_;
+    }
+    if (fw_decoder_.feed(b) != protocol::kDecodeFrame) {
+      return;
+    }
+    const protocol::Frame& f = fw_decoder_.frame();
+    if (f.type == protocol::kMsgHello) {
+      protocol::HelloMsg h{};
+      if (protocol::unpack_hello(f.payload, f.length, &h)) {
+        ++hellos_;
+        hello_protocol_ = h.protocol_version;
+      }
+    } else if (f.type == protocol::kMsgSensorReport) {
+      protocol::SensorReportMsg r{};
+      if (protocol::unpack_sensor_report(f.payload, f.length, &r)) {
+        check_counts(r);
+      }
+    }
+  }
+
+  /// The report's counts against the model's at the instant the firmware read them: the
+  /// report's mcu_time_us runs on Timer1 from its start, 16 cycles per microsecond.
+  void check_counts(const protocol::SensorReportMsg& r) {
+    ++reports_;
+    fw_left_ = r.left_counts;
+    fw_right_ = r.right_counts;
+    if (r.status & protocol::kStatImuValid) {
+      const double e = std::remainder(r.imu_yaw_urad * 1e-6 - truth_.theta_rad, 2.0 * M_PI);
+      imu_max_error_rad_ = std::max(imu_max_error_rad_, std::fabs(e));
+    }
+    if (!timer1_started_) {
+      return;
+    }
+    const avr_cycle_count_t at = timer1_start_cycle_ + 16ull * r.mcu_time_us;
+    const long dl = static_cast<long>(r.left_counts - (left_.history.at(at) - left_.base));
+    const long dr = static_cast<long>(r.right_counts - (right_.history.at(at) - right_.base));
+    left_.max_diff = std::max(left_.max_diff, std::labs(dl));
+    right_.max_diff = std::max(right_.max_diff, std::labs(dr));
+    ++count_checks_;
+  }
+
+  void poll_host() {
+    const bool now_connected = pty_.connected();
+    if (now_connected && !connected_) {
+      // Opening the port toggles DTR: the Mega resets and its bootloader runs first.
+      std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: host opened the port (board reset)\n",
+                   sim_s());
+      avr_reset(avr_);
+      hold_until_ = avr_->cycle + static_cast<avr_cycle_count_t>(opt_.boot_s * kCpuHz);
+      host_pending_.clear();
+      host_decoder_.reset();
+      to_host_.clear();
+    } else if (!now_connected && connected_) {
+      std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: host closed the port\n", sim_s());
+    }
+    connected_ = now_connected;
+    std::uint8_t buf[256];
+    for (;;) {
+      const ssize_t n = read(pty_.fd(), buf, sizeof buf);
+      if (n <= 0) {
+        break;
+      }
+      host_bytes_ += static_cast<std::uint64_t>(n);
+      if (avr_->cycle >= hold_until_) {  // the bootloader ignores the application's bytes
+        host_pending_.insert(host_pending_.end(), buf, buf + n);
+      }
+    }
+    if (!to_host_.empty()) {
+      const ssize_t n = write(pty_.fd(), to_host_.data(), to_host_.size());
+      if (n < static_cast<ssize_t>(to_host_.size())) {
+        dropped_bytes_ += to_host_.size() - static_cast<std::size_t>(std::max<ssize_t>(n, 0));
+      }
+      to_host_.clear();
+    }
+  }
+
+  /// Never ahead of the wall clock (times --speed); behind it is reported as lag.
+  void throttle() {
+    if (opt_.speed <= 0.0) {
+      return;
+    }
+    const auto sim_ns = static_cast<std::int64_t>(sim_s() * 1e9 / opt_.speed);
+    const std::int64_t wall_ns = rt::monotonic_ns() - wall0_ns_;
+    if (sim_ns > wall_ns) {
+      rt::sleep_until_ns(wall0_ns_ + sim_ns);
+    } else {
+      max_lag_ns_ = std::max(max_lag_ns_, wall_ns - sim_ns);
+    }
+  }
+
+  void write_summary() {
+    if (opt_.summary.empty()) {
+      return;
+    }
+    std::ofstream s(opt_.summary);
+    s.precision(9);
+    const double pwm_zero_s = pwm_zero_ ? cycle_s(pwm_zero_since_) : -1.0;
+    s << "sim_time_s=" << sim_s() << "\nfirmware_boots=" << boots_
+      << "\nwatchdog_resets=" << watchdog_resets_ << "\nhellos=" << hellos_
+      << "\nhello_protocol=" << static_cast<int>(hello_protocol_) << "\nreports=" << reports_
+      << "\ncount_checks=" << count_checks_ << "\ncount_max_diff_left=" << left_.max_diff
+      << "\ncount_max_diff_right=" << right_.max_diff
+      << "\nmodel_counts_left=" << left_.encoder.count() - left_.base
+      << "\nmodel_counts_right=" << right_.encoder.count() - right_.base
+      << "\nfirmware_counts_left=" << fw_left_ << "\nfirmware_counts_right=" << fw_right_
+      << "\ntruth_x_m=" << truth_.x_m << "\ntruth_y_m=" << truth_.y_m
+      << "\ntruth_theta_rad=" << truth_.theta_rad << "\ncommands=" << commands_
+      << "\nlast_command_s=" << (commands_ > 0 ? cycle_s(last_command_cycle_) : -1.0)
+      << "\nwheel_speed_at_last_command_rad_s=" << wheel_speed_at_last_command_
+      << "\nimu_max_error_rad=" << imu_max_error_rad_ << "\npwm_zero_s=" << pwm_zero_s
+      << "\nmax_lag_ms=" << max_lag_ns_ * 1e-6 << "\nhost_bytes=" << host_bytes_
+      << "\nfirmware_bytes=" << fw_bytes_ << "\ndropped_bytes=" << dropped_bytes_
+      << "\nfirmware_frames_ok=" << fw_decoder_.counters().frames_ok
+      << "\nfirmware_crc_errors=" << fw_decoder_.counters().crc_errors << "\n";
+  }
+
+  Options opt_;
+  avr_t* avr_ = nullptr;
+  avr_irq_t* uart0_in_ = nullptr;
+  avr_irq_t* uart1_in_ = nullptr;
+  avr_irq_t* left_a_ = nullptr;
+  avr_irq_t* left_b_ = nullptr;
+  avr_irq_t* right_a_ = nullptr;
+  avr_irq_t* right_b_ = nullptr;
+  testing::PtyDevice pty_;
+  bool connected_ = false;
+  Wheel left_;
+  Wheel right_;
+  Pose2 truth_;
+  std::deque<std::uint8_t> host_pending_;
+  std::deque<std::uint8_t> imu_pending_;
+  std::vector<std::uint8_t> to_host_;
+  protocol::FrameDecoder host_decoder_;
+  protocol::FrameDecoder fw_decoder_;
+  std::ofstream pwm_log_;
+  std::ofstream trace_;
+  avr_cycle_count_t cycle0_ = 0;
+  avr_cycle_count_t hold_until_ = 0;
+  std::int64_t wall0_ns_ = 0;
+  std::int64_t max_lag_ns_ = 0;
+  bool timer1_started_ = false;
+  avr_cycle_count_t timer1_start_cycle_ = 0;
+  avr_cycle_count_t last_command_cycle_ = 0;
+  double wheel_speed_at_last_command_ = 0.0;
+  double imu_max_error_rad_ = 0.0;
+  bool pwm_zero_ = true;
+  avr_cycle_count_t pwm_zero_since_ = 0;
+  std::uint16_t last_ocr3a_ = 0xffff;
+  std::uint16_t last_ocr4a_ = 0xffff;
+  std::uint8_t last_dir_ = 0xff;
+  int boots_ = 0;
+  int watchdog_resets_ = 0;
+  int hellos_ = 0;
+  std::uint8_t hello_protocol_ = 0;
+  std::uint64_t reports_ = 0;
+  std::uint64_t count_checks_ = 0;
+  std::uint64_t commands_ = 0;
+  std::uint64_t host_bytes_ = 0;
+  std::uint64_t fw_bytes_ = 0;
+  std::uint64_t dropped_bytes_ = 0;
+  std::int32_t fw_left_ = 0;
+  std::int32_t fw_right_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ddmr-simavr-harness: the firmware ELF in simavr, its serial port on a pty"};
+  Options o;
+  app.add_option("--firmware", o.firmware, "The firmware ELF (atmega2560, 16 MHz)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--link", o.link, "Path of the symlink to the pty (the host's device)")
+      ->required();
+  app.add_option("--summary", o.summary, "Write key=value results here on exit");
+  app.add_option("--pwm-log", o.pwm_log, "CSV of every change of OCR3A, OCR4A, direction");
+  app.add_option("--trace", o.trace, "CSV at 100 Hz: duties, wheel speeds, counts, true pose");
+  app.add_option("--boot-s", o.boot_s, "Bootloader time after the host's reset");
+  app.add_option("--duration-s", o.duration_s, "Stop after this much simulated time");
+  app.add_option("--speed", o.speed, "Simulated seconds per wall second (0: unthrottled)");
+  app.add_option("--fifo-priority", o.fifo_priority,
+                 "SCHED_FIFO priority when permitted (0: none): an MCU does not wait for the OS");
+  app.add_option("--imu-rate-hz", o.imu_rate_hz, "SEN0386 output rate");
+  app.add_option("--left-no-load-rad-s", o.left.no_load_rad_s, "Left wheel speed at full duty");
+  app.add_option("--right-no-load-rad-s", o.right.no_load_rad_s, "Right wheel speed at full duty");
+  app.add_option("--left-tau-s", o.left.tau_s, "Left motor time constant");
+  app.add_option("--right-tau-s", o.right.tau_s, "Right motor time constant");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (o.fifo_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = o.fifo_priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      std::fprintf(stderr,
+                   "ddmr-simavr-harness: warning: SCHED_FIFO %d refused (%m); running "
+                   "at normal priority\n",
+                   o.fifo_priority);
+    }
+  }
+  return Harness(o).run();
+}
