@@ -62,7 +62,7 @@ uint32_t micros() {
 // ---- UART0 (host) and UART1 (IMU): interrupt-driven rings ----
 // Power-of-two sizes: the index wrap is a mask. A `% 200` compiled to a 200-cycle division
 // inside the UDRE interrupt, which delayed the encoder interrupts past the next edge at
-// ~30 000 counts/s (found by the firmware-in-the-loop test, docs/protocol.md).
+// ~30 000 counts/s (found by the firmware-in-the-loop test, docs/firmware-in-the-loop.md).
 template <uint8_t N>
 struct Ring {
   static_assert((N & (N - 1)) == 0 && N >= 2, "a power of two");
