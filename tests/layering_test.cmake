@@ -42,6 +42,16 @@ foreach(lib trajectory kinematics control plant estimation loop sim config hal r
     endforeach()
   endforeach()
 endforeach()
+# simavr is GPL-3.0: only the separate harness in firmware/sim may include it or its files.
+file(GLOB_RECURSE all_sources ${SRC}/app/*.[ch]pp ${SRC}/lib/*.[ch]pp ${SRC}/rt/*.[ch]pp
+     ${SRC}/tests/*.[ch]pp ${SRC}/bench/*.[ch]pp ${SRC}/firmware/src/*.[ch]pp)
+foreach(f ${all_sources})
+  file(STRINGS ${f} includes REGEX "^#include [<\"](simavr/|wheel_model\\.hpp|wt61_packets\\.hpp)")
+  if(includes)
+    list(APPEND failures "${f}: only firmware/sim (GPL-3.0) may include simavr or its headers")
+  endif()
+endforeach()
+
 if(failures)
   string(REPLACE ";" "\n" text "${failures}")
   message(FATAL_ERROR "layering violations:\n${text}")
