@@ -16,6 +16,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(DDMR_BUILD_TESTS "Build the unit and integration tests" ON)
+option(DDMR_BUILD_BENCH "Build the latency benchmarks (with the tests)" ON)
 option(DDMR_WERROR "Treat warnings as errors" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -53,7 +54,9 @@ add_subdirectory(app)
 if(DDMR_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  add_subdirectory(bench)  # uses the test fixtures (the emulated Arduino, the probe)
+  if(DDMR_BUILD_BENCH)
+    add_subdirectory(bench)  # uses the test fixtures (the emulated Arduino, the probe)
+  endif()
 endif()
 
 # Install (on the robot, configure with -DCMAKE_INSTALL_PREFIX=/usr so that the configs go
