@@ -3,3 +3,6 @@ target_link_libraries(ddmr PRIVATE ddmr_config ddmr_sim ddmr_runtime ddmr_teleme
 target_compile_definitions(ddmr PRIVATE
   DDMR_SOURCE_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/report.py"
   DDMR_INSTALLED_REPORT_SCRIPT="${CMAKE_INSTALL_PREFIX}/share/ddmr/report.py")
+# One translation unit: every command includes CLI11 (header-only, ~7 s to parse) and most
+# the libraries' headers; compiled together they cost one parse instead of seven.
+set_target_properties(ddmr PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -7,6 +7,7 @@ function(ddmr_add_test dir name)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ddmr_warnings)
   gtest_discover_tests(${name} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${dir}")
+  set_property(GLOBAL APPEND PROPERTY DDMR_UNIT_TESTS_${dir} ${name})
 endfunction()
 
 ddmr_add_test(trajectory nurbs_basis_test ddmr_trajectory)
@@ -98,3 +99,23 @@ ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)
 target_compile_definitions(tuner_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/report_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)
+
+# Build targets for the sanitizer and cross builds, which need the unit tests but not the
+# end-to-end tools (emulator, probe, simavr harness) or the benchmarks:
+#   unit_tests  every GoogleTest executable and the corpus replay (scripts/test, ASan)
+#   core_tests  those of the core and rt layers (scripts/test-arm64, under qemu)
+set(unit_dirs trajectory kinematics control plant estimation sim config rt runtime protocol
+              firmware hal telemetry tune)
+set(core_dirs trajectory kinematics control plant estimation sim config rt runtime protocol
+              firmware)
+add_custom_target(unit_tests)
+add_custom_target(core_tests)
+add_dependencies(unit_tests frame_decoder_corpus_replay)
+add_dependencies(core_tests frame_decoder_corpus_replay)
+foreach(d ${unit_dirs})
+  get_property(targets GLOBAL PROPERTY DDMR_UNIT_TESTS_${d})
+  add_dependencies(unit_tests ${targets})
+  if(d IN_LIST core_dirs)
+    add_dependencies(core_tests ${targets})
+  endif()
+endforeach()
