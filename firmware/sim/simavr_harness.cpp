@@ -180,12 +180,7 @@ class Harness {
           exit_code = state == cpu_Done ? 0 : 1;
           break;
         }
-        if (!timer1_started_ && avr_->data[kTccr1b] != 0) {
-          timer1_started_ = true;
-          timer1_start_cycle_ = avr_->cycle;
-          left_.base = left_.encoder.count();
-          right_.base = right_.encoder.count();
-        }
+        watch_timer1_start();
       }
       while (avr_->cycle >= next_model) {
         model_step(static_cast<double>(kModelStepCycles) / kCpuHz);
@@ -204,12 +199,7 @@ class Harness {
       }
       if (avr_->cycle >= next_imu_packet) {
         next_imu_packet += imu_period;
-        const double yaw_rate = opt_.wheel_radius_m *
-                                (right_.motor.speed_rad_s() - left_.motor.speed_rad_s()) /
-                                opt_.wheel_separation_m;
-        for (const auto& p : {wt61_rate_packet(yaw_rate), wt61_angle_packet(truth_.theta_rad)}) {
-          imu_pending_.insert(imu_pending_.end(), p.begin(), p.end());
-        }
+        queue_imu_packets();
       }
       if (trace_.is_open() && avr_->cycle >= next_trace) {
         next_trace += kCpuHz / 100;
@@ -284,6 +274,28 @@ class Harness {
     left_.history.reset(left_.encoder.count());
     right_.history.reset(right_.encoder.count());
     fw_decoder_.reset();
+  }
+
+  /// The firmware's clock (millis, micros) is Timer1 from the moment it is started; the
+  /// counts it reports are relative to the encoder state it read just after.
+  void watch_timer1_start() {
+    if (!timer1_started_ && avr_->data[kTccr1b] != 0) {
+      timer1_started_ = true;
+      timer1_start_cycle_ = avr_->cycle;
+      left_.base = left_.encoder.count();
+      right_.base = right_.encoder.count();
+    }
+  }
+
+  /// One rate (0x52) and one angle (0x53) packet from the ground truth, as the SEN0386
+  /// sends them at its output rate.
+  void queue_imu_packets() {
+    const double yaw_rate_rad_s = opt_.wheel_radius_m *
+                                  (right_.motor.speed_rad_s() - left_.motor.speed_rad_s()) /
+                                  opt_.wheel_separation_m;
+    for (const auto& p : {wt61_rate_packet(yaw_rate_rad_s), wt61_angle_packet(truth_.theta_rad)}) {
+      imu_pending_.insert(imu_pending_.end(), p.begin(), p.end());
+    }
   }
 
   /// The encoders own these pins: declared external, so that the firmware's port writes
