@@ -9,15 +9,8 @@ harness=$2
 elf=$3
 elf2=$4
 src=$5
-work=$(mktemp -d)
+source "$src/tests/support/shell_test.sh"
 harness_pid=""
-cleanup() { [ -n "$harness_pid" ] && kill "$harness_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*"
-  for f in "$work"/*.log "$work"/*.err "$work"/*.summary; do [ -f "$f" ] && { echo "--- $f"; tail -25 "$f"; }; done
-  exit 1
-}
 dev=$work/ttyACM0
 sed "s|DEVICE|$dev|" "$src/tests/data/fil-short.yaml" >"$work/short.yaml"
 # The MCU runs in wall-clock time: give it a real-time priority where that is permitted.
@@ -25,6 +18,7 @@ start_harness() {  # NAME ELF
   "$harness" --firmware "$2" --link "$dev" --boot-s 0.2 --fifo-priority 50 \
     --summary "$work/$1.summary" --pwm-log "$work/$1-pwm.csv" >"$work/$1-harness.log" 2>&1 &
   harness_pid=$!
+  bg_pids+=($harness_pid)
   for _ in $(seq 100); do [ -L "$dev" ] && return; sleep 0.02; done
   fail "the harness did not create $dev"
 }
@@ -36,7 +30,6 @@ stop_harness() {
   [ $rc -eq 0 ] || fail "the harness exited with $rc"
 }
 value() { sed -n "s/^$2=//p" "$work/$1.summary"; }  # SUMMARY KEY
-within() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a <= b) }'; }
 abs() { awk -v a="$1" 'BEGIN { print (a < 0 ? -a : a) }'; }
 
 # 1. The shortened paper trajectory (Table I, A1-A5), handshake, counts and final pose.

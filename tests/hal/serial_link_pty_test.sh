@@ -5,21 +5,15 @@ set -uo pipefail
 ddmr=$1
 emulator=$2
 src=$3
-work=$(mktemp -d)
+source "$src/tests/support/shell_test.sh"
 emu_pid=""
-cleanup() { [ -n "$emu_pid" ] && kill "$emu_pid" 2>/dev/null; wait 2>/dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() {
-  echo "FAIL: $*"
-  for f in "$work"/*.log "$work"/*.err; do [ -f "$f" ] && { echo "--- $f"; tail -20 "$f"; }; done
-  exit 1
-}
 dev=$work/ttyACM0
 short() { sed "s|DEVICE|$dev|" "$src/tests/data/pty-short.yaml" >"$work/short.yaml"; }
 paper() { sed "s|/tmp/ddmr-pty-demo/ttyACM0|$dev|" "$src/config/pty-demo.yaml" >"$work/paper.yaml"; }
 start_emulator() {
   "$emulator" --link "$dev" "$@" >"$work/emulator.log" 2>&1 &
   emu_pid=$!
+  bg_pids+=($emu_pid)
   for _ in $(seq 50); do [ -L "$dev" ] && return; sleep 0.02; done
   fail "the emulator did not create $dev"
 }
@@ -55,7 +49,7 @@ awk -F, -v s="$stall_at" 'NR > 1 && $1 > s && $3 == 0 && $4 == 0 { print $1 - s;
   "$work/commands2.csv" >"$work/zero_after"
 zero_after=$(cat "$work/zero_after")
 [ -n "$zero_after" ] || fail "no zero command after the stall"
-awk -v z="$zero_after" 'BEGIN { exit !(z <= 0.25) }' || fail "zero command $zero_after s after the stall"
+within "$zero_after" 0.25 || fail "zero command $zero_after s after the stall"
 awk -F, -v s="$stall_at" 'NR > 1 && $1 > s + 1.0 && ($3 != 0 || $4 != 0) { found = 1 } END { exit !found }' \
   "$work/commands2.csv" || fail "no motion commanded after the stall: no recovery"
 echo "ok: stall -> zero command after $zero_after s, fault counted, recovered"

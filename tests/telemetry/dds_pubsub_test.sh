@@ -8,16 +8,12 @@ ddmr=$1
 probe=$2
 src=$3
 domain=$((100 + $$ % 100))
-work=$(mktemp -d)
-pids=()
-cleanup() { for p in "${pids[@]}"; do kill -CONT "$p" 2>/dev/null; kill "$p" 2>/dev/null; done; wait 2>/dev/null; rm -rf "$work"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+source "$src/tests/support/shell_test.sh"
 echo "domain $domain"
 
 # 1 + 2. Two robots on one domain; the monitor filters one, and every value is as sent.
-"$probe" --domain $domain --robot alpha --duration-s 20 >"$work/alpha.log" 2>&1 & pids+=($!)
-"$probe" --domain $domain --robot beta --duration-s 20 >"$work/beta.log" 2>&1 & pids+=($!)
+"$probe" --domain $domain --robot alpha --duration-s 20 >"$work/alpha.log" 2>&1 & bg_pids+=($!)
+"$probe" --domain $domain --robot beta --duration-s 20 >"$work/beta.log" 2>&1 & bg_pids+=($!)
 "$ddmr" monitor --domain $domain --robot alpha --count 30 --timeout 15 --csv "$work/alpha.csv" \
   >"$work/mon_alpha.txt" 2>&1 || fail "monitor alpha: $(cat "$work/mon_alpha.txt")"
 grep -q "robot=beta" "$work/mon_alpha.txt" && fail "robot beta leaked into a monitor of alpha"
@@ -39,7 +35,7 @@ echo "ok: 30 samples of alpha as sent; beta kept apart"
 
 # 3. Events are transient-local: a monitor that joins after they were sent still gets them
 #    (within the 2 s its 100 state samples take: the history arrives after discovery).
-"$probe" --domain $domain --robot gamma --events 3 --duration-s 20 >"$work/gamma.log" 2>&1 & pids+=($!)
+"$probe" --domain $domain --robot gamma --events 3 --duration-s 20 >"$work/gamma.log" 2>&1 & bg_pids+=($!)
 sleep 2
 "$ddmr" monitor --domain $domain --robot gamma --count 100 --timeout 15 >"$work/mon_gamma.txt" 2>&1 ||
   fail "monitor gamma: $(cat "$work/mon_gamma.txt")"
@@ -59,7 +55,7 @@ echo "ok: $(cat "$work/silent.txt")"
 #    period at 1 kHz with the ROS 2 topics on: over >= 10^4 cycles, no cycle's own work
 #    exceeds the period. (Overruns from late wake-ups are reported, not asserted: this
 #    machine is a virtual machine.)
-"$ddmr" monitor --domain $domain --timeout 60 >/dev/null 2>&1 & stalled=$!; pids+=($stalled)
+"$ddmr" monitor --domain $domain --timeout 60 >/dev/null 2>&1 & stalled=$!; bg_pids+=($stalled)
 sleep 1
 kill -STOP $stalled
 sed -e "s/^run:$/telemetry:\n  domain_id: $domain\n  state_rate_hz: 1000\n  ros2_compat: true\nrun:/" \
