@@ -1,13 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The directories of the core and rt layers: their tests also run on the arm64 build.
+set(DDMR_CORE_TEST_DIRS trajectory kinematics control plant estimation sim config rt runtime
+                        protocol firmware)
+
 # ddmr_add_test(DIR NAME LIBS...): tests/DIR/NAME.cpp, one executable per concept.
 function(ddmr_add_test dir name)
   add_executable(${name} ${dir}/${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ddmr_warnings)
   gtest_discover_tests(${name} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${dir}")
-  set_property(GLOBAL APPEND PROPERTY DDMR_UNIT_TESTS_${dir} ${name})
+  set_property(GLOBAL APPEND PROPERTY DDMR_UNIT_TESTS ${name})
+  if(dir IN_LIST DDMR_CORE_TEST_DIRS)
+    set_property(GLOBAL APPEND PROPERTY DDMR_CORE_TESTS ${name})
+  endif()
 endfunction()
 
 ddmr_add_test(trajectory nurbs_basis_test ddmr_trajectory)
@@ -104,18 +111,9 @@ set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)
 # end-to-end tools (emulator, probe, simavr harness) or the benchmarks:
 #   unit_tests  every GoogleTest executable and the corpus replay (scripts/test, ASan)
 #   core_tests  those of the core and rt layers (scripts/test-arm64, under qemu)
-set(unit_dirs trajectory kinematics control plant estimation sim config rt runtime protocol
-              firmware hal telemetry tune)
-set(core_dirs trajectory kinematics control plant estimation sim config rt runtime protocol
-              firmware)
+get_property(unit_targets GLOBAL PROPERTY DDMR_UNIT_TESTS)
+get_property(core_targets GLOBAL PROPERTY DDMR_CORE_TESTS)
 add_custom_target(unit_tests)
+add_dependencies(unit_tests frame_decoder_corpus_replay ${unit_targets})
 add_custom_target(core_tests)
-add_dependencies(unit_tests frame_decoder_corpus_replay)
-add_dependencies(core_tests frame_decoder_corpus_replay)
-foreach(d ${unit_dirs})
-  get_property(targets GLOBAL PROPERTY DDMR_UNIT_TESTS_${d})
-  add_dependencies(unit_tests ${targets})
-  if(d IN_LIST core_dirs)
-    add_dependencies(core_tests ${targets})
-  endif()
-endforeach()
+add_dependencies(core_tests frame_decoder_corpus_replay ${core_targets})

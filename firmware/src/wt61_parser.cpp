@@ -8,8 +8,8 @@ int16_t le16(const uint8_t* p) {
   return static_cast<int16_t>(p[0] | (p[1] << 8));
 }
 
-// The products need 64 bits: long is 32 bits on the AVR, and 32767 * 3141593 is not
-// (the firmware-in-the-loop test found this; the host, with a 64-bit long, never could).
+// The products need 64 bits: long is 32 bits on the AVR, and 32767 * 3141593 does not fit
+// in 32 (the firmware-in-the-loop test found this; the host, with a 64-bit long, cannot).
 // 180 deg / 32768 in micro-radians: pi / 32768 * 1e6 = 95.8738 urad per count.
 int32_t angle_urad(int16_t raw) {
   return static_cast<int32_t>((static_cast<int64_t>(raw) * 3141593LL) / 32768LL);
