@@ -37,8 +37,11 @@ struct MonitorOptions {
 
 constexpr const char* kLinkNames[] = {"ok", "degraded", "lost"};
 constexpr const char* kStateNames[] = {"waiting", "tracking", "holding", "done", "fault"};
-constexpr const char* kEventNames[] = {"start", "completed", "stopped",
-                                       "fault", "link lost", "link restored"};
+constexpr const char* kEventNames[] = {"start",         "completed",     "stopped",
+                                       "fault",         "link lost",     "link restored",
+                                       "estimate lost", "board",         "link error"};
+constexpr std::size_t kEventCount = sizeof kEventNames / sizeof kEventNames[0];
+constexpr const char* kLinkStateNames[] = {"connecting", "awaiting HELLO", "active", "refused"};
 
 const char* name_of(const char* const* names, std::size_t n, unsigned v) {
   return v < n ? names[v] : "?";
@@ -58,7 +61,7 @@ void print_state_line(const telemetry::RobotState& s) {
 
 void print_event_line(const telemetry::Event& e) {
   std::printf("event robot=%s number=%u kind=%s text=\"%s\"\n", e.robot_id().c_str(), e.number(),
-              name_of(kEventNames, 6, e.kind()), e.text().c_str());
+              name_of(kEventNames, kEventCount, e.kind()), e.text().c_str());
 }
 
 void draw_live(const std::optional<telemetry::RobotState>& s,
@@ -101,10 +104,24 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
         static_cast<unsigned long long>(l->telemetry_drops()),
         static_cast<unsigned long long>(l->dds_drops()),
         static_cast<unsigned long long>(l->link_faults()));
+    std::printf("link       %s  board boot %08x  count epoch %08x  odometry epoch %u  crc %llu  "
+                "gaps %llu  reconnects %llu  restarts %llu\n",
+                name_of(kLinkStateNames, 4, l->link_state()), l->board_boot_id(),
+                l->board_count_epoch(), l->odometry_epoch(),
+                static_cast<unsigned long long>(l->crc_errors()),
+                static_cast<unsigned long long>(l->sequence_gaps()),
+                static_cast<unsigned long long>(l->reconnects()),
+                static_cast<unsigned long long>(l->board_restarts()));
+    if (l->link_error().c_str()[0] != '\0') {
+      std::printf("           last error: %s\n", l->link_error().c_str());
+    }
+    if (l->link_event().c_str()[0] != '\0') {
+      std::printf("           board: %s\n", l->link_event().c_str());
+    }
   }
   std::printf("\nevents\n");
   for (const auto& e : events) {
-    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, 6, e.kind()),
+    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, kEventCount, e.kind()),
                 e.text().c_str());
   }
   std::fflush(stdout);

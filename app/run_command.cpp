@@ -28,6 +28,20 @@ extern "C" void on_signal(int sig) {
   g_stop.store(true, std::memory_order_relaxed);
 }
 
+const char* sigabbrev(int sig) {
+  switch (sig) {
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    case SIGHUP:
+      return "SIGHUP";
+    case SIGQUIT:
+      return "SIGQUIT";
+  }
+  return "a signal";
+}
+
 void print_warning(const std::string& w) {
   std::fprintf(stderr,
                "ddmr run: warning: %s. Real-time guarantees are off; run as root or see "
@@ -70,11 +84,16 @@ int run(RunCliOptions opt) {
     }
     scenario.run.rate_hz = opt.scenario.rate_hz;
   }
+  // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
+  // flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an
+  // EPIPE on the next status line, not a SIGPIPE that would kill the run mid-command.
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
+    sigaction(sig, &sa, nullptr);
+  }
+  std::signal(SIGPIPE, SIG_IGN);
 
   std::unique_ptr<telemetry::DdsTelemetry> dds;
   int state_every_n = 1;
@@ -111,39 +130,74 @@ int run(RunCliOptions opt) {
     std::cerr << "ddmr run: error: " << e.what() << "\n";
     return kExitRuntime;
   }
-  std::printf("\n");
-  sim::print_summary(std::cout, out.summary);
-  std::cout.flush();
-  runtime::print_loop_report(stdout, out.loop);
-  std::printf("errors measured from   %s\n",
-              out.ground_truth ? "the simulated robot's ground truth"
-                               : "the estimate (this backend has no ground truth)");
-  std::printf("scheduling            %s, memory %s\n",
-              out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
-              out.memory_locked ? "locked" : "not locked");
+  // With stdout closed the summary still reaches the operator, on stderr.
+  std::FILE* out_file = out.status_output_failed ? stderr : stdout;
+  std::ostream& out_stream = out.status_output_failed ? std::cerr : std::cout;
+  if (out.state == runtime::RunState::kFault && out.fault == runtime::Fault::kEstimateLost) {
+    char what[96];
+    std::snprintf(what, sizeof what, "the estimate, lost at t = %.2f s (errors after it unknown)",
+                  out.estimate_lost_at_s);
+    out.summary.measured_against = what;
+  } else {
+    out.summary.measured_against = out.ground_truth
+                                       ? "the simulated robot's ground truth"
+                                       : "the estimate (this backend has no ground truth)";
+  }
+  std::fprintf(out_file, "\n");
+  std::fflush(out_file);
+  sim::print_summary(out_stream, out.summary);
+  out_stream.flush();
+  runtime::print_loop_report(out_file, out.loop);
+  const hal::LinkStatus& ls = out.link_status;
+  if (ls.last_event[0] != '\0') {
+    std::fprintf(out_file, "board                 %s\n", ls.last_event);
+  }
+  std::fprintf(out_file, "scheduling            %s, memory %s\n",
+               out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
+               out.memory_locked ? "locked" : "not locked");
   if (!opt.summary_json_path.empty()) {
     std::ofstream json(opt.summary_json_path);
     sim::write_summary_json(json, out.summary);
   }
   if (out.state == runtime::RunState::kFault) {
-    std::fprintf(stderr, "ddmr run: fault: %s; the motors were commanded to zero\n",
-                 out.fault == runtime::Fault::kLinkLost
-                     ? "sensor link lost and not back within run.max_outage_s"
-                     : "no sensor frame at start");
+    if (out.fault == runtime::Fault::kEstimateLost) {
+      std::fprintf(stderr,
+                   "ddmr run: fault: estimate lost at t = %.2f s: %s; the motors were commanded "
+                   "to zero and the run stopped\n",
+                   out.estimate_lost_at_s,
+                   ls.odometry_break[0] != '\0' ? ls.odometry_break
+                                                : "the board's encoder counts broke");
+    } else if (out.fault == runtime::Fault::kLinkRefused) {
+      std::fprintf(stderr, "ddmr run: fault: the board was refused: %s; the motors were stopped\n",
+                   ls.last_error);
+    } else {
+      std::fprintf(stderr, "ddmr run: fault: %s; the motors were commanded to zero\n",
+                   runtime::describe(out.fault));
+    }
+    std::fprintf(out_file, "result                fault: %s\n", runtime::describe(out.fault));
     return finish_run(opt, kExitRuntime);
   }
   if (out.stopped_by_request) {
     const int sig = g_signal.load();
+    if (sig == 0 && out.status_output_failed) {
+      std::fprintf(stderr,
+                   "ddmr run: stdout was closed (EPIPE): stopped safely before the end of the "
+                   "trajectory\n");
+      return finish_run(opt, 128 + SIGPIPE);
+    }
     std::fprintf(stderr, "ddmr run: stopped by %s before the end of the trajectory\n",
-                 sig == SIGTERM ? "SIGTERM" : "SIGINT");
+                 sig == 0 ? "SIGINT" : sigabbrev(sig));
     return finish_run(opt, 128 + (sig == 0 ? SIGINT : sig));
   }
   if (out.loop.link_faults > 0) {
-    std::printf("result                completed after %llu link losses (recovered)\n",
-                static_cast<unsigned long long>(out.loop.link_faults));
+    std::fprintf(out_file,
+                 "result                completed after %llu link losses (recovered; the "
+                 "odometry was continuous across %s)\n",
+                 static_cast<unsigned long long>(out.loop.link_faults),
+                 out.loop.link_faults == 1 ? "it" : "them");
     return finish_run(opt, kExitRecoveredFault);
   }
-  std::printf("result                completed\n");
+  std::fprintf(out_file, "result                completed\n");
   return finish_run(opt, kExitOk);
 }
 

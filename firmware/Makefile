@@ -1,11 +1,12 @@
 # ddmr firmware for the Arduino Mega 2560. Needs Debian's gcc-avr, binutils-avr, avr-libc.
 #   make -C firmware                 -> build/firmware/ddmr-firmware.{elf,hex}, prints the size
-#   make -C firmware PROTOCOL=2      -> a deliberately incompatible image (for tests)
+#   make -C firmware PROTOCOL=1      -> a deliberately incompatible image (for tests); the
+#                                       default is lib/protocol's kProtocolVersion (2)
 #   make -C firmware flash PORT=/dev/ttyACM0   (needs avrdude)
 MCU      := atmega2560
 F_CPU    := 16000000UL
 BAUD     ?= 115200UL
-PROTOCOL ?= 1
+PROTOCOL ?=
 OUT      ?= ../build/firmware
 NAME     ?= ddmr-firmware
 CXX      := avr-g++
@@ -14,7 +15,7 @@ SIZE     := avr-size
 
 SOURCES  := src/main.cpp src/wt61_parser.cpp $(wildcard ../lib/protocol/src/*.cpp)
 CXXFLAGS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DDDMR_UART_BAUD=$(BAUD) \
-            -DDDMR_PROTOCOL_VERSION=$(PROTOCOL) -Os -std=gnu++11 -Wall -Wextra -Werror \
+            $(if $(PROTOCOL),-DDDMR_PROTOCOL_VERSION=$(PROTOCOL)) -Os -std=gnu++11 -Wall -Wextra -Werror \
             -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections \
             -fdata-sections -I../lib/protocol/include -Isrc
 LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections

@@ -10,8 +10,11 @@ ddmr_add_library(ddmr_sim sim ddmr_loop ddmr_plant)
 ddmr_add_library(ddmr_config config ddmr_sim yaml-cpp)
 # The wire protocol, shared with the firmware (C-compatible C++11, no dependencies).
 ddmr_add_library(ddmr_protocol protocol)
+# The host's session state machine (C++20, host only: the firmware builds protocol/src).
+add_library(ddmr_protocol_host STATIC ${CMAKE_CURRENT_SOURCE_DIR}/protocol/host/host_session.cpp)
+target_link_libraries(ddmr_protocol_host PUBLIC ddmr_protocol PRIVATE ddmr_warnings)
 # Edge: the hardware abstraction layer (the simulated backend runs the realistic plant).
-ddmr_add_library(ddmr_hal hal ddmr_kinematics ddmr_plant ddmr_rt ddmr_protocol)
+ddmr_add_library(ddmr_hal hal ddmr_kinematics ddmr_plant ddmr_rt ddmr_protocol ddmr_protocol_host)
 # The real-time app's threads: wires rt, the HAL and the control loop.
 ddmr_add_library(ddmr_runtime runtime ddmr_hal ddmr_loop ddmr_sim ddmr_rt)
 

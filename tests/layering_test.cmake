@@ -10,6 +10,9 @@ set(allowed_sim "ddmr/sim;ddmr/loop;ddmr/control;ddmr/estimation;ddmr/kinematics
 set(allowed_hal "ddmr/hal;ddmr/kinematics;ddmr/plant;ddmr/rt;ddmr/protocol;fcntl.h;poll.h;termios.h;unistd.h;sys/")
 # The protocol is compiled by avr-gcc too: C headers only.
 set(allowed_protocol "ddmr/protocol;stdint.h;stddef.h;string.h")
+# protocol/host (the host's session state machine, C++20) is never built for the AVR: the
+# standard C++ headers are fine there, but nothing above the protocol.
+set(allowed_protocol_host "ddmr/protocol;cstddef;cstdint;cstdio;cstring")
 set(allowed_runtime "ddmr/runtime;ddmr/hal;ddmr/rt;ddmr/loop;ddmr/sim;ddmr/control;ddmr/estimation;ddmr/kinematics;ddmr/trajectory;unistd.h")
 set(allowed_rt "ddmr/rt;pthread.h;sched.h;alloca.h;fcntl.h;sys/;unistd.h;malloc.h")
 set(allowed_telemetry "ddmr/telemetry;ddmr/runtime;ddmr/hal;ddmr/sim;ddmr/loop;ddmr/control;ddmr/estimation;ddmr/kinematics;ddmr/trajectory;ddmr/rt;fastdds/;time.h")
@@ -17,9 +20,17 @@ set(allowed_tune "ddmr/tune;ddmr/sim;ddmr/control;ddmr/loop;ddmr/estimation;ddmr
 set(allowed_config "ddmr/config;ddmr/sim;ddmr/control;ddmr/trajectory;ddmr/kinematics;ddmr/plant;ddmr/estimation;yaml-cpp;yaml_map_reader;Eigen")
 
 set(failures "")
-foreach(lib trajectory kinematics control plant estimation loop sim config hal runtime rt protocol telemetry tune)
+foreach(lib trajectory kinematics control plant estimation loop sim config hal runtime rt protocol
+            protocol_host telemetry tune)
   if(lib STREQUAL "rt")
     file(GLOB_RECURSE files ${SRC}/rt/*.hpp ${SRC}/rt/*.cpp)
+  elseif(lib STREQUAL "protocol")
+    # What avr-gcc builds: src/ and every header but the host session's.
+    file(GLOB_RECURSE files ${SRC}/lib/protocol/src/*.cpp ${SRC}/lib/protocol/include/*.hpp)
+    list(FILTER files EXCLUDE REGEX "host_session\\.hpp$")
+  elseif(lib STREQUAL "protocol_host")
+    file(GLOB_RECURSE files ${SRC}/lib/protocol/host/*.cpp
+         ${SRC}/lib/protocol/include/ddmr/protocol/host_session.hpp)
   else()
     file(GLOB_RECURSE files ${SRC}/lib/${lib}/*.hpp ${SRC}/lib/${lib}/*.cpp)
   endif()
@@ -27,7 +38,7 @@ foreach(lib trajectory kinematics control plant estimation loop sim config hal r
     file(STRINGS ${f} includes REGEX "^#include [<\"]")
     foreach(inc ${includes})
       string(REGEX REPLACE "^#include [<\"]([^>\"]+)[>\"].*" "\\1" path "${inc}")
-      if(NOT path MATCHES "/" AND NOT path MATCHES "\\.h" AND NOT lib STREQUAL "protocol")
+      if(NOT path MATCHES "/" AND NOT path MATCHES "\\.h" AND NOT lib MATCHES "^protocol")
         continue()  # the C++ standard library (<vector>, <cmath>, ...)
       endif()
       set(ok FALSE)

@@ -12,10 +12,12 @@ find_library(DDMR_LIBELF elf)
 
 set(fil_test firmware.in_the_loop)
 if(NOT (SIMAVR_FOUND AND DDMR_LIBELF AND DDMR_AVR_GXX AND DDMR_MAKE))
-  add_test(NAME ${fil_test}
-           COMMAND sh -c "echo 'SKIPPED: firmware in the loop needs simavr, libsimavr-dev, \
+  foreach(t ${fil_test} firmware.resets)
+    add_test(NAME ${t}
+             COMMAND sh -c "echo 'SKIPPED: firmware in the loop needs simavr, libsimavr-dev, \
 libelf-dev and gcc-avr/avr-libc (scripts/install-deps installs them)'; exit 77")
-  set_tests_properties(${fil_test} PROPERTIES SKIP_RETURN_CODE 77 LABELS firmware)
+    set_tests_properties(${t} PROPERTIES SKIP_RETURN_CODE 77 LABELS firmware)
+  endforeach()
   return()
 endif()
 
@@ -36,18 +38,26 @@ add_custom_command(
   DEPENDS ${fw_sources}
   COMMENT "Firmware image for simavr")
 add_custom_command(
-  OUTPUT ${fw_dir}/ddmr-firmware-protocol2.elf
+  OUTPUT ${fw_dir}/ddmr-firmware-protocol1.elf
   COMMAND ${DDMR_MAKE} -C ${PROJECT_SOURCE_DIR}/firmware --no-print-directory OUT=${fw_dir}
-          PROTOCOL=2 NAME=ddmr-firmware-protocol2
+          PROTOCOL=1 NAME=ddmr-firmware-protocol1
   DEPENDS ${fw_sources}
-  COMMENT "Firmware image speaking protocol 2 (for the version-check test)")
+  COMMENT "Firmware image speaking protocol 1 (for the version-check test)")
 add_custom_target(ddmr_firmware_images ALL DEPENDS ${fw_dir}/ddmr-firmware.elf
-                                                   ${fw_dir}/ddmr-firmware-protocol2.elf)
+                                                   ${fw_dir}/ddmr-firmware-protocol1.elf)
 
 add_test(NAME ${fil_test}
          COMMAND ${PROJECT_SOURCE_DIR}/tests/firmware/firmware_in_the_loop_test.sh
                  $<TARGET_FILE:ddmr> $<TARGET_FILE:ddmr-simavr-harness>
-                 ${fw_dir}/ddmr-firmware.elf ${fw_dir}/ddmr-firmware-protocol2.elf
+                 ${fw_dir}/ddmr-firmware.elf ${fw_dir}/ddmr-firmware-protocol1.elf
                  ${PROJECT_SOURCE_DIR})
 # Alone: the simulated MCU keeps wall-clock time only with a core to itself.
 set_tests_properties(${fil_test} PROPERTIES TIMEOUT 180 LABELS firmware RUN_SERIAL TRUE)
+
+# Resets of the firmware in simavr, without a host (unthrottled): what HELLO says and the
+# counts do across external, watchdog and power-on resets.
+add_test(NAME firmware.resets
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/firmware/firmware_reset_test.sh
+                 $<TARGET_FILE:ddmr-simavr-harness> ${fw_dir}/ddmr-firmware.elf
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(firmware.resets PROPERTIES TIMEOUT 120 LABELS firmware)

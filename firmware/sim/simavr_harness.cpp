@@ -7,8 +7,16 @@
 // are driven by what the firmware writes to its timer and port registers (OCR3A/OCR4A,
 // COM3A1/COM4A1, ICR3/ICR4, PORTA). The simulation is throttled to wall-clock time.
 //
+// Resets as on the board: opening the port is an external reset (DTR); --reset KIND@T adds
+// external, watchdog and power-on resets at simulated times. SRAM is kept across all but a
+// power-on, which fills it with noise (simavr's avr_reset() leaves SRAM as it is and clears
+// the I/O registers; the harness sets MCUSR as the AVR would). --stk500v2 adds what the
+// Mega's stock bootloader does to the application: MCUSR cleared, its own SRAM overwritten.
+// Without a host, --drive makes the harness send WHEEL_COMMANDs itself.
+//
 // On exit (SIGTERM, SIGINT or --duration-s) it writes --summary: the ground truth, the
-// firmware's counts against the model's, the command watchdog's timing, and link counters.
+// firmware's counts against the model's, each boot's HELLO and counts, the command
+// watchdog's timing, and link counters.
 
 #include <sched.h>
 #include <unistd.h>
@@ -22,6 +30,7 @@
 #include <cstdio>
 #include <deque>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -55,7 +64,10 @@ constexpr std::uint16_t kPortA = 0x22;
 constexpr std::uint16_t kPinD = 0x29;
 constexpr std::uint16_t kPinE = 0x2C;
 constexpr std::uint16_t kMcusr = 0x54;
+constexpr std::uint8_t kPorf = 1u << 0;
+constexpr std::uint8_t kExtrf = 1u << 1;
 constexpr std::uint8_t kWdrf = 1u << 3;
+constexpr std::uint16_t kSramStart = 0x200;
 constexpr std::uint16_t kTccr1b = 0x81;
 constexpr std::uint16_t kTccr3a = 0x90;
 constexpr std::uint16_t kIcr3 = 0x96;
@@ -76,6 +88,19 @@ constexpr avr_cycle_count_t kModelStepCycles = 80;  // 5 us: edge times to 5 us
 constexpr avr_cycle_count_t kByteCycles = 1600;     // 100 us per byte into each UART
 constexpr avr_cycle_count_t kPollCycles = 16'000;   // 1 ms: pty, throttle
 
+/// A reset the harness applies at a simulated time (--reset KIND@T).
+struct ResetEvent {
+  std::string kind;  // external, watchdog, power-on
+  double at_s = 0.0;
+};
+
+/// Wheel commands the harness sends itself, without a host (--drive MRAD_S@FROM:TO).
+struct DriveInterval {
+  std::int32_t mrad_s = 0;
+  double from_s = 0.0;
+  double to_s = 0.0;
+};
+
 struct Options {
   std::string firmware;
   std::string link;
@@ -92,6 +117,11 @@ struct Options {
   double wheel_radius_m = 0.0475;
   double wheel_separation_m = 0.3;
   std::uint32_t counts_per_rev = 28000;
+  std::vector<ResetEvent> resets;
+  bool stk500v2 = false;
+  std::uint32_t sram_seed = 0;  // 0: from std::random_device
+  std::vector<DriveInterval> drives;
+  std::vector<double> hello_requests_s;
 };
 
 /// The wheel's edges since the last boot, to read the model's count at any recent cycle.
@@ -128,8 +158,25 @@ struct Wheel {
   MotorModel motor;
   QuadratureEncoder encoder;
   CountHistory history;
-  std::int64_t base = 0;  // the model's count when the firmware started counting
+  std::int64_t base = 0;  // the model's count at which the firmware's count would read 0
+  std::int64_t base_before_reset = 0;
+  std::int64_t count_at_reset = 0;  // the model's, at the reset instant
+  std::int64_t count_at_start = 0;  // the model's, when the firmware started counting
   long max_diff = 0;
+};
+
+/// One start of the firmware: how it was reset, and what its HELLO and counts said.
+struct Boot {
+  std::string kind;
+  double reset_s = 0.0;
+  bool have_counts_before = false;
+  std::int32_t counts_before[2] = {0, 0};  // the last report before the reset
+  bool have_hello = false;
+  protocol::HelloMsg hello{};
+  std::uint16_t hello_sequence = 0;
+  bool have_first_counts = false;
+  std::int32_t first_counts[2] = {0, 0};  // the first report after the HELLO
+  std::int64_t missed_edges[2] = {0, 0};  // the model's edges while the firmware was down
 };
 
 class Harness {
@@ -207,6 +254,8 @@ class Harness {
       }
       if (avr_->cycle >= next_poll) {
         next_poll += kPollCycles;
+        apply_scheduled_resets();
+        drive();
         poll_host();
         throttle();
         if (opt_.duration_s > 0.0 && sim_s() >= opt_.duration_s) {
@@ -235,6 +284,14 @@ class Harness {
     avr_init(avr_);
     avr_load_firmware(avr_, &f);
     avr_->frequency = kCpuHz;
+    std::uint32_t seed = opt_.sram_seed;
+    if (seed == 0) {
+      seed = std::random_device{}();
+    }
+    std::fprintf(stderr, "ddmr-simavr-harness: SRAM noise seed %u (--sram-seed)\n", seed);
+    noise_.seed(seed);
+    begin_reset("power-on", kPorf);
+    fill_noise(kSramStart, avr_->ramend);
     for (char u : {'0', '1'}) {
       std::uint32_t flags = 0;  // no console echo of the binary stream, no poll sleeps
       avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS(u), &flags);
@@ -257,15 +314,118 @@ class Harness {
   double sim_s() const { return static_cast<double>(avr_->cycle - cycle0_) / kCpuHz; }
   double cycle_s(avr_cycle_count_t c) const { return static_cast<double>(c - cycle0_) / kCpuHz; }
 
+  void fill_noise(std::uint16_t from, std::uint16_t to) {
+    for (std::uint32_t a = from; a <= to; ++a) {
+      avr_->data[a] = static_cast<std::uint8_t>(noise_());
+    }
+  }
+
+  /// The instant of a reset: what the model and the firmware's last report said then.
+  void begin_reset(const char* kind, std::uint8_t mcusr) {
+    Boot b;
+    b.kind = kind;
+    b.reset_s = sim_s();
+    b.have_counts_before = reports_since_boot_ > 0;
+    b.counts_before[0] = fw_left_;
+    b.counts_before[1] = fw_right_;
+    boots_.push_back(b);
+    for (Wheel* w : {&left_, &right_}) {
+      w->base_before_reset = w->base;
+      w->count_at_reset = w->encoder.count();
+    }
+    reset_pending_ = true;
+    pending_mcusr_ = mcusr;
+  }
+
+  /// A reset the harness causes: the MCU's I/O is reset and SRAM kept (simavr's
+  /// avr_reset()), except at a power-on, after which SRAM is noise. The MCU then waits
+  /// `hold_s` (the bootloader) before the firmware's first instruction.
+  void reset_mcu(const char* kind, std::uint8_t mcusr, bool power_loss, double hold_s) {
+    std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: %s reset\n", sim_s(), kind);
+    begin_reset(kind, mcusr);
+    avr_reset(avr_);
+    if (power_loss) {
+      fill_noise(kSramStart, avr_->ramend);
+      imu_yaw_zero_rad_ = truth_.theta_rad;  // the IMU is powered by the board
+    }
+    hold_until_ = avr_->cycle + static_cast<avr_cycle_count_t>(hold_s * kCpuHz);
+    host_pending_.clear();
+    host_decoder_.reset();
+  }
+
+  void apply_scheduled_resets() {
+    while (next_reset_ < opt_.resets.size() && sim_s() >= opt_.resets[next_reset_].at_s) {
+      const std::string& kind = opt_.resets[next_reset_++].kind;
+      if (kind == "external") {
+        reset_mcu("external", kExtrf, false, opt_.boot_s);
+      } else if (kind == "watchdog") {
+        // The stk500v2 bootloader starts the application at once after a watchdog reset.
+        reset_mcu("watchdog", kWdrf, false, 0.0);
+      } else {
+        reset_mcu("power-on", kPorf, true, opt_.boot_s);
+      }
+    }
+  }
+
+  /// Without a host, one frame as a host sends it: numbered from 0 after each HELLO.
+  void send_as_host(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length) {
+    std::uint8_t wire[protocol::kMaxWireFrame];
+    const std::size_t n =
+        protocol::encode_frame(type, drive_sequence_++, payload, length, wire, sizeof wire);
+    host_pending_.insert(host_pending_.end(), wire, wire + n);
+  }
+
+  /// Without a host: WHEEL_COMMANDs at 50 Hz from the harness in each --drive interval, and
+  /// a HELLO_REQUEST at each --hello-request time.
+  void drive() {
+    if (connected_ || avr_->cycle < hold_until_ || !hello_this_boot_) {
+      return;
+    }
+    const double t = sim_s();
+    if (next_hello_request_ < opt_.hello_requests_s.size() &&
+        t >= opt_.hello_requests_s[next_hello_request_]) {
+      ++next_hello_request_;
+      send_as_host(protocol::kMsgHelloRequest, nullptr, 0);
+    }
+    if (avr_->cycle < next_drive_) {
+      return;
+    }
+    const auto d =
+        std::find_if(opt_.drives.begin(), opt_.drives.end(),
+                     [t](const DriveInterval& i) { return t >= i.from_s && t < i.to_s; });
+    if (d == opt_.drives.end()) {
+      return;
+    }
+    next_drive_ = avr_->cycle + kCpuHz / 50;
+    protocol::WheelCommandMsg c{d->mrad_s, d->mrad_s};
+    std::uint8_t payload[protocol::kWheelCommandBytes];
+    send_as_host(protocol::kMsgWheelCommand, payload, protocol::pack_wheel_command(c, payload));
+  }
+
   /// Runs before the first instruction after any reset (power-on, the host's DTR, the AVR
-  /// watchdog): simavr's reset turns level-interrupt polling back on and clears the PIN
-  /// registers, which the encoders are still driving.
+  /// watchdog, --reset): simavr's reset turns level-interrupt polling back on and clears the
+  /// PIN registers, which the encoders are still driving. MCUSR is set as the reset (and
+  /// the bootloader, with --stk500v2) leaves it.
   void on_boot() {
-    ++boots_;
-    if (avr_->data[kMcusr] & kWdrf) {
+    if (!reset_pending_) {
+      // simavr's own watchdog reset: it keeps SRAM and sets WDRF.
+      begin_reset("watchdog (firmware hung)", avr_->data[kMcusr]);
       ++watchdog_resets_;
       std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: watchdog reset\n", sim_s());
     }
+    reset_pending_ = false;
+    avr_->data[kMcusr] = pending_mcusr_;
+    if (opt_.stk500v2) {
+      // Arduino's stk500boot.c: reads MCUSR into a local, clears it, and does not pass it
+      // on; its globals are the first bytes of SRAM, its stack (with a 285-byte message
+      // buffer) the top 512.
+      avr_->data[kMcusr] = 0;
+      fill_noise(kSramStart, kSramStart + 0x1F);
+      fill_noise(static_cast<std::uint16_t>(avr_->ramend - 511), avr_->ramend);
+    }
+    hello_this_boot_ = false;
+    reports_since_boot_ = 0;
+    have_sequence_ = false;
     for (int i : {0, 1, 4, 5}) {
       avr_extint_set_strict_lvl_trig(avr_, static_cast<std::uint8_t>(i), 0);
     }
@@ -276,14 +436,17 @@ class Harness {
     fw_decoder_.reset();
   }
 
-  /// The firmware's clock (millis, micros) is Timer1 from the moment it is started; the
-  /// counts it reports are relative to the encoder state it read just after.
+  /// The firmware's clock (millis, micros) is Timer1 from the moment it is started; it
+  /// reads the encoder state just after. Its counts restart at 0 there, unless its HELLO
+  /// says they were kept (hello_received()).
   void watch_timer1_start() {
     if (!timer1_started_ && avr_->data[kTccr1b] != 0) {
       timer1_started_ = true;
       timer1_start_cycle_ = avr_->cycle;
-      left_.base = left_.encoder.count();
-      right_.base = right_.encoder.count();
+      for (Wheel* w : {&left_, &right_}) {
+        w->count_at_start = w->encoder.count();
+        w->base = w->count_at_start;
+      }
     }
   }
 
@@ -293,7 +456,8 @@ class Harness {
     const double yaw_rate_rad_s = opt_.wheel_radius_m *
                                   (right_.motor.speed_rad_s() - left_.motor.speed_rad_s()) /
                                   opt_.wheel_separation_m;
-    for (const auto& p : {wt61_rate_packet(yaw_rate_rad_s), wt61_angle_packet(truth_.theta_rad)}) {
+    for (const auto& p : {wt61_rate_packet(yaw_rate_rad_s),
+                          wt61_angle_packet(truth_.theta_rad - imu_yaw_zero_rad_)}) {
       imu_pending_.insert(imu_pending_.end(), p.begin(), p.end());
     }
   }
@@ -431,31 +595,99 @@ class Harness {
     }
     const protocol::Frame& f = fw_decoder_.frame();
     if (f.type == protocol::kMsgHello) {
+      // Byte 0 first: an image of another protocol version is still counted and named.
+      if (f.length > 0) {
+        ++hellos_;
+        hello_protocol_ = protocol::hello_version(f.payload, f.length);
+      }
       protocol::HelloMsg h{};
       if (protocol::unpack_hello(f.payload, f.length, &h)) {
-        ++hellos_;
-        hello_protocol_ = h.protocol_version;
+        hello_received(h, f.sequence);
       }
-    } else if (f.type == protocol::kMsgSensorReport) {
+      if (f.sequence != 0) {
+        ++hello_nonzero_sequence_;
+      }
+      have_sequence_ = true;
+    } else {
+      // One counter per direction, reset by each HELLO: gaps between frames after the same
+      // HELLO are frames the firmware numbered but did not send.
+      if (have_sequence_ && f.sequence != next_sequence_) {
+        ++sequence_gaps_;
+      }
+    }
+    next_sequence_ = static_cast<std::uint16_t>(f.sequence + 1);
+    if (f.type == protocol::kMsgSensorReport) {
       protocol::SensorReportMsg r{};
       if (protocol::unpack_sensor_report(f.payload, f.length, &r)) {
         check_counts(r);
+      } else {
+        ++bad_reports_;
       }
     }
+  }
+
+  /// The first HELLO after a boot says whether the counts continue: then the firmware's
+  /// count is the one it had at the reset, from the encoder state at its start, so the
+  /// model's edges while it was down are missed (a shift of the base, counted).
+  void hello_received(const protocol::HelloMsg& h, std::uint16_t sequence) {
+    last_boot_id_ = h.boot_id;
+    drive_sequence_ = 0;
+    if (boots_.empty()) {
+      return;
+    }
+    if (hello_this_boot_) {
+      // An answer to HELLO_REQUEST: the same boot, so the same identity and counts state.
+      const protocol::HelloMsg& first = boots_.back().hello;
+      if (h.boot_id != first.boot_id || h.count_epoch != first.count_epoch ||
+          h.flags != first.flags || h.reset_cause != first.reset_cause) {
+        ++hello_changed_within_boot_;
+      }
+      return;
+    }
+    hello_this_boot_ = true;
+    Boot& b = boots_.back();
+    b.have_hello = true;
+    b.hello = h;
+    b.hello_sequence = sequence;
+    Wheel* wheels[2] = {&left_, &right_};
+    for (int i = 0; i < 2; ++i) {
+      Wheel& w = *wheels[i];
+      b.missed_edges[i] = w.count_at_start - w.count_at_reset;
+      if (h.flags & protocol::kHelloCountsKept) {
+        w.base = w.base_before_reset + b.missed_edges[i];
+      }
+    }
+    std::fprintf(stderr,
+                 "ddmr-simavr-harness: %.3f s: HELLO boot_id %08x count_epoch %08x reset_cause "
+                 "%u flags %u\n",
+                 sim_s(), h.boot_id, h.count_epoch, h.reset_cause, h.flags);
   }
 
   /// The report's counts against the model's at the instant the firmware read them: the
   /// report's mcu_time_us runs on Timer1 from its start, 16 cycles per microsecond.
   void check_counts(const protocol::SensorReportMsg& r) {
     ++reports_;
+    ++reports_since_boot_;
     fw_left_ = r.left_counts;
     fw_right_ = r.right_counts;
+    if (hello_this_boot_) {
+      if (r.boot_tag != static_cast<std::uint16_t>(last_boot_id_)) {
+        ++boot_tag_mismatches_;
+      }
+      Boot& b = boots_.back();
+      if (!b.have_first_counts) {
+        b.have_first_counts = true;
+        b.first_counts[0] = r.left_counts;
+        b.first_counts[1] = r.right_counts;
+      }
+    }
     if (r.status & protocol::kStatImuValid) {
-      const double e = std::remainder(r.imu_yaw_urad * 1e-6 - truth_.theta_rad, 2.0 * M_PI);
+      const double e = std::remainder(
+          r.imu_yaw_urad * 1e-6 - (truth_.theta_rad - imu_yaw_zero_rad_), 2.0 * M_PI);
       imu_max_error_rad_ = std::max(imu_max_error_rad_, std::fabs(e));
     }
-    if (!timer1_started_) {
-      return;
+    if (!timer1_started_ || !hello_this_boot_) {
+      return;  // the base of the counts is known from the boot's HELLO
     }
     const avr_cycle_count_t at = timer1_start_cycle_ + 16ull * r.mcu_time_us;
     const long dl = static_cast<long>(r.left_counts - (left_.history.at(at) - left_.base));
@@ -469,12 +701,8 @@ class Harness {
     const bool now_connected = pty_.connected();
     if (now_connected && !connected_) {
       // Opening the port toggles DTR: the Mega resets and its bootloader runs first.
-      std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: host opened the port (board reset)\n",
-                   sim_s());
-      avr_reset(avr_);
-      hold_until_ = avr_->cycle + static_cast<avr_cycle_count_t>(opt_.boot_s * kCpuHz);
-      host_pending_.clear();
-      host_decoder_.reset();
+      std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: host opened the port\n", sim_s());
+      reset_mcu("external (port opened)", kExtrf, false, opt_.boot_s);
       to_host_.clear();
     } else if (!now_connected && connected_) {
       std::fprintf(stderr, "ddmr-simavr-harness: %.3f s: host closed the port\n", sim_s());
@@ -521,7 +749,7 @@ class Harness {
     std::ofstream s(opt_.summary);
     s.precision(9);
     const double pwm_zero_s = pwm_zero_ ? cycle_s(pwm_zero_since_) : -1.0;
-    s << "sim_time_s=" << sim_s() << "\nfirmware_boots=" << boots_
+    s << "sim_time_s=" << sim_s() << "\nfirmware_boots=" << boots_.size()
       << "\nwatchdog_resets=" << watchdog_resets_ << "\nhellos=" << hellos_
       << "\nhello_protocol=" << static_cast<int>(hello_protocol_) << "\nreports=" << reports_
       << "\ncount_checks=" << count_checks_ << "\ncount_max_diff_left=" << left_.max_diff
@@ -537,7 +765,31 @@ class Harness {
       << "\nmax_lag_ms=" << max_lag_ns_ * 1e-6 << "\nhost_bytes=" << host_bytes_
       << "\nfirmware_bytes=" << fw_bytes_ << "\ndropped_bytes=" << dropped_bytes_
       << "\nfirmware_frames_ok=" << fw_decoder_.counters().frames_ok
-      << "\nfirmware_crc_errors=" << fw_decoder_.counters().crc_errors << "\n";
+      << "\nfirmware_crc_errors=" << fw_decoder_.counters().crc_errors
+      << "\nhello_nonzero_sequence=" << hello_nonzero_sequence_
+      << "\nsequence_gaps=" << sequence_gaps_ << "\nboot_tag_mismatches=" << boot_tag_mismatches_
+      << "\nbad_reports=" << bad_reports_
+      << "\nhello_changed_within_boot=" << hello_changed_within_boot_ << "\n";
+    // boot<N>_*: N from 1, the firmware's starts in order.
+    for (std::size_t i = 0; i < boots_.size(); ++i) {
+      const Boot& b = boots_[i];
+      const std::string k = "boot" + std::to_string(i + 1) + "_";
+      s << k << "kind=" << b.kind << '\n' << k << "reset_s=" << b.reset_s << '\n';
+      if (b.have_counts_before) {
+        s << k << "counts_before_reset=" << b.counts_before[0] << ',' << b.counts_before[1] << '\n';
+      }
+      if (b.have_hello) {
+        s << k << "boot_id=" << b.hello.boot_id << '\n'
+          << k << "count_epoch=" << b.hello.count_epoch << '\n'
+          << k << "reset_cause=" << static_cast<int>(b.hello.reset_cause) << '\n'
+          << k << "flags=" << static_cast<int>(b.hello.flags) << '\n'
+          << k << "hello_sequence=" << b.hello_sequence << '\n'
+          << k << "missed_edges=" << b.missed_edges[0] << ',' << b.missed_edges[1] << '\n';
+      }
+      if (b.have_first_counts) {
+        s << k << "first_counts=" << b.first_counts[0] << ',' << b.first_counts[1] << '\n';
+      }
+    }
   }
 
   Options opt_;
@@ -574,7 +826,25 @@ class Harness {
   std::uint16_t last_ocr3a_ = 0xffff;
   std::uint16_t last_ocr4a_ = 0xffff;
   std::uint8_t last_dir_ = 0xff;
-  int boots_ = 0;
+  std::vector<Boot> boots_;
+  bool reset_pending_ = false;
+  std::uint8_t pending_mcusr_ = 0;
+  bool hello_this_boot_ = false;
+  std::uint64_t reports_since_boot_ = 0;
+  std::uint32_t last_boot_id_ = 0;
+  bool have_sequence_ = false;
+  std::uint16_t next_sequence_ = 0;
+  std::uint64_t hello_nonzero_sequence_ = 0;
+  std::uint64_t sequence_gaps_ = 0;
+  std::uint64_t boot_tag_mismatches_ = 0;
+  std::uint64_t bad_reports_ = 0;
+  std::uint64_t hello_changed_within_boot_ = 0;
+  std::size_t next_hello_request_ = 0;
+  std::size_t next_reset_ = 0;
+  avr_cycle_count_t next_drive_ = 0;
+  std::uint16_t drive_sequence_ = 0;
+  double imu_yaw_zero_rad_ = 0.0;
+  std::mt19937 noise_;
   int watchdog_resets_ = 0;
   int hellos_ = 0;
   std::uint8_t hello_protocol_ = 0;
@@ -611,7 +881,55 @@ int main(int argc, char** argv) {
   app.add_option("--right-no-load-rad-s", o.right.no_load_rad_s, "Right wheel speed at full duty");
   app.add_option("--left-tau-s", o.left.tau_s, "Left motor time constant");
   app.add_option("--right-tau-s", o.right.tau_s, "Right motor time constant");
+  std::vector<std::string> resets;
+  app.add_option("--reset", resets,
+                 "KIND@T: an external, watchdog or power-on reset at T simulated seconds "
+                 "(repeatable); SRAM is kept except at power-on")
+      ->each([](const std::string& v) {
+        const auto at = v.find('@');
+        const std::string kind = v.substr(0, at);
+        bool ok = at != std::string::npos &&
+                  (kind == "external" || kind == "watchdog" || kind == "power-on");
+        try {
+          ok = ok && std::stod(v.substr(at + 1)) >= 0.0;
+        } catch (const std::exception&) {
+          ok = false;
+        }
+        if (!ok) {
+          throw CLI::ValidationError("--reset", "expected external|watchdog|power-on@SECONDS");
+        }
+      });
+  app.add_flag("--stk500v2", o.stk500v2,
+               "Emulate the Mega's stock bootloader: MCUSR reads 0 in the firmware, and the "
+               "bootloader's globals and stack overwrite their SRAM");
+  app.add_option("--sram-seed", o.sram_seed, "Seed of the power-on SRAM noise (0: random)");
+  std::vector<std::string> drives;
+  app.add_option("--drive", drives,
+                 "MRAD_S@FROM:TO: without a host, WHEEL_COMMAND both wheels at MRAD_S at 50 Hz "
+                 "from FROM to TO simulated seconds (repeatable)")
+      ->each([](const std::string& v) {
+        DriveInterval d;
+        char tail = 0;
+        if (std::sscanf(v.c_str(), "%d@%lf:%lf%c", &d.mrad_s, &d.from_s, &d.to_s, &tail) != 3 ||
+            d.to_s <= d.from_s) {
+          throw CLI::ValidationError("--drive", "expected MRAD_S@FROM:TO, FROM < TO");
+        }
+      });
+  app.add_option("--hello-request", o.hello_requests_s,
+                 "Without a host: send a HELLO_REQUEST at this simulated time (repeatable)");
   CLI11_PARSE(app, argc, argv);
+  std::sort(o.hello_requests_s.begin(), o.hello_requests_s.end());
+  for (const std::string& v : drives) {
+    DriveInterval d;
+    std::sscanf(v.c_str(), "%d@%lf:%lf", &d.mrad_s, &d.from_s, &d.to_s);
+    o.drives.push_back(d);
+  }
+  for (const std::string& v : resets) {
+    const auto at = v.find('@');
+    o.resets.push_back({v.substr(0, at), std::stod(v.substr(at + 1))});
+  }
+  std::stable_sort(o.resets.begin(), o.resets.end(),
+                   [](const ResetEvent& a, const ResetEvent& b) { return a.at_s < b.at_s; });
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   if (o.fifo_priority > 0) {

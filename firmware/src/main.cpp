@@ -2,6 +2,7 @@
 // Registers are set up directly (no Arduino core): fast-PWM timers, INT0-INT7 encoder
 // interrupts and interrupt-driven UARTs, so that simavr runs this exact image.
 // Pins: firmware/README.md. Protocol: docs/protocol.md (lib/protocol, shared with the host).
+// What survives a reset (counts, boot_id, count_epoch): boot_record.hpp.
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -9,11 +10,15 @@
 #include <avr/wdt.h>
 #include <stdint.h>
 
+#include "boot_record.hpp"
+#include "ddmr/protocol/crc32.hpp"
 #include "ddmr/protocol/frame.hpp"
 #include "ddmr/protocol/messages.hpp"
 #include "quadrature.hpp"
 #include "wheel_pi.hpp"
 #include "wt61_parser.hpp"
+
+extern "C" uint8_t __heap_start;  // the linker's end of .noinit: SRAM nobody has written
 
 using namespace ddmr::protocol;
 using namespace ddmr::firmware;
@@ -137,6 +142,7 @@ bool send_bytes(const uint8_t* p, uint8_t n) {
   return true;
 }
 
+// Frames sent since the last HELLO: every HELLO carries sequence 0 (protocol v2).
 uint16_t g_tx_sequence = 0;
 void send_message(uint8_t type, const uint8_t* payload, uint8_t length) {
   uint8_t wire[kMaxWireFrame];
@@ -146,10 +152,25 @@ void send_message(uint8_t type, const uint8_t* payload, uint8_t length) {
     ++g_tx_sequence;
 }
 
+// ---- the record that survives a reset (boot_record.hpp) ----
+// In .noinit: neither the C runtime nor the Arduino Mega's stk500v2 bootloader writes it.
+// That bootloader uses a few bytes at the start of SRAM (its globals, which are our .data)
+// and its stack at the top; .noinit follows our .bss, in between. If it were ever
+// overwritten, the check words fail and the counts restart in a new epoch: never wrong.
+BootRecord g_record __attribute__((section(".noinit")));
+BootOutcome g_boot;
+QuadratureCounter& g_left = g_record.left;
+QuadratureCounter& g_right = g_record.right;
+
+/// Entropy for a power-on boot_id: SRAM powers up in a pattern that differs from chip to
+/// chip and, in part, from one power-on to the next. 1 KiB past .noinit, below the stack.
+uint32_t uninitialised_sram_crc() {
+  return crc32(0, &__heap_start, 1024);
+}
+
 // ---- encoders: left on INT4/INT5 (PE4, PE5 = pins 2, 3), right on INT0/INT1 (PD0, PD1 =
-// pins 21, 20). Every edge of A and B interrupts; the B vectors alias the A ones.
-QuadratureCounter g_left = {0, 0};
-QuadratureCounter g_right = {0, 0};
+// pins 21, 20). Every edge of A and B interrupts; the B vectors alias the A ones. The
+// counters are the record's: each edge updates the count that a reset keeps.
 
 // One read of the port: A and B from the same instant.
 ISR(INT4_vect) {
@@ -176,6 +197,8 @@ void encoders_init() {
   DDRD &= static_cast<uint8_t>(~(_BV(PD0) | _BV(PD1)));
   PORTE |= _BV(PE4) | _BV(PE5);  // pull-ups for open-collector encoders
   PORTD |= _BV(PD0) | _BV(PD1);
+  // The A/B state from the pins, not the record: edges while the board was down are lost
+  // (MovingAtReset says so), and must not turn into a step at the first edge.
   g_left.state = static_cast<uint8_t>(((PINE & _BV(PE4)) ? 2 : 0) | ((PINE & _BV(PE5)) ? 1 : 0));
   g_right.state = static_cast<uint8_t>(((PIND & _BV(PD0)) ? 2 : 0) | ((PIND & _BV(PD1)) ? 1 : 0));
   EICRA = _BV(ISC00) | _BV(ISC10);  // INT0, INT1: any edge
@@ -239,6 +262,7 @@ WheelPi g_pi_left = {0.02f, 0.2f, 1.0f / 30.0f, 0.0f};
 WheelPi g_pi_right = {0.02f, 0.2f, 1.0f / 30.0f, 0.0f};
 
 void send_hello() {
+  g_tx_sequence = 0;
   HelloMsg h;
   h.protocol_version = kProtocolVersion;
   h.firmware_major = kFirmwareMajor;
@@ -246,6 +270,10 @@ void send_hello() {
   h.counts_per_rev = kCountsPerRev;
   h.capabilities = kCapImu | kCapCommandWatchdog | kCapHardwareWatchdog;
   h.report_rate_hz = 1000 / kReportPeriodMs;
+  h.boot_id = g_boot.boot_id;
+  h.count_epoch = g_boot.count_epoch;
+  h.reset_cause = g_boot.reset_cause;
+  h.flags = g_boot.flags;
   uint8_t p[kHelloBytes];
   send_message(kMsgHello, p, pack_hello(h, p));
 }
@@ -279,9 +307,15 @@ void handle_frame(const Frame& f) {
 }  // namespace
 
 int main() {
+  // MCUSR as the reset left it, cleared for the next one. The Arduino Mega's stock stk500v2
+  // bootloader reads and clears MCUSR itself and does not pass it on, so behind it this
+  // reads 0 ("not known"): then the record's check words alone tell a power loss (noise)
+  // from a reset that kept SRAM. Without a bootloader (ISP flashing) the bits are real.
   const uint8_t reset_cause = MCUSR;
   MCUSR = 0;
   wdt_disable();
+  // Interrupts are still off: no encoder edge can change the counters under this.
+  g_boot = boot_record_start(g_record, reset_cause, uninitialised_sram_crc());
   timer1_init();
   uart_init();
   encoders_init();
@@ -299,8 +333,8 @@ int main() {
   uint32_t next_control = millis() + kControlPeriodMs;
   uint32_t next_report = millis() + kReportPeriodMs;
   uint32_t next_heartbeat = millis() + 1000;
-  int32_t last_left = 0;
-  int32_t last_right = 0;
+  int32_t last_left = read_count(g_left);
+  int32_t last_right = read_count(g_right);
   float speed_left = 0.0f;
   float speed_right = 0.0f;
   for (;;) {
@@ -322,6 +356,7 @@ int main() {
       const float dt = kControlPeriodMs * 0.001f;
       speed_left = static_cast<float>(left - last_left) * kRadPerCount / dt;
       speed_right = static_cast<float>(right - last_right) * kRadPerCount / dt;
+      const bool turned = left != last_left || right != last_right;
       last_left = left;
       last_right = right;
       const bool timed_out = !g_have_command || now - g_last_command_ms > kCommandTimeoutMs;
@@ -341,6 +376,10 @@ int main() {
         set_motor(true, g_pi_left.update(g_target_left, speed_left, dt));
         set_motor(false, g_pi_right.update(g_target_right, speed_right, dt));
       }
+      // What a reset right now would have missed: PWM on, or a wheel turning (one count
+      // in 5 ms is 0.045 rad/s). Read from the registers just written.
+      const bool driven = OCR3A != 0 || OCR4A != 0;
+      boot_record_set_motion(g_record, driven || turned);
       if (now - g_last_imu_ms < 100 && g_imu.packets() > 0) {
         g_status |= kStatImuValid;
       } else {
@@ -359,6 +398,7 @@ int main() {
       r.imu_yaw_rate_urad_s = g_imu.yaw_rate_urad_s();
       r.status = g_status;
       r.last_command_seq = g_last_command_seq;
+      r.boot_tag = static_cast<uint16_t>(g_boot.boot_id);
       uint8_t p[kSensorReportBytes];
       send_message(kMsgSensorReport, p, pack_sensor_report(r, p));
     }

@@ -14,8 +14,12 @@ namespace firmware {
 /// sequence 00 -> 10 -> 11 -> 01 -> 00 (A leads B).
 const int8_t kQuadratureStep[16] = {0, -1, +1, 0, +1, 0, 0, -1, -1, 0, 0, +1, 0, +1, -1, 0};
 
+/// Lives in the firmware's .noinit record (boot_record.hpp), so that a reset keeps it.
 struct QuadratureCounter {
   volatile int32_t count;
+  /// ~count, written right after it: a reset keeps the count only if the two still agree
+  /// (random SRAM after a power loss, or a reset between the two stores, does not).
+  volatile uint32_t count_inverse;
   uint8_t state;
 };
 
@@ -25,11 +29,22 @@ struct QuadratureCounter {
 #define DDMR_ALWAYS_INLINE
 #endif
 
+inline void quadrature_set(QuadratureCounter& q, int32_t count) {
+  q.count = count;
+  q.count_inverse = ~static_cast<uint32_t>(count);
+}
+
+inline bool quadrature_valid(const QuadratureCounter& q) {
+  return q.count_inverse == ~static_cast<uint32_t>(q.count);
+}
+
 /// Inlined into the encoder interrupts: a call would make them save every call-clobbered
 /// register, and their length is the latency the other wheel's edges see.
 inline DDMR_ALWAYS_INLINE void quadrature_step(QuadratureCounter& q, uint8_t a, uint8_t b) {
   const uint8_t next = static_cast<uint8_t>((a ? 2 : 0) | (b ? 1 : 0));
-  q.count = q.count + kQuadratureStep[(q.state << 2) | next];
+  const int32_t count = q.count + kQuadratureStep[(q.state << 2) | next];
+  q.count = count;
+  q.count_inverse = ~static_cast<uint32_t>(count);
   q.state = next;
 }
 

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace ddmr::config {
 namespace {
@@ -21,6 +24,12 @@ std::string error_of(const std::string& yaml) {
     return e.what();
   }
   return "(no error)";
+}
+
+/// A minimal file whose robot section has one more line, `line` (line 4, from column 3).
+std::string robot_with(const std::string& line) {
+  return "robot:\n  wheel_radius_m: 0.0475\n  wheel_separation_m: 0.3\n  " + line +
+         "\ntrajectory:\n  points: [[0, 0], [1, 0], [1, 1], [2, 1]]\n";
 }
 
 TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
@@ -87,6 +96,175 @@ TEST(ScenarioLoader, SyntaxErrorAndMissingFile) {
     EXPECT_STREQ(err.what(),
                  "/nonexistent/ddmr.yaml: cannot open config file: No such file or directory");
   }
+}
+
+TEST(ScenarioLoader, EveryShippedConfigLoads) {
+  std::vector<std::filesystem::path> files;
+  for (const char* dir : {"/config", "/config/tuned", "/tests/data"}) {
+    for (const auto& e : std::filesystem::directory_iterator(std::string(DDMR_SOURCE_DIR) + dir)) {
+      if (e.is_regular_file() && e.path().extension() == ".yaml") {
+        files.push_back(e.path());
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_GE(files.size(), 10u);
+  for (const auto& f : files) {
+    EXPECT_NO_THROW((void)load_scenario(f.string())) << f;
+  }
+}
+
+TEST(ScenarioLoader, EncoderCountsPerRevIsAWholeNumberOfCountsUpTo1e7) {
+  EXPECT_DOUBLE_EQ(parse_scenario(kMinimal, "t.yaml").robot.encoder_counts_per_rev, 28000.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(robot_with("encoder_counts_per_rev: 2.8e4"), "t.yaml")
+                       .robot.encoder_counts_per_rev,
+                   28000.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(robot_with("encoder_counts_per_rev: 1"), "t.yaml")
+                       .robot.encoder_counts_per_rev,
+                   1.0);
+  EXPECT_DOUBLE_EQ(parse_scenario(robot_with("encoder_counts_per_rev: 10000000"), "t.yaml")
+                       .robot.encoder_counts_per_rev,
+                   1e7);
+  EXPECT_EQ(error_of(robot_with("encoder_counts_per_rev: 0.5")),
+            "test.yaml:4:27: robot.encoder_counts_per_rev: expected a whole number of counts >= "
+            "1, got 0.5");
+  EXPECT_EQ(error_of(robot_with("encoder_counts_per_rev: 2048.5")),
+            "test.yaml:4:27: robot.encoder_counts_per_rev: expected a whole number of counts >= "
+            "1, got 2048.5");
+  EXPECT_EQ(error_of(robot_with("encoder_counts_per_rev: 0")),
+            "test.yaml:4:27: robot.encoder_counts_per_rev: expected a whole number of counts >= "
+            "1, got 0");
+  EXPECT_EQ(error_of(robot_with("encoder_counts_per_rev: 1e300")),
+            "test.yaml:4:27: robot.encoder_counts_per_rev: value 1e+300 is above 1e+07: no wheel "
+            "encoder resolves that finely (a 20-bit encoder behind a 10:1 gearbox gives about "
+            "1e7); check the units");
+}
+
+TEST(ScenarioLoader, WheelAccelerationIsPositiveAndAtMost1000RadS2) {
+  EXPECT_DOUBLE_EQ(parse_scenario(robot_with("wheel_accel_max_rad_s2: 1000"), "t.yaml")
+                       .robot.wheel_accel_max_rad_s2,
+                   1000.0);
+  EXPECT_EQ(error_of(robot_with("wheel_accel_max_rad_s2: 1e6")),
+            "test.yaml:4:27: robot.wheel_accel_max_rad_s2: value 1e+06 is above 1000: a wheel "
+            "motor at full duty from rest reaches about 750 rad/s^2 (30 rad/s no-load, 40 ms "
+            "time constant)");
+  EXPECT_EQ(error_of(robot_with("wheel_accel_max_rad_s2: 0")),
+            "test.yaml:4:27: robot.wheel_accel_max_rad_s2: value 0 is out of range (0, inf]");
+}
+
+TEST(ScenarioLoader, ProfileAccelerationsAreWithinTraction) {
+  EXPECT_DOUBLE_EQ(
+      parse_scenario(kMinimal + "profile:\n  a_max_m_s2: 50\n", "t.yaml").profile.limits.a_max_m_s2,
+      50.0);
+  EXPECT_EQ(error_of(kMinimal + "profile:\n  a_max_m_s2: 500\n"),
+            "test.yaml:7:15: profile.a_max_m_s2: value 500 is above 50: tyre friction carries at "
+            "most about 1.5 g (15 m/s^2); check the units");
+  EXPECT_EQ(error_of(kMinimal + "profile:\n  a_lat_max_m_s2: 1000\n"),
+            "test.yaml:7:19: profile.a_lat_max_m_s2: value 1000 is above 50: tyre friction "
+            "carries at most about 1.5 g (15 m/s^2); check the units");
+}
+
+TEST(ScenarioLoader, WheelSpeedMaxIsWithinWhatFullPwmGives) {
+  EXPECT_DOUBLE_EQ(
+      parse_scenario(robot_with("wheel_speed_max_rad_s: 30"), "t.yaml").robot.wheel_speed_max_rad_s,
+      30.0);
+  EXPECT_EQ(error_of(robot_with("wheel_speed_max_rad_s: 31")),
+            "test.yaml:4:26: robot.wheel_speed_max_rad_s: value 31 is above 30: full PWM gives "
+            "about 30 rad/s at the wheel (the firmware's feed-forward is 1/30 duty per rad/s), so "
+            "the board could not follow faster commands");
+}
+
+TEST(ScenarioLoader, LinkDegradedIsBelowLinkTimeout) {
+  EXPECT_EQ(error_of(kMinimal + "run:\n  link_timeout_s: 0.25\n  link_degraded_s: 0.3\n"),
+            "test.yaml:8:20: run.link_degraded_s: run.link_degraded_s (0.3 s) must be below "
+            "run.link_timeout_s (0.25 s): the link would be lost before it is ever degraded");
+  // Only the timeout written: the error points at it.
+  EXPECT_EQ(error_of(kMinimal + "run:\n  link_timeout_s: 0.05\n"),
+            "test.yaml:7:19: run.link_timeout_s: run.link_degraded_s (0.05 s) must be below "
+            "run.link_timeout_s (0.05 s): the link would be lost before it is ever degraded");
+}
+
+TEST(ScenarioLoader, LinkLatencyIsBelowLinkTimeout) {
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  simulated:\n    link_latency_s: 0.3\n"),
+            "test.yaml:8:21: hal.simulated.link_latency_s: the one-way "
+            "hal.simulated.link_latency_s (0.3 s) must be below run.link_timeout_s (0.25 s): "
+            "every sensor report would arrive older than a lost link");
+  EXPECT_EQ(error_of(kMinimal + "run:\n  link_timeout_s: 0.1\n  link_degraded_s: 0.02\n" +
+                     "hal:\n  simulated:\n    link_latency_s: 0.1\n"),
+            "test.yaml:11:21: hal.simulated.link_latency_s: the one-way "
+            "hal.simulated.link_latency_s (0.1 s) must be below run.link_timeout_s (0.1 s): "
+            "every sensor report would arrive older than a lost link");
+  EXPECT_NO_THROW(
+      (void)parse_scenario(kMinimal + "run:\n  link_timeout_s: 0.1\n  link_degraded_s: 0.02\n" +
+                               "hal:\n  simulated:\n    link_latency_s: 0.099\n",
+                           "t.yaml"));
+  // The simulated section is not used by the serial backend.
+  EXPECT_NO_THROW((void)parse_scenario(
+      kMinimal + "hal:\n  backend: serial\n  simulated:\n    link_latency_s: 0.5\n" +
+          "  serial:\n    device: /dev/ttyACM0\n",
+      "t.yaml"));
+}
+
+TEST(ScenarioLoader, SerialReportRateIsAWholeRateUpTo1kHz) {
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").hal.serial_report_rate_hz, 100);
+  const sim::Scenario s =
+      parse_scenario(kMinimal + "hal:\n  backend: serial\n  serial:\n    device: /dev/ttyACM0\n" +
+                         "    report_rate_hz: 250\n",
+                     "t.yaml");
+  EXPECT_EQ(s.hal.serial_report_rate_hz, 250);
+  EXPECT_DOUBLE_EQ(s.hal.report_rate_hz, 200.0);  // the simulated board's, unchanged
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  serial:\n    report_rate_hz: 0\n"),
+            "test.yaml:8:21: hal.serial.report_rate_hz: value 0 is out of range [1, 1000]");
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  serial:\n    report_rate_hz: 1001\n"),
+            "test.yaml:8:21: hal.serial.report_rate_hz: value 1001 is out of range [1, 1000]");
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  serial:\n    report_rate_hz: 12.5\n"),
+            "test.yaml:8:21: hal.serial.report_rate_hz: expected an integer, got '12.5'");
+}
+
+TEST(ScenarioLoader, ReportPeriodIsShorterThanLinkDegraded) {
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  backend: serial\n  serial:\n    device: /dev/ttyACM0\n" +
+                     "    report_rate_hz: 10\n"),
+            "test.yaml:10:21: hal.serial.report_rate_hz: a report every 0.1 s (10 Hz) must be "
+            "more often than run.link_degraded_s (0.05 s): the link would look degraded between "
+            "every two reports");
+  EXPECT_EQ(error_of(kMinimal + "hal:\n  simulated:\n    report_rate_hz: 20\n"),
+            "test.yaml:8:21: hal.simulated.report_rate_hz: a report every 0.05 s (20 Hz) must be "
+            "more often than run.link_degraded_s (0.05 s): the link would look degraded between "
+            "every two reports");
+  // Only the threshold written: the error points at it (200 Hz simulated reports).
+  EXPECT_EQ(error_of(kMinimal + "run:\n  link_degraded_s: 0.005\n"),
+            "test.yaml:7:20: run.link_degraded_s: a report every 0.005 s (200 Hz) must be more "
+            "often than run.link_degraded_s (0.005 s): the link would look degraded between "
+            "every two reports");
+  // Each backend is held to its own rate: 20 Hz simulated is fine for a serial run.
+  EXPECT_NO_THROW((void)parse_scenario(
+      kMinimal + "hal:\n  backend: serial\n  simulated:\n    report_rate_hz: 20\n" +
+          "  serial:\n    device: /dev/ttyACM0\n",
+      "t.yaml"));
+  EXPECT_NO_THROW(
+      (void)parse_scenario(kMinimal + "hal:\n  simulated:\n    report_rate_hz: 21\n", "t.yaml"));
+}
+
+TEST(ScenarioLoader, RobotIdFitsTheDdsKeyAndTheMonitorsOutput) {
+  const std::string at_limit(255, 'r');
+  EXPECT_EQ(parse_scenario(kMinimal + "telemetry:\n  robot_id: " + at_limit + "\n", "t.yaml")
+                .telemetry.robot_id,
+            at_limit);
+  EXPECT_EQ(parse_scenario(kMinimal + "telemetry:\n  robot_id: ddmr-pi_2.a\n", "t.yaml")
+                .telemetry.robot_id,
+            "ddmr-pi_2.a");
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  robot_id: " + std::string(256, 'r') + "\n"),
+            "test.yaml:7:13: telemetry.robot_id: 256 characters, at most 255: the DDS key (an "
+            "IDL string) is bounded to 255 bytes in the generated code");
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  robot_id: robot 1\n"),
+            "test.yaml:7:13: telemetry.robot_id: character 0x20 at 5: only letters, digits, '-', "
+            "'_' and '.' are allowed");
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  robot_id: 'a,b'\n"),
+            "test.yaml:7:13: telemetry.robot_id: character ',' at 1: only letters, digits, '-', "
+            "'_' and '.' are allowed");
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  robot_id: \"a\\0b\"\n"),
+            "test.yaml:7:13: telemetry.robot_id: character 0x0 at 1: only letters, digits, '-', "
+            "'_' and '.' are allowed");
 }
 
 }  // namespace

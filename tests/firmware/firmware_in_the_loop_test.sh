@@ -2,12 +2,14 @@
 # Firmware in the loop: `ddmr run`, through the serial HAL, against the production firmware
 # ELF running in simavr (firmware/sim, ddmr-simavr-harness), whose motors, encoders and IMU
 # are emulated. Usage:
-#   firmware_in_the_loop_test.sh DDMR HARNESS FIRMWARE_ELF PROTOCOL2_ELF SOURCE_DIR
+#   firmware_in_the_loop_test.sh DDMR HARNESS FIRMWARE_ELF PROTOCOL1_ELF SOURCE_DIR
+# (PROTOCOL1_ELF: the same firmware built with PROTOCOL=1, which this host must refuse.)
+# The firmware's resets without a host: firmware_reset_test.sh.
 set -uo pipefail
 ddmr=$1
 harness=$2
 elf=$3
-elf2=$4
+elf_other=$4
 src=$5
 source "$src/tests/support/shell_test.sh"
 harness_pid=""
@@ -41,7 +43,15 @@ stop_harness
 [ $rc -eq 0 ] || fail "the trajectory against the firmware: exit $rc"
 grep -q "result                completed" "$work/run1.log" || fail "not completed"
 [ "$(value traj hellos)" -ge 1 ] || fail "the firmware sent no HELLO"
-[ "$(value traj hello_protocol)" -eq 1 ] || fail "HELLO protocol $(value traj hello_protocol)"
+[ "$(value traj hello_protocol)" -eq 2 ] || fail "HELLO protocol $(value traj hello_protocol)"
+# Opening the port reset the board (DTR) at rest: its HELLO says the counts continue.
+[ "$(value traj boot2_kind)" = "external (port opened)" ] || fail "no reset at the port's opening"
+[ "$(value traj boot2_flags)" = 1 ] || fail "HELLO flags $(value traj boot2_flags) after DTR"
+[ "$(value traj boot2_count_epoch)" = "$(value traj boot1_count_epoch)" ] ||
+  fail "DTR reset at rest changed the count_epoch"
+for k in sequence_gaps boot_tag_mismatches bad_reports hello_nonzero_sequence; do
+  [ "$(value traj $k)" = 0 ] || fail "$k: $(value traj $k)"
+done
 [ "$(value traj watchdog_resets)" -eq 0 ] || fail "the AVR watchdog reset the firmware"
 checks=$(value traj count_checks)
 [ "$checks" -ge 800 ] || fail "only $checks sensor reports checked"
@@ -89,13 +99,13 @@ within 0 "$delay" && within "$delay" 0.25 ||
 echo "ok: ddmr run killed at $speed rad/s; OCR3A = OCR4A = 0 after $delay s of simulated time"
 
 # 3. A firmware built for another protocol version is refused, with a clear error.
-start_harness mismatch "$elf2"
+start_harness mismatch "$elf_other"
 "$ddmr" run --config "$work/short.yaml" --quiet >"$work/run3.log" 2>"$work/run3.err"
 rc=$?
 stop_harness
-[ $rc -ne 0 ] || fail "a protocol-2 firmware was accepted"
-grep -q "firmware speaks protocol 2, this host speaks 1" "$work/run3.err" ||
+[ $rc -ne 0 ] || fail "a protocol-1 firmware was accepted"
+grep -q "firmware speaks protocol 1, this host speaks 2" "$work/run3.err" ||
   fail "unclear error: $(cat "$work/run3.err")"
-[ "$(value mismatch hello_protocol)" -eq 2 ] || fail "the protocol-2 image did not say so"
+[ "$(value mismatch hello_protocol)" -eq 1 ] || fail "the protocol-1 image did not say so"
 echo "ok: $(cat "$work/run3.err")"
 echo "1 passed, 0 failed"

@@ -18,6 +18,7 @@ using namespace ddmr::protocol;
 // The board's side on a pty master, scripted from the test.
 class Board {
  public:
+  static constexpr std::uint32_t kBootId = 0x00C0FFEE;
   Board() {
     master_ = posix_openpt(O_RDWR | O_NOCTTY);
     grantpt(master_);
@@ -33,12 +34,14 @@ class Board {
     ASSERT_EQ(write(master_, wire, len), static_cast<ssize_t>(len));
   }
   void hello(std::uint8_t version) {
-    HelloMsg h{version, 0, 1, 28000, kCapImu, 100};
+    HelloMsg h{version, 0, 1, 28000, kCapImu, 100, kBootId, 0x77, kResetExternal, 0};
     std::uint8_t p[kHelloBytes];
+    seq_ = 0;  // every HELLO starts the board's sequence again
     send(kMsgHello, p, pack_hello(h, p), seq_++);
   }
   void report(std::uint32_t t_us, std::int32_t left, std::int32_t right, std::uint16_t seq) {
-    SensorReportMsg r{t_us, left, right, 1'000'000, 0, kStatImuValid, 0};
+    SensorReportMsg r{t_us, left, right, 1'000'000, 0, kStatImuValid, 0,
+                      static_cast<std::uint16_t>(kBootId)};
     std::uint8_t p[kSensorReportBytes];
     send(kMsgSensorReport, p, pack_sensor_report(r, p), seq);
   }
@@ -91,7 +94,9 @@ TEST(SerialLink, HandshakesThenDeliversReportsWithWrapsUndone) {
   EXPECT_EQ(f2.right_counts - f1.right_counts, -1);
   EXPECT_EQ(f2.mcu_time_us - f1.mcu_time_us, 0x200u);
   EXPECT_NEAR(f1.imu_yaw_rad, 1.0, 1e-12);
-  EXPECT_EQ(f1.session, 1u);
+  EXPECT_EQ(f1.odometry_epoch, 0u);
+  EXPECT_EQ(link.status(f3.host_receive_ns).boot_id, Board::kBootId);
+  EXPECT_EQ(link.status(f3.host_receive_ns).state, LinkState::kActive);
   EXPECT_EQ(link.counters().frames_ok, 3u);
   EXPECT_EQ(link.counters().sequence_gaps, 2u);
   EXPECT_EQ(link.health(f3.host_receive_ns), LinkHealth::kOk);
@@ -106,7 +111,7 @@ TEST(SerialLink, RefusesAnotherProtocolVersion) {
   std::string error;
   EXPECT_FALSE(link.open(error));
   t.join();
-  EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 1"), std::string::npos)
+  EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 2"), std::string::npos)
       << error;
 }
 

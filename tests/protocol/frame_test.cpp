@@ -38,14 +38,14 @@ std::vector<Frame> decode_all(FrameDecoder& d, const std::vector<std::uint8_t>& 
 
 TEST(Frame, EncodesAndDecodesAHandComputedFrame) {
   // HEARTBEAT with uptime 0x04030201, sequence 0x0102: raw bytes
-  // 01 30 02 01 04 | 01 02 03 04 | CRC-32 of the 9 bytes before it, little-endian.
+  // 02 30 02 01 04 | 01 02 03 04 | CRC-32 of the 9 bytes before it, little-endian.
   const std::uint8_t payload[] = {1, 2, 3, 4};
   std::uint8_t wire[kMaxWireFrame];
   const std::size_t n = encode_frame(kMsgHeartbeat, 0x0102, payload, 4, wire, sizeof wire);
   // No zero inside the raw frame here, so COBS adds one code byte (n + 1) at the front.
   ASSERT_EQ(n, 1u + 13u + 1u);
   EXPECT_EQ(wire[0], 14);  // 13 non-zero bytes follow
-  const std::uint8_t expected_head[] = {0x01, 0x30, 0x02, 0x01, 0x04, 1, 2, 3, 4};
+  const std::uint8_t expected_head[] = {0x02, 0x30, 0x02, 0x01, 0x04, 1, 2, 3, 4};
   EXPECT_EQ(std::memcmp(wire + 1, expected_head, 9), 0);
   EXPECT_EQ(wire[n - 1], 0);
   FrameDecoder d;

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "ddmr/control/kanayama_controller.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/paper_profile.hpp"
@@ -71,15 +74,15 @@ TEST(ControlCycle, NoFirstFrameIsAFault) {
   EXPECT_EQ(f.last_command().left_rad_s, 0.0);
 }
 
-TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesAfterAFreshSession) {
+TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesKeepingTheMotionMadeMeanwhile) {
   Fixture f;  // lost after 250 ms
   f.frame(0);
   EXPECT_TRUE(f.at(0, 0));
-  EXPECT_TRUE(f.at(1, 100));
+  EXPECT_TRUE(f.at(1, 40));
   EXPECT_NE(f.last_command().left_rad_s, 0.0);
   StateSample s;
   f.telemetry.pop_latest(s);
-  EXPECT_EQ(s.link, hal::LinkHealth::kDegraded);  // 100 ms without a frame
+  EXPECT_EQ(s.link, hal::LinkHealth::kOk);
   const double t_before = f.cycle.trajectory_time_s();
   EXPECT_TRUE(f.at(2, 260));  // lost: hold
   EXPECT_EQ(f.cycle.state(), RunState::kHolding);
@@ -90,19 +93,87 @@ TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesAfterAFreshSession) {
   EXPECT_EQ(c.right_rad_s, 0.0);
   EXPECT_TRUE(f.at(3, 1000));  // still nothing: still zero
   EXPECT_EQ(f.last_command().left_rad_s, 0.0);
-  // The link comes back in a new session (the board rebooted): tracking resumes, the
-  // reference clock did not run during the outage.
+  // The board lived on (same odometry epoch) and the robot rolled 0.1 m straight ahead
+  // while no report came: 0.1 m / (2 pi 0.0475 m) x 28 000 counts = 9 382 counts.
   hal::SensorFrame back;
   back.host_receive_ns = f.t0 + 1005 * kMs;
-  back.session = 7;
-  back.left_counts = 123;  // restarted counters: must not look like motion
+  back.mcu_time_us = 1'005'000;
+  back.left_counts = back.right_counts = 9382;
   ASSERT_TRUE(f.sensors.try_push(back));
   EXPECT_TRUE(f.at(4, 1010));
   EXPECT_EQ(f.cycle.state(), RunState::kTracking);
-  EXPECT_LT(f.cycle.trajectory_time_s() - t_before, 0.2);
+  // The reference clock paused: it ran at most the loss threshold past the last frame.
+  EXPECT_LT(f.cycle.trajectory_time_s() - t_before, 0.25);
   f.telemetry.pop_latest(s);
-  EXPECT_NEAR(s.record.estimate.x_m, 0.0, 0.05);  // no jump from the counter restart
+  // The motion is in the estimate (plus 5 ms of extrapolation at ~0.1 m/s: 0.5 mm).
+  EXPECT_NEAR(s.record.estimate.x_m, 0.1005, 2e-4);
   EXPECT_NE(f.last_command().left_rad_s, 0.0);
+}
+
+TEST(ControlCycle, ABreakInTheBoardsCountsIsAFaultNeverARecovery) {
+  Fixture f;
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  EXPECT_TRUE(f.at(1, 300));  // lost
+  EXPECT_EQ(f.cycle.state(), RunState::kHolding);
+  hal::SensorFrame back;  // the board lost power: a new odometry epoch
+  back.host_receive_ns = f.t0 + 1005 * kMs;
+  back.odometry_epoch = 1;
+  ASSERT_TRUE(f.sensors.try_push(back));
+  EXPECT_FALSE(f.at(2, 1010));
+  EXPECT_EQ(f.cycle.state(), RunState::kFault);
+  EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
+  EXPECT_GE(f.cycle.estimate_lost_at_s(), 0.0);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+}
+
+TEST(ControlCycle, ABreakWhileTrackingStopsAtOnce) {
+  Fixture f;
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  hal::SensorFrame next;
+  next.host_receive_ns = f.t0 + 10 * kMs;
+  next.odometry_epoch = 3;
+  ASSERT_TRUE(f.sensors.try_push(next));
+  EXPECT_FALSE(f.at(1, 10));
+  EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
+}
+
+TEST(ControlCycle, LateFramesRampTheCommandToZeroBeforeTheLossThreshold) {
+  ControlCycleConfig cc;  // degraded 50 ms, lost 250 ms
+  cc.zero_margin_ns = 20 * kMs;
+  // Closed form: 1 up to 50 ms, 0 from 230 ms, linear between.
+  EXPECT_EQ(ControlCycle::command_scale(50 * kMs, cc), 1.0);
+  EXPECT_NEAR(ControlCycle::command_scale(140 * kMs, cc), 0.5, 1e-12);
+  EXPECT_EQ(ControlCycle::command_scale(230 * kMs, cc), 0.0);
+  EXPECT_EQ(ControlCycle::command_scale(240 * kMs, cc), 0.0);
+  Fixture f(cc);
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  const double full = f.last_command().left_rad_s;
+  ASSERT_GT(full, 0.0);
+  EXPECT_TRUE(f.at(1, 140));
+  // Half way down the ramp: at most half the wheel limit (10 rad/s), never full speed blind.
+  const hal::WheelCommand half = f.last_command();
+  EXPECT_GT(half.left_rad_s, 0.0);
+  EXPECT_LE(std::max(std::abs(half.left_rad_s), std::abs(half.right_rad_s)), 5.0 + 1e-9);
+  EXPECT_TRUE(f.at(2, 230));  // not lost yet, but already zero
+  EXPECT_EQ(f.cycle.state(), RunState::kTracking);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+  EXPECT_EQ(f.cycle.ramped_periods(), 2u);
+}
+
+TEST(ControlCycle, ARefusedBoardEndsTheRun) {
+  std::atomic<bool> refused{false};
+  ControlCycleConfig cc;
+  cc.link_refused = &refused;
+  Fixture f(cc);
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  refused = true;
+  EXPECT_FALSE(f.at(1, 10));
+  EXPECT_EQ(f.cycle.fault(), Fault::kLinkRefused);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
 }
 
 TEST(ControlCycle, ALinkThatStaysLostEndsTheRun) {

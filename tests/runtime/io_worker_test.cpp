@@ -27,7 +27,11 @@ TEST(IoWorker, MovesFramesInAndCommandsOutThenZeroes) {
   IoWorker io(link, sensors, commands);
   std::atomic<bool> stop{false};
   std::thread t([&] { io.run(stop); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // Wait on the condition, with a deadline generous enough for qemu on a loaded machine.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (io.frames() < 3 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::yield();
+  }
   stop = true;
   t.join();
 

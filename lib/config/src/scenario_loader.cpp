@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "yaml_map_reader.hpp"
 
@@ -14,13 +15,82 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
+// Physical bounds of the schema (docs/config.md). A value beyond one is not a robot this
+// code can drive, almost always a unit slip, and is refused with the reason.
+
+/// Full PWM at the wheel: the firmware's wheel loop feeds forward 1/30 duty per rad/s
+/// (WheelPi in firmware/src/main.cpp; firmware/README.md, "Tuning the wheel loop"), that is,
+/// duty 1 gives about 30 rad/s with no load, and less under load. A higher speed limit lets
+/// the host command speeds at which the board's PI sits at full duty and cannot follow. The
+/// realistic plant has no limit of its own: it takes robot.wheel_speed_max_rad_s.
+constexpr double kFullPwmWheelSpeedRadS = 30.0;
+
+/// A DC wheel motor at full duty from rest accelerates at about no-load speed / time
+/// constant: 30 rad/s / 0.04 s = 750 rad/s^2 for the board's motors (the firmware-in-the-loop
+/// ones, 28 rad/s and 40 ms, give 700). At the paper's r = 0.0475 m, 1000 rad/s^2 is also
+/// 47.5 m/s^2 (about 5 g) at the ground, far beyond what a tyre's friction can transmit.
+constexpr double kMaxWheelAccelRadS2 = 1000.0;
+
+/// Tangential and lateral accelerations of the robot are carried by tyre friction, at most
+/// about 1.5 g on any floor; 50 m/s^2 (about 5 g) leaves room for any real robot and catches
+/// mm/s^2 or cm/s^2 written as m/s^2.
+constexpr double kMaxGroundAccelMS2 = 50.0;
+
+/// The densest wheel encoder in practice, a 20-bit (2^20 counts) absolute encoder behind a
+/// 10:1 gearbox, gives about 1e7 counts per wheel revolution; more is a unit slip (counts per
+/// metre, a stray exponent). The HELLO's u32 counts_per_rev holds it.
+constexpr double kMaxEncoderCountsPerRev = 1e7;
+
+/// Fast DDS's generated type support (fastddsgen 2.x, lib/telemetry/idl) sizes the key buffer
+/// of every ddmr topic for an unbounded `@key string robot_id` of at most 255 bytes
+/// (getKeyMaxCdrSerializedSize: 4 + 255 + 1). A longer id overruns it when the first sample
+/// is written: Fast CDR throws from inside DDS and `ddmr run` aborts (exit 134).
+constexpr std::size_t kRobotIdMaxBytes = 255;
+
+std::string str(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+/// A number in `range` and at most `limit`, where `why` gives the physical reason for it.
+double limited_number(YamlMapReader& r, const std::string& key, double fallback, Range range,
+                      double limit, const std::string& why) {
+  const double value = r.number(key, fallback, range);
+  if (value > limit) {
+    r.fail(r.node(key, true), r.key_path(key),
+           "value " + str(value) + " is above " + str(limit) + ": " + why);
+  }
+  return value;
+}
+
 void read_robot(YamlMapReader r, sim::RobotConfig& robot) {
   robot.geometry.wheel_radius_m = r.number("wheel_radius_m", std::nullopt, {0.0, 1.0, true});
   robot.geometry.wheel_separation_m =
       r.number("wheel_separation_m", std::nullopt, {0.0, 5.0, true});
-  robot.wheel_speed_max_rad_s = r.number("wheel_speed_max_rad_s", 10.0, kPositive);
-  robot.wheel_accel_max_rad_s2 = r.number("wheel_accel_max_rad_s2", 40.0, kPositive);
-  robot.encoder_counts_per_rev = r.number("encoder_counts_per_rev", 28000.0, kPositive);
+  robot.wheel_speed_max_rad_s = limited_number(
+      r, "wheel_speed_max_rad_s", robot.wheel_speed_max_rad_s, kPositive, kFullPwmWheelSpeedRadS,
+      "full PWM gives about 30 rad/s at the wheel (the firmware's feed-forward is 1/30 duty per "
+      "rad/s), so the board could not follow faster commands");
+  robot.wheel_accel_max_rad_s2 = limited_number(
+      r, "wheel_accel_max_rad_s2", robot.wheel_accel_max_rad_s2, kPositive, kMaxWheelAccelRadS2,
+      "a wheel motor at full duty from rest reaches about 750 rad/s^2 (30 rad/s "
+      "no-load, 40 ms time constant)");
+  // A count of encoder edges: a whole number, kept a double because the estimator divides by it.
+  robot.encoder_counts_per_rev = r.number("encoder_counts_per_rev", robot.encoder_counts_per_rev);
+  const YAML::Node counts = r.node("encoder_counts_per_rev", true);
+  if (robot.encoder_counts_per_rev < 1.0 ||
+      robot.encoder_counts_per_rev != std::floor(robot.encoder_counts_per_rev)) {
+    r.fail(counts, r.key_path("encoder_counts_per_rev"),
+           "expected a whole number of counts >= 1, got " + str(robot.encoder_counts_per_rev));
+  }
+  if (robot.encoder_counts_per_rev > kMaxEncoderCountsPerRev) {
+    r.fail(counts, r.key_path("encoder_counts_per_rev"),
+           "value " + str(robot.encoder_counts_per_rev) + " is above " +
+               str(kMaxEncoderCountsPerRev) +
+               ": no wheel encoder resolves that finely (a 20-bit encoder behind a 10:1 gearbox "
+               "gives about 1e7); check the units");
+  }
   r.finish();
 }
 
@@ -81,8 +151,12 @@ void read_profile(YamlMapReader r, sim::ProfileConfig& p) {
   p.kind =
       kind == "limited" ? sim::ProfileConfig::Kind::kLimited : sim::ProfileConfig::Kind::kPaper;
   p.limits.v_max_m_s = r.number("v_max_m_s", 0.3, {0.0, 10.0, true});
-  p.limits.a_max_m_s2 = r.number("a_max_m_s2", 0.5, kPositive);
-  p.limits.a_lat_max_m_s2 = r.number("a_lat_max_m_s2", 1.0, kPositive);
+  const std::string traction =
+      "tyre friction carries at most about 1.5 g (15 m/s^2); check the units";
+  p.limits.a_max_m_s2 =
+      limited_number(r, "a_max_m_s2", 0.5, kPositive, kMaxGroundAccelMS2, traction);
+  p.limits.a_lat_max_m_s2 =
+      limited_number(r, "a_lat_max_m_s2", 1.0, kPositive, kMaxGroundAccelMS2, traction);
   p.limits.omega_max_rad_s = r.number("omega_max_rad_s", 2.0, kPositive);
   p.limits.ds_m = r.number("ds_m", 0.001, {0.0, 0.1, true});
   p.wheel_speed_fraction = r.number("wheel_speed_fraction", 0.8, {0.0, 1.0, true});
@@ -250,6 +324,10 @@ void read_hal(YamlMapReader r, sim::HalConfig& c) {
     }
     c.baud = static_cast<int>(baud);
     c.hello_timeout_s = s.number("hello_timeout_s", c.hello_timeout_s, {0.1, 60.0});
+    // Whole hertz up to 1 kHz: the firmware reports every kReportPeriodMs milliseconds and
+    // its HELLO carries the rate as an integer.
+    c.serial_report_rate_hz =
+        static_cast<int>(s.integer("report_rate_hz", c.serial_report_rate_hz, 1, 1000));
     s.finish();
   }
   r.finish();
@@ -273,6 +351,30 @@ void read_telemetry(YamlMapReader r, sim::TelemetryConfig& c, const std::string&
   if (c.robot_id.empty()) {
     r.fail(r.node("robot_id", true), r.key_path("robot_id"), "must not be empty");
   }
+  if (c.robot_id.size() > kRobotIdMaxBytes) {
+    r.fail(r.node("robot_id", true), r.key_path("robot_id"),
+           std::to_string(c.robot_id.size()) + " characters, at most " +
+               std::to_string(kRobotIdMaxBytes) +
+               ": the DDS key (an IDL string) is bounded to 255 bytes in the generated code");
+  }
+  // Letters, digits, '-', '_', '.': `ddmr monitor` writes the id unquoted into its CSV and
+  // its `robot=ID` lines, and a NUL would cut the CDR string (two ids, one key).
+  for (std::size_t i = 0; i < c.robot_id.size(); ++i) {
+    const char ch = c.robot_id[i];
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '-' || ch == '_' || ch == '.';
+    if (!ok) {
+      std::ostringstream why;
+      why << "character ";
+      if (ch > ' ' && ch < 0x7f) {
+        why << "'" << ch << "'";
+      } else {
+        why << "0x" << std::hex << static_cast<int>(static_cast<unsigned char>(ch)) << std::dec;
+      }
+      why << " at " << i << ": only letters, digits, '-', '_' and '.' are allowed";
+      r.fail(r.node("robot_id", true), r.key_path("robot_id"), why.str());
+    }
+  }
   c.state_rate_hz = r.number("state_rate_hz", c.state_rate_hz, {0.0, 1000.0, true});
   c.profile_file = read_string(r, "profile_file", c.profile_file);
   if (!c.profile_file.empty() && c.profile_file[0] != '/') {
@@ -283,6 +385,67 @@ void read_telemetry(YamlMapReader r, sim::TelemetryConfig& c, const std::string&
   }
   c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
   r.finish();
+}
+
+/// The value node at `path` (section, key or section, subsection, key) below `at` when the
+/// file wrote it; an undefined node otherwise. Reads through const nodes, which never add keys.
+YAML::Node written(const YAML::Node& at, const std::vector<std::string>& path, std::size_t i = 0) {
+  if (i == path.size()) {
+    return at;
+  }
+  if (!at.IsDefined() || !at.IsMap()) {
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return written(at[path[i]], path, i + 1);
+}
+
+/// The rules between the link timing keys (docs/config.md, "Link timing"). Checked after
+/// every section is read; a broken rule is reported at the first of `blame` that the file
+/// wrote (the defaults obey every rule, so one of them was written).
+void check_link_timing(const YAML::Node& root, const sim::Scenario& s, const std::string& file) {
+  const auto fail = [&](const std::vector<std::vector<std::string>>& blame,
+                        const std::string& why) {
+    for (const auto& path : blame) {
+      const YAML::Node n = written(root, path);
+      if (n.IsDefined()) {
+        std::string key;
+        for (const auto& part : path) {
+          key += (key.empty() ? "" : ".") + part;
+        }
+        throw ConfigError(located(file, n, key, why));
+      }
+    }
+    throw ConfigError(file + ": " + why);
+  };
+  const sim::RunConfig& run = s.run;
+  const std::vector<std::string> timeout{"run", "link_timeout_s"};
+  const std::vector<std::string> degraded{"run", "link_degraded_s"};
+  if (!(run.link_degraded_s < run.link_timeout_s)) {
+    fail({degraded, timeout}, "run.link_degraded_s (" + str(run.link_degraded_s) +
+                                  " s) must be below run.link_timeout_s (" +
+                                  str(run.link_timeout_s) +
+                                  " s): the link would be lost before it is ever degraded");
+  }
+  // Only the selected backend's section is used, so only its timing is checked.
+  const bool serial = s.hal.backend == sim::HalConfig::Backend::kSerial;
+  const double rate_hz = serial ? s.hal.serial_report_rate_hz : s.hal.report_rate_hz;
+  const std::vector<std::string> rate{"hal", serial ? "serial" : "simulated", "report_rate_hz"};
+  // The host judges the link by the age of the newest report: reports further apart than
+  // the degraded threshold would flag it degraded between every two.
+  if (!(1.0 / rate_hz < run.link_degraded_s)) {
+    fail({rate, degraded}, "a report every " + str(1.0 / rate_hz) + " s (" + str(rate_hz) +
+                               " Hz) must be more often than run.link_degraded_s (" +
+                               str(run.link_degraded_s) +
+                               " s): the link would look degraded between every two reports");
+  }
+  // One way: every sensor report the host holds is at least this old, so a latency at or
+  // above the link timeout means steering on data the fault logic already counts as lost.
+  if (!serial && !(s.hal.link_latency_s < run.link_timeout_s)) {
+    fail({{"hal", "simulated", "link_latency_s"}, timeout},
+         "the one-way hal.simulated.link_latency_s (" + str(s.hal.link_latency_s) +
+             " s) must be below run.link_timeout_s (" + str(run.link_timeout_s) +
+             " s): every sensor report would arrive older than a lost link");
+  }
 }
 
 }  // namespace
@@ -315,6 +478,7 @@ sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& so
     read_hal(top.map("hal", true), s.hal);
     read_telemetry(top.map("telemetry", true), s.telemetry, source_name);
     top.finish();
+    check_link_timing(root, s, source_name);
   } catch (const YAML::Exception& e) {
     std::ostringstream out;
     out << source_name << ':' << e.mark.line + 1 << ':' << e.mark.column + 1 << ": " << e.msg;

@@ -23,11 +23,6 @@ EstimatedState OdometryEstimator::extrapolated(double age_s) const noexcept {
   return out;
 }
 
-void OdometryEstimator::rebase(const EstimatorInput& in) noexcept {
-  last_ = in;
-  imu_offset_rad_ = kinematics::wrap_angle(state_.pose.theta_rad - in.imu_yaw_rad);
-}
-
 const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexcept {
   const double rad_per_count = 2.0 * std::numbers::pi / config_.counts_per_rev;
   const double d_left = static_cast<double>(in.left_counts - last_.left_counts) * rad_per_count;

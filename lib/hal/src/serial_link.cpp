@@ -2,14 +2,13 @@
 
 #include <cmath>
 
-#include "ddmr/protocol/messages.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 
 namespace ddmr::hal {
 namespace {
 
-void bump(std::atomic<std::uint64_t>& a, std::uint64_t by = 1) {
-  a.store(a.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+void set(std::atomic<std::uint64_t>& a, std::uint64_t v) {
+  a.store(v, std::memory_order_relaxed);
 }
 
 std::int32_t to_mrad(double rad_s) {
@@ -17,7 +16,18 @@ std::int32_t to_mrad(double rad_s) {
   return static_cast<std::int32_t>(std::fmax(-2e9, std::fmin(2e9, m)));
 }
 
+protocol::HostSessionConfig session_config(const SerialLinkConfig& c) {
+  protocol::HostSessionConfig s = c.session;
+  if (c.require_imu) {
+    s.required_capabilities = static_cast<std::uint16_t>(s.required_capabilities | protocol::kCapImu);
+  }
+  return s;
+}
+
 }  // namespace
+
+SerialLink::SerialLink(const SerialLinkConfig& config)
+    : config_(config), session_(session_config(config)) {}
 
 bool SerialLink::open(std::string& error) {
   if (!connect(error)) {
@@ -32,153 +42,111 @@ bool SerialLink::connect(std::string& error) {
   if (!port_.open(config_.device, config_.baud, error)) {
     return false;
   }
-  decoder_.reset();
   rx_len_ = rx_pos_ = 0;
-  if (!handshake(error)) {
-    port_.close();
-    return false;
-  }
-  if (ever_connected_) {
-    bump(reconnects_);
-  }
-  ever_connected_ = true;
-  return true;
-}
-
-bool SerialLink::handshake(std::string& error) {
-  handshaken_ = false;
+  session_.on_port_opened(rt::monotonic_ns());
+  // Wait for the HELLO: the board sends one after its bootloader, and answers requests.
   const std::int64_t deadline = rt::monotonic_ns() + config_.hello_timeout_ns;
-  std::int64_t next_request = 0;
   while (rt::monotonic_ns() < deadline) {
-    const std::int64_t now = rt::monotonic_ns();
-    if (now >= next_request) {
-      (void)send(protocol::kMsgHelloRequest, tx_sequence_++, nullptr, 0);
-      next_request = now + config_.hello_retry_ns;
-    }
+    flush_session_output(rt::monotonic_ns());
     std::uint8_t buf[256];
     const ssize_t n = port_.read_some(buf, sizeof buf, 20'000'000);
     if (n < 0) {
       error = config_.device + ": the device went away during the handshake";
+      port_.close();
       return false;
     }
+    const std::int64_t now = rt::monotonic_ns();
     for (ssize_t i = 0; i < n; ++i) {
-      const protocol::DecodeResult r = decoder_.feed(buf[i]);
-      if (r != protocol::kDecodeFrame || decoder_.frame().type != protocol::kMsgHello) {
-        continue;
-      }
-      const protocol::Frame& f = decoder_.frame();
-      protocol::HelloMsg hello{};
-      if (!protocol::unpack_hello(f.payload, f.length, &hello)) {
-        continue;
-      }
-      if (hello.protocol_version != protocol::kProtocolVersion ||
-          f.version != protocol::kProtocolVersion) {
-        error = config_.device + ": firmware speaks protocol " +
-                std::to_string(static_cast<int>(hello.protocol_version)) + ", this host speaks " +
-                std::to_string(static_cast<int>(protocol::kProtocolVersion)) +
-                "; flash the firmware built from this tree (make -C firmware flash)";
+      const protocol::SessionEvent e = session_.feed(buf[i], now);
+      if (e == protocol::SessionEvent::kRefused) {
+        error = config_.device + ": " + session_.refusal();
+        publish_counters();
+        port_.close();
         return false;
       }
-      // The rest of the buffer may hold reports already: keep it for read_sensor().
-      rx_len_ = static_cast<std::size_t>(n);
-      rx_pos_ = static_cast<std::size_t>(i) + 1;
-      std::copy(buf, buf + n, rx_.begin());
-      handshaken_ = true;
-      begin_session();
-      return true;
+      if (e == protocol::SessionEvent::kHello) {
+        // The rest of the buffer may hold reports already: keep it for read_sensor().
+        std::copy(buf + i + 1, buf + n, rx_.begin());
+        rx_len_ = static_cast<std::size_t>(n - i - 1);
+        rx_pos_ = 0;
+        if (ever_connected_) {
+          reconnects_.fetch_add(1, std::memory_order_relaxed);
+        }
+        ever_connected_ = true;
+        publish_counters();
+        return true;
+      }
     }
   }
   error = config_.device + ": no HELLO from the board within " +
           std::to_string(config_.hello_timeout_ns / 1'000'000) +
           " ms (wrong port, or no ddmr firmware?)";
+  port_.close();
   return false;
-}
-
-void SerialLink::begin_session() {
-  need_handshake_ = false;
-  ++session_;
-  have_rx_sequence_ = false;
-  mcu_us_high_ = 0;
-  last_mcu_us_ = 0;
-  left_ext_ = right_ext_ = 0;
-  last_left_ = last_right_ = 0;
 }
 
 void SerialLink::disconnect(const std::string& why) {
   last_error_ = why;
   port_.close();
-  handshaken_ = false;
 }
 
-bool SerialLink::send(std::uint8_t type, std::uint16_t sequence, const std::uint8_t* payload,
-                      std::uint8_t length) {
+void SerialLink::flush_session_output(std::int64_t now_ns) {
   std::uint8_t wire[protocol::kMaxWireFrame];
-  const std::size_t n = protocol::encode_frame(type, sequence, payload, length, wire, sizeof wire);
-  return n > 0 && port_.write_all(wire, n, config_.write_timeout_ns);
+  const std::size_t n = session_.poll(now_ns, wire, sizeof wire);
+  if (n > 0) {
+    (void)port_.write_all(wire, n, config_.write_timeout_ns);
+  }
 }
 
-SerialLink::Event SerialLink::process(const protocol::Frame& f, SensorFrame* out) {
-  if (have_rx_sequence_) {
-    const auto expected = static_cast<std::uint16_t>(rx_sequence_ + 1);
-    if (f.sequence != expected) {
-      bump(gaps_, static_cast<std::uint16_t>(f.sequence - expected));
+void SerialLink::publish_counters() noexcept {
+  const protocol::DecoderCounters& d = session_.decoder_counters();
+  const protocol::SessionCounters& s = session_.counters();
+  set(frames_ok_, s.reports);
+  set(crc_, d.crc_errors);
+  set(cobs_, d.cobs_errors);
+  set(oversize_, d.oversize);
+  set(bad_length_, d.bad_length);
+  set(gaps_, s.sequence_gaps);
+  set(dropped_, s.dropped_reports);
+  set(restarts_, s.board_restarts);
+  set(requests_, s.hello_requests);
+}
+
+bool SerialLink::drain(SensorFrame& frame) {
+  while (rx_pos_ < rx_len_) {
+    const std::int64_t now = rt::monotonic_ns();
+    const protocol::SessionEvent e = session_.feed(rx_[rx_pos_++], now);
+    if (e == protocol::SessionEvent::kRefused) {
+      last_error_ = session_.refusal();
     }
-  }
-  have_rx_sequence_ = true;
-  rx_sequence_ = f.sequence;
-  if (f.version != protocol::kProtocolVersion) {
-    return Event::kNone;
-  }
-  switch (f.type) {
-    case protocol::kMsgHello:
-      return Event::kHello;
-    case protocol::kMsgStatus: {
-      protocol::StatusMsg s{};
-      if (protocol::unpack_status(f.payload, f.length, &s)) {
-        board_status_ = s.status;
-      }
-      return Event::kNone;
+    if (e != protocol::SessionEvent::kReport) {
+      continue;
     }
-    case protocol::kMsgSensorReport: {
-      protocol::SensorReportMsg r{};
-      if (!protocol::unpack_sensor_report(f.payload, f.length, &r) || need_handshake_) {
-        return Event::kNone;
-      }
-      // Unwrap the 32-bit microsecond clock and extend the counts across an i32 wrap.
-      if (r.mcu_time_us < last_mcu_us_) {
-        mcu_us_high_ += 1ull << 32;
-      }
-      last_mcu_us_ = r.mcu_time_us;
-      left_ext_ += static_cast<std::int32_t>(static_cast<std::uint32_t>(r.left_counts) -
-                                             static_cast<std::uint32_t>(last_left_));
-      right_ext_ += static_cast<std::int32_t>(static_cast<std::uint32_t>(r.right_counts) -
-                                              static_cast<std::uint32_t>(last_right_));
-      last_left_ = r.left_counts;
-      last_right_ = r.right_counts;
-      *out = {};
-      out->sequence = f.sequence;
-      out->mcu_time_us = mcu_us_high_ + r.mcu_time_us;
-      out->left_counts = left_ext_;
-      out->right_counts = right_ext_;
-      out->imu_yaw_rad = static_cast<double>(r.imu_yaw_urad) * 1e-6;
-      out->imu_yaw_rate_rad_s = static_cast<double>(r.imu_yaw_rate_urad_s) * 1e-6;
-      out->status = r.status;
-      out->last_command_sequence = r.last_command_seq;
-      out->session = session_;
-      out->host_receive_ns = rt::monotonic_ns();
-      board_status_ = r.status;
-      return Event::kSensor;
-    }
-    default:
-      return Event::kNone;
+    const protocol::BoardReport& r = session_.report();
+    frame = {};
+    frame.sequence = r.sequence;
+    frame.mcu_time_us = r.mcu_time_us;
+    frame.left_counts = r.left_counts;
+    frame.right_counts = r.right_counts;
+    frame.imu_yaw_rad = static_cast<double>(r.imu_yaw_urad) * 1e-6;
+    frame.imu_yaw_rate_rad_s = static_cast<double>(r.imu_yaw_rate_urad_s) * 1e-6;
+    frame.status = r.status;
+    frame.last_command_sequence = r.last_command_seq;
+    frame.odometry_epoch = r.odometry_epoch;
+    frame.host_receive_ns = now;
+    last_report_ns_.store(now, std::memory_order_relaxed);
+    return true;
   }
+  return false;
 }
 
 bool SerialLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
   const std::int64_t deadline = rt::monotonic_ns() + timeout_ns;
-  if (!port_.is_open() || !handshaken_) {
+  if (!port_.is_open()) {
     const std::int64_t now = rt::monotonic_ns();
-    if (now - last_attempt_ns_ >= config_.reconnect_interval_ns) {
+    const std::int64_t last_report = last_report_ns_.load(std::memory_order_relaxed);
+    if (now - last_attempt_ns_ >= config_.reconnect_interval_ns &&
+        (last_report == 0 || now - last_report >= config_.reopen_after_report_ns)) {
       std::string error;
       if (!connect(error)) {
         last_error_ = error;
@@ -189,39 +157,16 @@ bool SerialLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
       return false;
     }
   }
-  // A stream that went quiet past the loss threshold needs a fresh handshake before its
-  // reports count again. It is done without blocking, so that the zero commands the
-  // controller sends meanwhile still go out.
-  const std::int64_t now = rt::monotonic_ns();
-  const std::int64_t last = last_frame_ns_.load(std::memory_order_relaxed);
-  if (!need_handshake_ && last != 0 && now - last >= config_.health.lost_after_ns) {
-    need_handshake_ = true;
-    next_hello_request_ns_ = now;
-  }
-  if (need_handshake_ && now >= next_hello_request_ns_) {
-    (void)send(protocol::kMsgHelloRequest, tx_sequence_++, nullptr, 0);
-    next_hello_request_ns_ = now + config_.hello_retry_ns;
-  }
   for (;;) {
-    while (rx_pos_ < rx_len_) {
-      const protocol::DecodeResult r = decoder_.feed(rx_[rx_pos_++]);
-      if (r != protocol::kDecodeFrame) {
-        continue;
-      }
-      const Event e = process(decoder_.frame(), &frame);
-      if (e == Event::kSensor) {
-        last_frame_ns_.store(frame.host_receive_ns, std::memory_order_relaxed);
-        bump(frames_ok_);
-        return true;
-      }
-      if (e == Event::kHello) {
-        // A HELLO: the answer to our request after a stall, or the board reset on its own.
-        // Either way a new session starts; after a reset the counters restarted.
-        begin_session();
-      }
+    const bool got = drain(frame);
+    flush_session_output(rt::monotonic_ns());
+    if (got) {
+      publish_counters();
+      return true;
     }
     const std::int64_t left = deadline - rt::monotonic_ns();
     if (left <= 0) {
+      publish_counters();
       return false;
     }
     const ssize_t n = port_.read_some(rx_.data(), rx_.size(), left);
@@ -231,32 +176,29 @@ bool SerialLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
     }
     rx_len_ = static_cast<std::size_t>(n);
     rx_pos_ = 0;
-    const auto& c = decoder_.counters();
-    crc_.store(c.crc_errors, std::memory_order_relaxed);
-    cobs_.store(c.cobs_errors, std::memory_order_relaxed);
-    oversize_.store(c.oversize, std::memory_order_relaxed);
     if (n == 0) {
+      publish_counters();
       return false;
     }
   }
 }
 
 bool SerialLink::write_command(const WheelCommand& command) {
-  if (!port_.is_open() || !handshaken_) {
+  if (!port_.is_open()) {
     return false;
   }
-  protocol::WheelCommandMsg m{to_mrad(command.left_rad_s), to_mrad(command.right_rad_s)};
-  std::uint8_t payload[protocol::kWheelCommandBytes];
-  const std::uint8_t n = protocol::pack_wheel_command(m, payload);
-  if (!send(protocol::kMsgWheelCommand, static_cast<std::uint16_t>(command.sequence), payload, n)) {
+  std::uint8_t wire[protocol::kMaxWireFrame];
+  const std::size_t n = session_.encode_command(to_mrad(command.left_rad_s),
+                                                to_mrad(command.right_rad_s), wire, sizeof wire);
+  if (n == 0 || !port_.write_all(wire, n, config_.write_timeout_ns)) {
     return false;
   }
-  bump(commands_);
+  commands_.fetch_add(1, std::memory_order_relaxed);
   return true;
 }
 
 LinkHealth SerialLink::health(std::int64_t now_ns) const noexcept {
-  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns,
+  return health_from_last_frame(last_report_ns_.load(std::memory_order_relaxed), now_ns,
                                 config_.health);
 }
 
@@ -267,19 +209,59 @@ LinkCounters SerialLink::counters() const noexcept {
   c.cobs_errors = cobs_.load(std::memory_order_relaxed);
   c.sequence_gaps = gaps_.load(std::memory_order_relaxed);
   c.oversize_frames = oversize_.load(std::memory_order_relaxed);
+  c.bad_length = bad_length_.load(std::memory_order_relaxed);
   c.reconnects = reconnects_.load(std::memory_order_relaxed);
   c.commands_sent = commands_.load(std::memory_order_relaxed);
+  c.dropped_reports = dropped_.load(std::memory_order_relaxed);
+  c.board_restarts = restarts_.load(std::memory_order_relaxed);
+  c.hello_requests = requests_.load(std::memory_order_relaxed);
   return c;
 }
 
+LinkStatus SerialLink::status(std::int64_t now_ns) const noexcept {
+  LinkStatus s;
+  s.taken_ns = now_ns;
+  s.health = health(now_ns);
+  s.counters = counters();
+  if (!port_.is_open()) {
+    s.state = LinkState::kConnecting;
+  } else {
+    switch (session_.state()) {
+      case protocol::SessionState::kAwaitingHello:
+        s.state = LinkState::kAwaitingHello;
+        break;
+      case protocol::SessionState::kActive:
+        s.state = LinkState::kActive;
+        break;
+      case protocol::SessionState::kRefused:
+        s.state = LinkState::kRefused;
+        break;
+    }
+  }
+  s.has_board = session_.has_board();
+  const protocol::HelloMsg& h = session_.hello();
+  s.firmware_major = h.firmware_major;
+  s.firmware_minor = h.firmware_minor;
+  s.boot_id = h.boot_id;
+  s.count_epoch = h.count_epoch;
+  s.reset_cause = h.reset_cause;
+  s.board_status = session_.board_status();
+  s.board_fault = session_.board_fault();
+  s.odometry_epoch = session_.odometry_epoch();
+  set_text(s.last_error, session_.state() == protocol::SessionState::kRefused
+                             ? session_.refusal()
+                             : last_error_.c_str());
+  set_text(s.last_event, session_.last_event());
+  set_text(s.odometry_break, session_.odometry_break());
+  return s;
+}
+
 void SerialLink::close() {
-  if (port_.is_open() && handshaken_) {
+  if (port_.is_open()) {
     WheelCommand zero;
-    zero.sequence = 0;
     (void)write_command(zero);
   }
   port_.close();
-  handshaken_ = false;
 }
 
 }  // namespace ddmr::hal

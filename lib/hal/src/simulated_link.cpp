@@ -28,12 +28,14 @@ bool SimulatedLink::open(std::string& /*error*/) {
   next_report_ns_ = start_ns_ + report_period_ns_;
   pending_head_ = pending_tail_ = 0;
   applied_ = {};
+  applied_at_ns_ = 0;
   open_ = true;
   return true;
 }
 
 void SimulatedLink::advance_to(std::int64_t t_ns) noexcept {
-  // Step the plant in report periods (at most), switching commands as they arrive.
+  // Step the plant in report periods (at most), switching commands as they arrive and
+  // zeroing them when the command watchdog expires.
   while (sim_ns_ < t_ns) {
     std::int64_t until = t_ns;
     if (pending_head_ != pending_tail_) {
@@ -41,10 +43,23 @@ void SimulatedLink::advance_to(std::int64_t t_ns) noexcept {
       if (p.arrives_ns <= sim_ns_) {
         applied_ = p.wheels;
         applied_sequence_ = p.sequence;
+        applied_at_ns_ = p.arrives_ns;
         ++pending_head_;
         continue;
       }
       until = std::min(until, p.arrives_ns);
+    }
+    if (applied_at_ns_ != 0) {
+      const std::int64_t expires = applied_at_ns_ + config_.command_timeout_ns;
+      if (expires <= sim_ns_) {
+        if (applied_.left_rad_s != 0.0 || applied_.right_rad_s != 0.0) {
+          commands_expired_.fetch_add(1, std::memory_order_relaxed);
+        }
+        applied_ = {};
+        applied_at_ns_ = 0;
+        continue;
+      }
+      until = std::min(until, expires);
     }
     until = std::min(until, sim_ns_ + report_period_ns_);
     plant_->step(applied_, static_cast<double>(until - sim_ns_) * 1e-9);
@@ -111,7 +126,18 @@ LinkCounters SimulatedLink::counters() const noexcept {
   LinkCounters c;
   c.frames_ok = frames_.load(std::memory_order_relaxed);
   c.commands_sent = commands_.load(std::memory_order_relaxed);
+  c.commands_expired = commands_expired_.load(std::memory_order_relaxed);
   return c;
+}
+
+LinkStatus SimulatedLink::status(std::int64_t now_ns) const noexcept {
+  LinkStatus s;
+  s.taken_ns = now_ns;
+  s.health = health(now_ns);
+  s.state = open_ ? LinkState::kActive : LinkState::kConnecting;
+  s.counters = counters();
+  s.has_board = open_;
+  return s;
 }
 
 void SimulatedLink::close() {

@@ -8,12 +8,8 @@ void TrackingStep::start(const kinematics::Pose2& initial,
   estimator_.reset(initial, first);
 }
 
-void TrackingStep::resume(const estimation::EstimatorInput& reading,
-                          bool board_restarted) noexcept {
+void TrackingStep::resume() noexcept {
   controller_.reset();
-  if (board_restarted) {
-    estimator_.rebase(reading);
-  }
 }
 
 TrackingResult TrackingStep::step(double t_s, double dt_s,

@@ -12,11 +12,19 @@ uint8_t pack_hello(const HelloMsg& m, uint8_t* out) {
   put_u32(out + 3, m.counts_per_rev);
   put_u16(out + 7, m.capabilities);
   put_u16(out + 9, m.report_rate_hz);
+  put_u32(out + 11, m.boot_id);
+  put_u32(out + 15, m.count_epoch);
+  out[19] = m.reset_cause;
+  out[20] = m.flags;
   return kHelloBytes;
 }
 
+uint8_t hello_version(const uint8_t* p, uint8_t length) {
+  return length > 0 ? p[0] : 0;
+}
+
 bool unpack_hello(const uint8_t* p, uint8_t length, HelloMsg* m) {
-  if (length != kHelloBytes) {
+  if (length < kHelloBytes || p[0] != kProtocolVersion) {
     return false;
   }
   m->protocol_version = p[0];
@@ -25,6 +33,10 @@ bool unpack_hello(const uint8_t* p, uint8_t length, HelloMsg* m) {
   m->counts_per_rev = get_u32(p + 3);
   m->capabilities = get_u16(p + 7);
   m->report_rate_hz = get_u16(p + 9);
+  m->boot_id = get_u32(p + 11);
+  m->count_epoch = get_u32(p + 15);
+  m->reset_cause = p[19];
+  m->flags = p[20];
   return true;
 }
 
@@ -51,6 +63,7 @@ uint8_t pack_sensor_report(const SensorReportMsg& m, uint8_t* out) {
   put_u32(out + 16, static_cast<uint32_t>(m.imu_yaw_rate_urad_s));
   put_u16(out + 20, m.status);
   put_u16(out + 22, m.last_command_seq);
+  put_u16(out + 24, m.boot_tag);
   return kSensorReportBytes;
 }
 
@@ -65,6 +78,7 @@ bool unpack_sensor_report(const uint8_t* p, uint8_t length, SensorReportMsg* m) 
   m->imu_yaw_rate_urad_s = static_cast<int32_t>(get_u32(p + 16));
   m->status = get_u16(p + 20);
   m->last_command_seq = get_u16(p + 22);
+  m->boot_tag = get_u16(p + 24);
   return true;
 }
 

@@ -10,6 +10,18 @@ estimation::EstimatorInput to_input(const hal::SensorFrame& f) noexcept {
 
 }  // namespace
 
+double ControlCycle::command_scale(std::int64_t age_ns, const ControlCycleConfig& c) noexcept {
+  const std::int64_t zero_at = c.link.lost_after_ns - c.zero_margin_ns;
+  if (age_ns <= c.link.degraded_after_ns) {
+    return 1.0;
+  }
+  if (age_ns >= zero_at || zero_at <= c.link.degraded_after_ns) {
+    return 0.0;
+  }
+  return static_cast<double>(zero_at - age_ns) /
+         static_cast<double>(zero_at - c.link.degraded_after_ns);
+}
+
 ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
                            rt::SpscQueue<hal::WheelCommand>& commands,
                            rt::SpscQueue<StateSample>& telemetry,
@@ -77,12 +89,22 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     }
     tracking_.start(config_.initial_pose, to_input(frame_));
     start_ns_ = now;
-    session_ = frame_.session;
+    odometry_epoch_ = frame_.odometry_epoch;
     state_.store(RunState::kTracking, std::memory_order_release);
-  } else if (fresh && frame_.session != session_) {
-    // The board restarted between two frames (a quick reset): its counts start again at 0.
-    tracking_.resume(to_input(frame_), true);
-    session_ = frame_.session;
+  } else if (fresh && frame_.odometry_epoch != odometry_epoch_) {
+    // The board's counts broke: the robot moved while nothing counted. Never steer from a
+    // pose that is no longer known; stop and say so.
+    estimate_lost_at_s_.store(t_s_.load(std::memory_order_relaxed), std::memory_order_relaxed);
+    finish(RunState::kFault, Fault::kEstimateLost, now);
+    return false;
+  }
+  if (config_.link_refused != nullptr && config_.link_refused->load(std::memory_order_relaxed)) {
+    finish(RunState::kFault, Fault::kLinkRefused, now);
+    return false;
+  }
+  if (fresh && (frame_.status & hal::kStatusMotorFault) != 0) {
+    finish(RunState::kFault, Fault::kMotorFault, now);
+    return false;
   }
 
   if (!fresh) {
@@ -112,10 +134,10 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
       push_holding_sample(info.index, link);
       return true;
     }
-    // Frames flow again (the link only delivers them after a fresh handshake): resume
-    // where the reference stopped, bumplessly.
-    tracking_.resume(to_input(frame_), frame_.session != session_);
-    session_ = frame_.session;
+    // Frames flow again, in the same odometry epoch (checked above): the estimator takes the
+    // count deltas across the outage, so the motion made meanwhile is kept. Resume where the
+    // reference stopped, bumplessly.
+    tracking_.resume();
     paused_ns_ += now - outage_start_ns_;
     state_.store(RunState::kTracking, std::memory_order_release);
   }
@@ -128,8 +150,16 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   const double t = static_cast<double>(now - start_ns_ - paused_ns_) * 1e-9;
   const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
   t_s_.store(t, std::memory_order_relaxed);
-  const double age = static_cast<double>(now - frame_.host_receive_ns) * 1e-9;
-  const loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_), nullptr, age);
+  const std::int64_t age_ns = now - frame_.host_receive_ns;
+  const double age = static_cast<double>(age_ns) * 1e-9;
+  loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_), nullptr, age);
+  const double scale = command_scale(age_ns, config_);
+  if (scale < 1.0) {
+    r.wheel_command.left_rad_s *= scale;
+    r.wheel_command.right_rad_s *= scale;
+    ramped_periods_.store(ramped_periods_.load(std::memory_order_relaxed) + 1,
+                          std::memory_order_relaxed);
+  }
   send(r.wheel_command, now);
 
   StateSample sample;

@@ -1,5 +1,9 @@
 #include "ddmr/runtime/io_worker.hpp"
 
+#include <cstring>
+
+#include "ddmr/rt/monotonic_clock.hpp"
+
 namespace ddmr::runtime {
 
 void IoWorker::send_pending() {
@@ -12,20 +16,42 @@ void IoWorker::send_pending() {
   }
 }
 
+void IoWorker::publish_status(bool force) {
+  const std::int64_t now = rt::monotonic_ns();
+  const hal::LinkStatus s = link_.status(now);
+  if (refused_ != nullptr && s.state == hal::LinkState::kRefused) {
+    refused_->store(true, std::memory_order_relaxed);
+  }
+  if (status_ == nullptr) {
+    return;
+  }
+  const bool changed = s.state != last_status_.state || s.health != last_status_.health ||
+                       std::strcmp(s.last_error, last_status_.last_error) != 0 ||
+                       std::strcmp(s.last_event, last_status_.last_event) != 0;
+  if (force || changed || now >= next_status_ns_) {
+    (void)status_->try_push(s);  // a full queue is counted in its drops
+    last_status_ = s;
+    next_status_ns_ = now + config_.status_period_ns;
+  }
+}
+
 void IoWorker::run(const std::atomic<bool>& stop) {
   constexpr std::int64_t kReadTimeoutNs = 500'000;  // keeps command latency under 0.5 ms
   hal::SensorFrame frame;
+  publish_status(true);
   while (!stop.load(std::memory_order_acquire)) {
     if (link_.read_sensor(frame, kReadTimeoutNs)) {
       frames_.fetch_add(1, std::memory_order_relaxed);
       (void)sensors_.try_push(frame);  // a full queue is counted in its drops
     }
     send_pending();
+    publish_status(false);
   }
   send_pending();
   hal::WheelCommand zero;
   zero.sequence = last_sequence_ + 1;
   (void)link_.write_command(zero);
+  publish_status(true);
 }
 
 }  // namespace ddmr::runtime

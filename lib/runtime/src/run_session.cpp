@@ -9,6 +9,7 @@
 #include "ddmr/hal/serial_link.hpp"
 #include "ddmr/hal/simulated_link.hpp"
 #include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/process_setup.hpp"
 #include "ddmr/rt/rt_thread.hpp"
@@ -29,6 +30,11 @@ std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinemati
     c.baud = s.hal.baud;
     c.hello_timeout_ns = static_cast<std::int64_t>(s.hal.hello_timeout_s * 1e9);
     c.health = health;
+    // What the board's HELLO must say for this configuration.
+    c.session.expected_counts_per_rev =
+        static_cast<std::uint32_t>(std::llround(s.robot.encoder_counts_per_rev));
+    c.session.expected_report_rate_hz = static_cast<std::uint16_t>(s.hal.serial_report_rate_hz);
+    c.require_imu = s.estimator.yaw_fusion_time_constant_s >= 0.0;
     return std::make_unique<hal::SerialLink>(c);
   }
   hal::SimulatedLinkConfig c;
@@ -64,6 +70,8 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   rt::SpscQueue<hal::SensorFrame> sensor_queue(256);
   rt::SpscQueue<hal::WheelCommand> command_queue(256);
   rt::SpscQueue<StateSample> telemetry_queue(rc.telemetry_queue);
+  rt::SpscQueue<hal::LinkStatus> status_queue(64);
+  std::atomic<bool> link_refused{false};
 
   ControlCycleConfig cc;
   cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
@@ -72,10 +80,14 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   cc.settle_s = rc.settle_s;
   cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
   cc.initial_pose = start;
-  ControlCycle cycle(tracking, sensor_queue, command_queue, telemetry_queue, cc);
-
+  cc.link_refused = &link_refused;
   rt::PeriodicLoopConfig lc;
   lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.rate_hz));
+  // The zero command leaves one period plus 10 ms (the way through the I/O thread and the
+  // serial line) before the loss threshold, so that it is at the board within it.
+  cc.zero_margin_ns = lc.period_ns + 10'000'000;
+  ControlCycle cycle(tracking, sensor_queue, command_queue, telemetry_queue, cc);
+
   rt::PeriodicLoop loop(lc);
 
   TelemetryConfig tc;
@@ -103,6 +115,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
     lr.dds_drops = options.sink != nullptr ? options.sink->dropped() : 0;
     lr.periods_without_frame = cycle.periods_without_frame();
     lr.link_faults = cycle.link_faults();
+    lr.ramped_periods = cycle.ramped_periods();
     if (link_holder) {
       lr.link = link_holder->counters();
     }
@@ -111,6 +124,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   tc.sink = options.sink;
   tc.state_every_n = options.state_every_n;
   tc.loop_stats = report;
+  tc.link_status = &status_queue;
   TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
 
   link_holder = make_link(scenario, start);
@@ -119,7 +133,7 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
   if (!link->open(link_error)) {
     throw RunError("cannot open the " + std::string(link->name()) + " link: " + link_error);
   }
-  IoWorker io(*link, sensor_queue, command_queue);
+  IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused);
 
   // Memory is locked before the threads start, so that their stacks are locked too.
   rt::ProcessSetup process({rc.lock_memory, rc.hold_cpu_dma_latency});
@@ -178,28 +192,34 @@ RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
 
   // The main thread watches for a stop signal.
   while (!control_done.load(std::memory_order_acquire)) {
-    if (options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) {
+    if ((options.stop_signal != nullptr &&
+         options.stop_signal->load(std::memory_order_relaxed)) ||
+        telemetry.status_output_failed()) {
       cycle.request_stop();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   control_thread.join();
-  // Let the I/O thread deliver the final zero command before it stops.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // The I/O thread sends what is still queued (the control thread's final zero) and a
+  // zero of its own before it returns.
   io_stop.store(true, std::memory_order_release);
   io_thread.join();
   telemetry_thread.join();
+  outcome.link_status = link->status(rt::monotonic_ns());
   link->close();
 
   outcome.state = cycle.state();
   outcome.fault = cycle.fault();
   outcome.stopped_by_request = cycle.stopped_by_request();
+  outcome.status_output_failed = telemetry.status_output_failed();
   outcome.summary = telemetry.summary();
   outcome.ground_truth = telemetry.had_truth();
   outcome.summary.controller = std::string(stack.controller().name());
   outcome.summary.plant = std::string(link->name());
   outcome.summary.rate_hz = rc.rate_hz;
   outcome.loop = report();
+  outcome.estimate_lost_at_s = cycle.estimate_lost_at_s();
+  outcome.loop.link_status = outcome.link_status;
   if (!options.csv_path.empty()) {
     // The loop's histograms beside the log, for the report's latency figure.
     std::string path = options.csv_path;
@@ -241,7 +261,10 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu\n"
                "periods without frame %llu\n"
                "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
-               "%llu, oversize %llu, sequence gaps %llu, reconnects %llu\n",
+               "%llu, oversize %llu, sequence gaps %llu, reconnects %llu, board restarts %llu, "
+               "dropped reports %llu, hello requests %llu\n"
+               "late frames           %llu periods with the command ramped down; %llu commands "
+               "expired on the board\n",
                static_cast<unsigned long long>(r.cycles),
                static_cast<unsigned long long>(r.overruns),
                static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
@@ -257,7 +280,12 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                static_cast<unsigned long long>(r.link.cobs_errors),
                static_cast<unsigned long long>(r.link.oversize_frames),
                static_cast<unsigned long long>(r.link.sequence_gaps),
-               static_cast<unsigned long long>(r.link.reconnects));
+               static_cast<unsigned long long>(r.link.reconnects),
+               static_cast<unsigned long long>(r.link.board_restarts),
+               static_cast<unsigned long long>(r.link.dropped_reports),
+               static_cast<unsigned long long>(r.link.hello_requests),
+               static_cast<unsigned long long>(r.ramped_periods),
+               static_cast<unsigned long long>(r.link.commands_expired));
 }
 
 }  // namespace ddmr::runtime

@@ -16,6 +16,12 @@ const char* to_string(EventKind k) noexcept {
       return "link lost";
     case EventKind::kLinkRestored:
       return "link restored";
+    case EventKind::kEstimateLost:
+      return "estimate lost";
+    case EventKind::kBoardEvent:
+      return "board";
+    case EventKind::kLinkError:
+      return "link error";
   }
   return "?";
 }

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -53,9 +54,12 @@ void TelemetryWorker::derive_events(const StateSample& s) {
   }
   if (s.final) {
     if (s.run_state == static_cast<std::uint8_t>(RunState::kFault)) {
-      sink->on_event(EventKind::kFault, s.fault == static_cast<std::uint8_t>(Fault::kLinkLost)
-                                            ? "fault: sensor link lost; motors stopped"
-                                            : "fault: no sensor frame at start");
+      std::snprintf(text, sizeof text, "fault at t = %.2f s: %s; motors stopped", s.record.t_s,
+                    describe(static_cast<Fault>(s.fault)));
+      sink->on_event(s.fault == static_cast<std::uint8_t>(Fault::kEstimateLost)
+                         ? EventKind::kEstimateLost
+                         : EventKind::kFault,
+                     text);
     } else if (s.stop_requested) {
       std::snprintf(text, sizeof text, "stopped on request at t = %.2f s", s.record.t_s);
       sink->on_event(EventKind::kStopped, text);
@@ -65,6 +69,25 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     }
   }
   last_run_state_ = s.run_state;
+}
+
+void TelemetryWorker::take_link_status(const hal::LinkStatus& s) {
+  if (config_.sink != nullptr) {
+    if (s.last_event[0] != '\0' && std::strcmp(s.last_event, link_.last_event) != 0) {
+      config_.sink->on_event(EventKind::kBoardEvent, s.last_event);
+    }
+    if (s.last_error[0] != '\0' && std::strcmp(s.last_error, link_.last_error) != 0) {
+      config_.sink->on_event(EventKind::kLinkError, s.last_error);
+    }
+  }
+  link_ = s;
+  have_link_ = true;
+}
+
+const char* TelemetryWorker::link_state_text() {
+  std::snprintf(link_text_, sizeof link_text_, "%s%s%s)", hal::to_string(link_.state),
+                link_.last_error[0] != '\0' ? ": " : "", link_.last_error);
+  return link_text_;
 }
 
 void TelemetryWorker::consume(const StateSample& s) {
@@ -88,7 +111,8 @@ void TelemetryWorker::consume(const StateSample& s) {
 }
 
 void TelemetryWorker::print_status(bool final_line) {
-  if (config_.status_out == nullptr || config_.status_period_s <= 0.0) {
+  if (config_.status_out == nullptr || config_.status_period_s <= 0.0 ||
+      status_failed_.load(std::memory_order_relaxed)) {
     return;
   }
   const double t = last_.record.t_s;
@@ -96,7 +120,7 @@ void TelemetryWorker::print_status(bool final_line) {
   const double progress = total > 0.0 ? std::min(100.0, 100.0 * t / total) : 100.0;
   std::fprintf(config_.status_out,
                "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
-               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s",
+               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s",
                status_is_tty_ ? "\r" : "", t, total, progress, last_.record.position_error_m * 1e3,
                last_.record.heading_error_rad * 180.0 / std::numbers::pi,
                loop_.wake_latency().percentile_us(0.99),
@@ -104,8 +128,13 @@ void TelemetryWorker::print_status(bool final_line) {
                static_cast<unsigned long long>(loop_.overruns()),
                static_cast<unsigned long long>(queue_.drops()),
                std::string(hal::to_string(last_.link)).c_str(),
+               // Why a link is held: the link's own state and its last error.
+               have_link_ && link_.state != hal::LinkState::kActive ? " (" : "",
+               have_link_ && link_.state != hal::LinkState::kActive ? link_state_text() : "",
                status_is_tty_ && !final_line ? "   " : "\n");
-  std::fflush(config_.status_out);
+  if (std::fflush(config_.status_out) != 0 || std::ferror(config_.status_out) != 0) {
+    status_failed_.store(true, std::memory_order_relaxed);
+  }
 }
 
 void TelemetryWorker::run(const std::atomic<bool>& control_done) {
@@ -113,8 +142,12 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   std::int64_t next_status = rt::monotonic_ns() + period_ns;
   std::int64_t next_stats = rt::monotonic_ns() + 1'000'000'000;
   StateSample s;
+  hal::LinkStatus ls;
   for (;;) {
     bool any = false;
+    while (config_.link_status != nullptr && config_.link_status->try_pop(ls)) {
+      take_link_status(ls);
+    }
     while (queue_.try_pop(s)) {
       consume(s);
       any = true;
@@ -125,7 +158,9 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
       next_status = now + period_ns;
     }
     if (now >= next_stats && config_.sink != nullptr && config_.loop_stats) {
-      config_.sink->on_loop_stats(config_.loop_stats());
+      LoopReport r = config_.loop_stats();
+      r.link_status = link_;
+      config_.sink->on_loop_stats(r);
       next_stats = now + 1'000'000'000;
     }
     if (control_done.load(std::memory_order_acquire) && !any && queue_.size_approx() == 0) {
@@ -138,8 +173,13 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   if (samples_ > 0) {
     print_status(true);
   }
+  while (config_.link_status != nullptr && config_.link_status->try_pop(ls)) {
+    take_link_status(ls);
+  }
   if (config_.sink != nullptr && config_.loop_stats) {
-    config_.sink->on_loop_stats(config_.loop_stats());
+    LoopReport r = config_.loop_stats();
+    r.link_status = link_;
+    config_.sink->on_loop_stats(r);
   }
   if (csv_.is_open()) {
     csv_.flush();

@@ -65,6 +65,9 @@ RunSummary RunMetrics::summary() const {
 }
 
 void print_summary(std::ostream& out, const RunSummary& s) {
+  if (!s.measured_against.empty()) {
+    out << "errors measured from   " << s.measured_against << '\n';
+  }
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "controller            %s\n"

@@ -156,6 +156,19 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
   m.telemetry_drops(r.telemetry_drops);
   m.dds_drops(dropped());
   m.link_faults(r.link_faults);
+  const hal::LinkStatus& ls = r.link_status;
+  m.link_state(static_cast<std::uint8_t>(ls.state));
+  m.board_boot_id(ls.boot_id);
+  m.board_count_epoch(ls.count_epoch);
+  m.board_reset_cause(ls.reset_cause);
+  m.odometry_epoch(ls.odometry_epoch);
+  m.crc_errors(r.link.crc_errors);
+  m.sequence_gaps(r.link.sequence_gaps);
+  m.reconnects(r.link.reconnects);
+  m.board_restarts(r.link.board_restarts);
+  m.dropped_reports(r.link.dropped_reports);
+  m.link_error(ls.last_error);
+  m.link_event(ls.last_event);
   (impl_->stats->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
 }
 

@@ -42,12 +42,11 @@ class OdometryEstimator {
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
   void reset(const kinematics::Pose2& pose, const EstimatorInput& first) noexcept;
 
-  /// Keep the pose but take `in` as the new zero of the counts and of the IMU's frame: the
-  /// board restarted (a new link session), so its counters did too. Real-time safe.
-  void rebase(const EstimatorInput& in) noexcept;
-
-  /// Fold in one reading. A reading with t_s not after the previous one only updates
-  /// the counts (no speed estimate). Real-time safe.
+  /// Fold in one reading: the count deltas since the previous one, however long ago it was
+  /// (across a link outage the whole displacement arrives at once, as one arc). A reading
+  /// with t_s not after the previous one only updates the pose (no speed estimate). The IMU
+  /// yaw is the IMU's own (it survives a board reset), so its frame is aligned once, at
+  /// reset(). Real-time safe.
   const EstimatedState& update(const EstimatorInput& in) noexcept;
 
   [[nodiscard]] const EstimatedState& state() const noexcept { return state_; }

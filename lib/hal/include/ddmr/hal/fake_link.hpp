@@ -47,6 +47,14 @@ class FakeLink final : public RobotLink {
     return health_from_last_frame(last_frame_ns_, now_ns, {});
   }
   [[nodiscard]] LinkCounters counters() const noexcept override { return counters_; }
+  [[nodiscard]] LinkStatus status(std::int64_t now_ns) const noexcept override {
+    LinkStatus s;
+    s.taken_ns = now_ns;
+    s.health = health(now_ns);
+    s.state = open_ ? LinkState::kActive : LinkState::kConnecting;
+    s.counters = counters_;
+    return s;
+  }
   void close() override { open_ = false; }
   [[nodiscard]] std::string_view name() const noexcept override { return "fake"; }
 

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/link_status.hpp"
 #include "ddmr/hal/sensor_frame.hpp"
 #include "ddmr/hal/wheel_command.hpp"
 
@@ -36,6 +37,10 @@ class RobotLink {
 
   /// Real-time safe.
   [[nodiscard]] virtual LinkCounters counters() const noexcept = 0;
+
+  /// The whole state of the link (health, counters, the board's identity, why it is held).
+  /// I/O thread only (it reads state the I/O thread writes); allocation-free.
+  [[nodiscard]] virtual LinkStatus status(std::int64_t now_ns) const noexcept = 0;
 
   /// Stops the board's motors if possible and releases the link. Not real-time safe.
   virtual void close() = 0;

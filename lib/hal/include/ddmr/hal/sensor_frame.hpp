@@ -25,9 +25,11 @@ struct SensorFrame {
   std::uint16_t status = 0;  ///< SensorStatus bits
   std::uint32_t last_command_sequence = 0;
   std::int64_t host_receive_ns = 0;  ///< CLOCK_MONOTONIC when the host decoded it
-  /// Incremented by the link at every successful handshake. A new session means the board
-  /// may have rebooted: its counters restarted, so the estimator must re-baseline.
-  std::uint32_t session = 0;
+  /// +1 each time the board's counts stopped being one unbroken series with the earlier
+  /// ones (a power loss, a reset while the wheels turned): the motion between two epochs was
+  /// not measured, so an estimate that spans them is lost. Counts within an epoch are
+  /// continuous across stalls, reconnects and resets at rest.
+  std::uint32_t odometry_epoch = 0;
 
   /// Simulated backends only: the ground truth, for the log. The controller never reads it.
   bool has_truth = false;

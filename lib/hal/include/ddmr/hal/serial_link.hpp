@@ -1,10 +1,13 @@
 #pragma once
 
 // The serial backend of the HAL: the real Arduino Mega 2560 over USB serial, speaking
-// docs/protocol.md. It handshakes (HELLO, version check), decodes and counts frames,
-// judges health by frame age, and survives unplug/replug: on a hang-up it closes the port
-// and reopens the same path (a /dev/serial/by-id/ link) until the board answers again.
-// Sensor frames resume only after a fresh handshake. I/O thread only.
+// docs/protocol.md. It owns the port and nothing else: every protocol decision (which board
+// is accepted, which reports are trusted, whether the counts are still one series across a
+// board restart) is protocol::HostSession's. It survives unplug/replug: when the device goes
+// away it closes the port and reopens the same path (a /dev/serial/by-id/ link) every
+// reconnect interval. A board that is present but silent is not reset by the host (opening
+// the port again would reset it through DTR); its own watchdogs stop the motors.
+// I/O thread only.
 
 #include <array>
 #include <atomic>
@@ -13,7 +16,7 @@
 
 #include "ddmr/hal/robot_link.hpp"
 #include "ddmr/hal/serial_port.hpp"
-#include "ddmr/protocol/frame.hpp"
+#include "ddmr/protocol/host_session.hpp"
 
 namespace ddmr::hal {
 
@@ -21,67 +24,64 @@ struct SerialLinkConfig {
   std::string device;  ///< e.g. /dev/serial/by-id/usb-Arduino...
   int baud = 115200;
   std::int64_t hello_timeout_ns = 2'500'000'000;  ///< the Mega's bootloader takes ~1 s
-  std::int64_t hello_retry_ns = 200'000'000;
   std::int64_t reconnect_interval_ns = 200'000'000;
+  /// The port is not reopened sooner than this after the last trusted report: opening it
+  /// resets the Mega (DTR), which stops the encoder counting, so the wheels must be at rest
+  /// by then (the board's 200 ms command watchdog plus the wheels' coast, ~0.4 s from the
+  /// 10 rad/s limit on the realistic plant). A reset while they still turn loses motion.
+  std::int64_t reopen_after_report_ns = 700'000'000;
   std::int64_t write_timeout_ns = 5'000'000;
   LinkHealthThresholds health;
+  protocol::HostSessionConfig session;  ///< what the board's HELLO must say
+  bool require_imu = false;             ///< adds the IMU to session.required_capabilities
 };
 
 class SerialLink final : public RobotLink {
  public:
-  explicit SerialLink(const SerialLinkConfig& config) : config_(config) {}
+  explicit SerialLink(const SerialLinkConfig& config);
   ~SerialLink() override { close(); }
 
-  /// Opens and handshakes. A protocol mismatch is refused:
-  /// "firmware speaks protocol 2, this host speaks 1".
+  /// Opens the port and waits for the board's HELLO. A refused board (another protocol
+  /// version, counts per revolution, report rate, capabilities) is an error naming both
+  /// values: "firmware speaks protocol 1, this host speaks 2; ...".
   bool open(std::string& error) override;
   bool read_sensor(SensorFrame& frame, std::int64_t timeout_ns) override;
   bool write_command(const WheelCommand& command) override;
   [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override;
   [[nodiscard]] LinkCounters counters() const noexcept override;
+  [[nodiscard]] LinkStatus status(std::int64_t now_ns) const noexcept override;
   void close() override;
   [[nodiscard]] std::string_view name() const noexcept override { return "serial"; }
 
-  /// The last error (open failure, version mismatch, hang-up), for the status line.
+  /// The last error (open failure, refusal, hang-up), for the status line.
   [[nodiscard]] const std::string& last_error() const noexcept { return last_error_; }
-  [[nodiscard]] bool connected() const noexcept { return port_.is_open() && handshaken_; }
-  [[nodiscard]] std::uint16_t board_status() const noexcept { return board_status_; }
+  [[nodiscard]] bool connected() const noexcept {
+    return port_.is_open() && session_.state() == protocol::SessionState::kActive;
+  }
+  [[nodiscard]] std::uint16_t board_status() const noexcept { return session_.board_status(); }
+  [[nodiscard]] const protocol::HostSession& session() const noexcept { return session_; }
 
  private:
-  enum class Event { kNone, kSensor, kHello, kError };
   bool connect(std::string& error);
-  bool handshake(std::string& error);
   void disconnect(const std::string& why);
-  /// A HELLO arrived: a new session (the board's clock and counters may have restarted).
-  void begin_session();
-  Event process(const protocol::Frame& f, SensorFrame* out);
-  bool send(std::uint8_t type, std::uint16_t sequence, const std::uint8_t* payload,
-            std::uint8_t length);
+  /// Sends what the session wants sent (a due HELLO_REQUEST).
+  void flush_session_output(std::int64_t now_ns);
+  /// Feeds buffered bytes until a trusted report (true, `frame` filled) or the buffer ends.
+  bool drain(SensorFrame& frame);
+  void publish_counters() noexcept;
 
   SerialLinkConfig config_;
   SerialPort port_;
-  protocol::FrameDecoder decoder_;
+  protocol::HostSession session_;
   std::array<std::uint8_t, 256> rx_{};
   std::size_t rx_len_ = 0;
   std::size_t rx_pos_ = 0;
-  bool handshaken_ = false;
-  bool need_handshake_ = false;
-  std::uint32_t session_ = 0;
-  std::uint16_t tx_sequence_ = 0;
-  bool have_rx_sequence_ = false;
-  std::uint16_t rx_sequence_ = 0;
   std::int64_t last_attempt_ns_ = 0;
-  std::int64_t next_hello_request_ns_ = 0;
-  std::uint32_t last_mcu_us_ = 0;
-  std::uint64_t mcu_us_high_ = 0;
-  std::int32_t last_left_ = 0, last_right_ = 0;
-  std::int64_t left_ext_ = 0, right_ext_ = 0;
-  std::uint16_t board_status_ = 0;
   std::string last_error_;
-  std::atomic<std::int64_t> last_frame_ns_{0};
-  std::atomic<std::uint64_t> frames_ok_{0}, crc_{0}, cobs_{0}, gaps_{0}, oversize_{0},
-      reconnects_{0}, commands_{0};
   bool ever_connected_ = false;
+  std::atomic<std::int64_t> last_report_ns_{0};
+  std::atomic<std::uint64_t> frames_ok_{0}, crc_{0}, cobs_{0}, gaps_{0}, oversize_{0},
+      bad_length_{0}, reconnects_{0}, commands_{0}, dropped_{0}, restarts_{0}, requests_{0};
 };
 
 }  // namespace ddmr::hal

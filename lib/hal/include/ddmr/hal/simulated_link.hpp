@@ -23,6 +23,9 @@ struct SimulatedLinkConfig {
   kinematics::Pose2 start_pose;
   double report_rate_hz = 200.0;
   std::int64_t link_latency_ns = 2'000'000;  ///< one way, each direction
+  /// As the real board's: the wheels are commanded to zero when no command has arrived for
+  /// this long (docs/protocol.md), so a host that stops (SIGSTOP, a crash) stops the robot.
+  std::int64_t command_timeout_ns = 200'000'000;
   LinkHealthThresholds health;
 };
 
@@ -36,6 +39,7 @@ class SimulatedLink final : public RobotLink {
   bool write_command(const WheelCommand& command) override;
   [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override;
   [[nodiscard]] LinkCounters counters() const noexcept override;
+  [[nodiscard]] LinkStatus status(std::int64_t now_ns) const noexcept override;
   void close() override;
   [[nodiscard]] std::string_view name() const noexcept override { return "simulated"; }
 
@@ -63,6 +67,8 @@ class SimulatedLink final : public RobotLink {
   std::size_t pending_tail_ = 0;  ///< next free
   kinematics::WheelSpeeds applied_;
   std::uint32_t applied_sequence_ = 0;
+  std::int64_t applied_at_ns_ = 0;  ///< when the applied command arrived (0: none yet)
+  std::atomic<std::uint64_t> commands_expired_{0};
   std::uint32_t report_sequence_ = 0;
   std::atomic<std::int64_t> last_frame_ns_{0};
   std::atomic<std::uint64_t> frames_{0};

@@ -38,9 +38,10 @@ class TrackingStep {
   /// Reset the controller and align the estimator to `initial`. Real-time safe.
   void start(const kinematics::Pose2& initial, const estimation::EstimatorInput& first) noexcept;
 
-  /// After an outage: reset the controller (bumpless restart) and, when the board
-  /// restarted, re-baseline the estimator on `reading`. Real-time safe.
-  void resume(const estimation::EstimatorInput& reading, bool board_restarted) noexcept;
+  /// After an outage: reset the controller (bumpless restart). The estimator is left as it
+  /// is: its next update takes the count deltas across the outage, so the motion made
+  /// meanwhile is kept (counts of one odometry epoch are continuous). Real-time safe.
+  void resume() noexcept;
 
   /// One period at time t_s (since the start of the trajectory) with the measured period
   /// dt_s. With `ground_truth` non-null the estimator is bypassed (the ideal plant of the

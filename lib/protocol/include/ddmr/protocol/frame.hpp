@@ -11,7 +11,7 @@ namespace ddmr {
 namespace protocol {
 
 #ifndef DDMR_PROTOCOL_VERSION
-#define DDMR_PROTOCOL_VERSION 1
+#define DDMR_PROTOCOL_VERSION 2
 #endif
 /// Overridable at build time only to build a deliberately incompatible firmware for tests.
 const uint8_t kProtocolVersion = DDMR_PROTOCOL_VERSION;

@@ -21,6 +21,13 @@ namespace ddmr::runtime {
 
 struct ControlCycleConfig {
   hal::LinkHealthThresholds link;
+  /// The wheel command reaches zero this long before link.lost_after_ns (a control period
+  /// plus the command's way to the board), so that the board has the zero command within
+  /// lost_after_ns of the last report. Between link.degraded_after_ns and that point the
+  /// command ramps down linearly: no full-speed command is sent blind.
+  std::int64_t zero_margin_ns = 20'000'000;
+  /// Set by the I/O thread when the board on the link was refused (null: never).
+  const std::atomic<bool>* link_refused = nullptr;
   std::int64_t start_timeout_ns = 5'000'000'000;
   double settle_s = 0.5;
   /// How long the link may stay lost before the run is abandoned (0: at once).
@@ -58,6 +65,19 @@ class ControlCycle {
   [[nodiscard]] std::uint64_t periods_without_frame() const noexcept {
     return periods_without_frame_.load(std::memory_order_relaxed);
   }
+  /// Trajectory time at which the estimate was lost (Fault::kEstimateLost), else negative.
+  [[nodiscard]] double estimate_lost_at_s() const noexcept {
+    return estimate_lost_at_s_.load(std::memory_order_relaxed);
+  }
+  /// Periods whose command was scaled down because the newest frame was late.
+  [[nodiscard]] std::uint64_t ramped_periods() const noexcept {
+    return ramped_periods_.load(std::memory_order_relaxed);
+  }
+
+  /// The factor (0..1) the wheel command is scaled by when the newest frame is `age_ns`
+  /// old: 1 up to degraded, 0 from lost - zero_margin on, linear between. Real-time safe.
+  [[nodiscard]] static double command_scale(std::int64_t age_ns,
+                                            const ControlCycleConfig& c) noexcept;
 
  private:
   void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept;
@@ -85,7 +105,9 @@ class ControlCycle {
   std::atomic<std::uint64_t> link_faults_{0};
   std::int64_t outage_start_ns_ = 0;
   std::int64_t paused_ns_ = 0;  ///< reference time lost to outages
-  std::uint32_t session_ = 0;
+  std::uint32_t odometry_epoch_ = 0;
+  std::atomic<double> estimate_lost_at_s_{-1.0};
+  std::atomic<std::uint64_t> ramped_periods_{0};
 };
 
 }  // namespace ddmr::runtime

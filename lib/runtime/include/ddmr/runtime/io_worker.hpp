@@ -1,8 +1,10 @@
 #pragma once
 
 // The sensor / I/O thread: it owns the HAL. It reads sensor frames and pushes them to the
-// control thread, and sends the commands the control thread pushes back. Normal priority;
-// it may block in the link's read (with a short timeout).
+// control thread, sends the commands the control thread pushes back, and publishes the
+// link's status (health, counters, the board's identity, why it is held) to the telemetry
+// thread. Real-time priority below the control thread when permitted; it may block in the
+// link's read (with a short timeout).
 
 #include <atomic>
 #include <cstdint>
@@ -12,11 +14,25 @@
 
 namespace ddmr::runtime {
 
+struct IoWorkerConfig {
+  /// A status snapshot goes out at least this often, and at once when the link's state,
+  /// error or event changes.
+  std::int64_t status_period_ns = 100'000'000;
+};
+
 class IoWorker {
  public:
+  /// `status` and `refused` may be null (no status published; refusals not signalled).
   IoWorker(hal::RobotLink& link, rt::SpscQueue<hal::SensorFrame>& sensors,
-           rt::SpscQueue<hal::WheelCommand>& commands) noexcept
-      : link_(link), sensors_(sensors), commands_(commands) {}
+           rt::SpscQueue<hal::WheelCommand>& commands,
+           rt::SpscQueue<hal::LinkStatus>* status = nullptr, std::atomic<bool>* refused = nullptr,
+           const IoWorkerConfig& config = {}) noexcept
+      : link_(link),
+        sensors_(sensors),
+        commands_(commands),
+        status_(status),
+        refused_(refused),
+        config_(config) {}
 
   /// Runs until `stop`; then sends the commands still queued, and a final zero command.
   void run(const std::atomic<bool>& stop);
@@ -30,13 +46,19 @@ class IoWorker {
 
  private:
   void send_pending();
+  void publish_status(bool force);
 
   hal::RobotLink& link_;
   rt::SpscQueue<hal::SensorFrame>& sensors_;
   rt::SpscQueue<hal::WheelCommand>& commands_;
+  rt::SpscQueue<hal::LinkStatus>* status_;
+  std::atomic<bool>* refused_;
+  IoWorkerConfig config_;
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> write_failures_{0};
   std::uint32_t last_sequence_ = 0;
+  std::int64_t next_status_ns_ = 0;
+  hal::LinkStatus last_status_{};
 };
 
 }  // namespace ddmr::runtime

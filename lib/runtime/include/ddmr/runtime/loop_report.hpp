@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/link_status.hpp"
 
 namespace ddmr::runtime {
 
@@ -19,6 +20,8 @@ struct LoopReport {
   std::uint64_t periods_without_frame = 0;
   std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
   hal::LinkCounters link;
+  std::uint64_t ramped_periods = 0;  ///< commands scaled down because the frame was late
+  hal::LinkStatus link_status;       ///< the newest snapshot from the I/O thread
 };
 
 void print_loop_report(std::FILE* out, const LoopReport& r);

@@ -39,6 +39,10 @@ struct RunOutcome {
   std::string rt_warning;     ///< one line, empty when everything was granted
   sim::RunSummary summary;
   LoopReport loop;
+  /// Trajectory time at which the estimate was lost (Fault::kEstimateLost), else negative.
+  double estimate_lost_at_s = -1.0;
+  hal::LinkStatus link_status;  ///< the link's last status (why it was held or refused)
+  bool status_output_failed = false;  ///< the status stream closed: the run was stopped
 };
 
 /// Thrown for a start-up failure (the link cannot open, --require-rt refused, ...).

@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+#include "ddmr/hal/link_status.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runtime/state_sample.hpp"
@@ -28,6 +29,9 @@ struct TelemetryConfig {
   TelemetrySink* sink = nullptr;           ///< e.g. DDS; null: none
   int state_every_n = 1;                   ///< send every n-th state sample to the sink
   std::function<LoopReport()> loop_stats;  ///< for the 1 Hz statistics
+  /// The I/O thread's link snapshots (null: none): shown in the status line, sent with the
+  /// loop statistics, and each new board event or link error becomes an event.
+  rt::SpscQueue<hal::LinkStatus>* link_status = nullptr;
 };
 
 class TelemetryWorker {
@@ -45,11 +49,19 @@ class TelemetryWorker {
   /// estimate).
   [[nodiscard]] bool had_truth() const noexcept { return had_truth_; }
   [[nodiscard]] bool csv_ok() const noexcept { return !csv_.is_open() || csv_.good(); }
+  /// The status stream failed (stdout closed: EPIPE with SIGPIPE ignored). The run is then
+  /// stopped safely by its owner; nothing more is printed to it. Any thread.
+  [[nodiscard]] bool status_output_failed() const noexcept {
+    return status_failed_.load(std::memory_order_relaxed);
+  }
 
  private:
   void consume(const StateSample& s);
   void derive_events(const StateSample& s);
   void print_status(bool final_line);
+  void take_link_status(const hal::LinkStatus& s);
+  /// "awaiting HELLO: <last error>)" for the status line.
+  const char* link_state_text();
 
   rt::SpscQueue<StateSample>& queue_;
   const rt::PeriodicLoop& loop_;
@@ -63,6 +75,10 @@ class TelemetryWorker {
   bool started_ = false;
   std::uint8_t last_run_state_ = 1;
   std::uint64_t state_counter_ = 0;
+  hal::LinkStatus link_{};
+  char link_text_[2 * hal::LinkStatus::kTextBytes] = {};
+  bool have_link_ = false;
+  std::atomic<bool> status_failed_{false};
 };
 
 }  // namespace ddmr::runtime

@@ -28,6 +28,9 @@ struct RunSummary {
   long saturated_steps = 0;
   /// RMS of the wheel-command rate of change over the motion: the control effort.
   double command_rate_rms_rad_s2 = 0.0;
+  /// What the errors are measured against ("the simulated robot's ground truth", "the
+  /// estimate ..."); printed first when set (`ddmr run`), so no number stands unqualified.
+  std::string measured_against;
 };
 
 /// Accumulates RunSummary from StepRecords. Keeps no per-step storage, so it is

@@ -86,6 +86,10 @@ struct HalConfig {
   double hello_timeout_s = 2.5;   ///< serial: wait this long for HELLO after opening
   double report_rate_hz = 200.0;  ///< simulated: sensor report rate of the board
   double link_latency_s = 0.002;  ///< simulated: one-way latency of the serial link
+  /// serial (`hal.serial.report_rate_hz`): the SENSOR_REPORT rate the board is expected to
+  /// announce in its HELLO, 1..1000 Hz (the firmware's period is whole milliseconds; the
+  /// production firmware sends 100 Hz). The host compares the HELLO against it.
+  int serial_report_rate_hz = 100;
 };
 
 /// `ddmr run`'s DDS telemetry (docs/telemetry.md).

@@ -1,0 +1,294 @@
+#include "ddmr/protocol/host_session.hpp"
+
+#include <cstdio>
+
+namespace ddmr::protocol {
+namespace {
+
+constexpr std::uint8_t kCountsLostCauses = kResetPowerOn | kResetBrownOut;
+
+}  // namespace
+
+const char* describe_reset_cause(std::uint8_t c) noexcept {
+  if ((c & kResetPowerOn) != 0) {
+    return "power-on";
+  }
+  if ((c & kResetBrownOut) != 0) {
+    return "brown-out";
+  }
+  if ((c & kResetWatchdog) != 0) {
+    return "watchdog reset";
+  }
+  if ((c & kResetExternal) != 0) {
+    return "external reset (DTR)";
+  }
+  return "unknown reset";
+}
+
+void HostSession::on_port_opened(std::int64_t now_ns) noexcept {
+  decoder_.reset();
+  state_ = SessionState::kAwaitingHello;
+  refusal_[0] = '\0';
+  next_request_ns_ = now_ns;
+  last_frame_ns_ = 0;
+  have_rx_sequence_ = false;
+  tx_sequence_ = 0;
+}
+
+SessionEvent HostSession::feed(std::uint8_t byte, std::int64_t now_ns) noexcept {
+  if (decoder_.feed(byte) != kDecodeFrame) {
+    return SessionEvent::kNone;
+  }
+  return on_frame(decoder_.frame(), now_ns);
+}
+
+std::size_t HostSession::poll(std::int64_t now_ns, std::uint8_t* out, std::size_t cap) noexcept {
+  if (state_ != SessionState::kAwaitingHello || now_ns < next_request_ns_) {
+    return 0;
+  }
+  next_request_ns_ = now_ns + config_.hello_retry_ns;
+  ++counters_.hello_requests;
+  return encode(kMsgHelloRequest, nullptr, 0, out, cap);
+}
+
+std::size_t HostSession::encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
+                                        std::uint8_t* out, std::size_t cap) noexcept {
+  if (state_ != SessionState::kActive) {
+    return 0;
+  }
+  std::uint8_t payload[kWheelCommandBytes];
+  const std::uint8_t n = pack_wheel_command({left_mrad_s, right_mrad_s}, payload);
+  return encode(kMsgWheelCommand, payload, n, out, cap);
+}
+
+std::size_t HostSession::encode(std::uint8_t type, const std::uint8_t* payload,
+                                std::uint8_t length, std::uint8_t* out, std::size_t cap) noexcept {
+  const std::size_t n = encode_frame(type, tx_sequence_, payload, length, out, cap);
+  if (n > 0) {
+    ++tx_sequence_;
+  }
+  return n;
+}
+
+void HostSession::refuse(const char* fmt, unsigned long long board,
+                         unsigned long long host) noexcept {
+  std::snprintf(refusal_, sizeof refusal_, fmt, board, host);
+  state_ = SessionState::kRefused;
+}
+
+void HostSession::await_hello(std::int64_t now_ns) noexcept {
+  if (state_ == SessionState::kActive) {
+    state_ = SessionState::kAwaitingHello;
+    next_request_ns_ = now_ns;
+  }
+}
+
+SessionEvent HostSession::on_frame(const Frame& f, std::int64_t now_ns) noexcept {
+  ++counters_.frames_ok;
+  last_frame_ns_ = now_ns;
+  if (f.version != kProtocolVersion) {
+    ++counters_.foreign_frames;
+    if (f.type != kMsgHello) {
+      return SessionEvent::kDropped;
+    }
+    // Byte 0 of every version's HELLO is its protocol version.
+    const std::uint8_t v = f.length > 0 ? hello_version(f.payload, f.length) : f.version;
+    refuse(
+        "firmware speaks protocol %llu, this host speaks %llu; flash the firmware built from "
+        "this tree (make -C firmware flash)",
+        v, kProtocolVersion);
+    return SessionEvent::kRefused;
+  }
+  switch (f.type) {
+    case kMsgHello:
+      return on_hello(f, now_ns);
+    case kMsgSensorReport:
+      return on_report(f, now_ns);
+    default:
+      break;
+  }
+  // Every frame of the board's session is numbered: a gap is a frame lost on the line.
+  if (have_rx_sequence_) {
+    const auto expected = static_cast<std::uint16_t>(rx_sequence_ + 1);
+    counters_.sequence_gaps += static_cast<std::uint16_t>(f.sequence - expected);
+  }
+  have_rx_sequence_ = true;
+  rx_sequence_ = f.sequence;
+  switch (f.type) {
+    case kMsgStatus: {
+      StatusMsg s{};
+      if (!unpack_status(f.payload, f.length, &s)) {
+        ++counters_.malformed;
+        return SessionEvent::kDropped;
+      }
+      board_status_ = s.status;
+      board_fault_ = s.fault_code;
+      return SessionEvent::kBoardInfo;
+    }
+    case kMsgHeartbeat:
+      return SessionEvent::kBoardInfo;
+    default:
+      return SessionEvent::kDropped;
+  }
+}
+
+SessionEvent HostSession::on_hello(const Frame& f, std::int64_t now_ns) noexcept {
+  (void)now_ns;
+  ++counters_.hellos;
+  HelloMsg h{};
+  if (!unpack_hello(f.payload, f.length, &h)) {
+    const std::uint8_t v = hello_version(f.payload, f.length);
+    if (v != 0 && v != kProtocolVersion) {
+      refuse(
+          "firmware speaks protocol %llu, this host speaks %llu; flash the firmware built from "
+          "this tree (make -C firmware flash)",
+          v, kProtocolVersion);
+      return SessionEvent::kRefused;
+    }
+    ++counters_.malformed;
+    return SessionEvent::kDropped;
+  }
+  if (state_ == SessionState::kRefused) {
+    return SessionEvent::kDropped;  // until the port is reopened
+  }
+  // A session starts at every HELLO: the board's sequence restarts at the HELLO's, ours at 0.
+  have_rx_sequence_ = true;
+  rx_sequence_ = f.sequence;
+  tx_sequence_ = 0;
+  if (config_.expected_counts_per_rev != 0 && h.counts_per_rev != config_.expected_counts_per_rev) {
+    refuse(
+        "the board counts %llu per wheel revolution, the configuration %llu "
+        "(robot.encoder_counts_per_rev)",
+        h.counts_per_rev, config_.expected_counts_per_rev);
+    return SessionEvent::kRefused;
+  }
+  if (config_.expected_report_rate_hz != 0 && h.report_rate_hz != config_.expected_report_rate_hz) {
+    refuse("the board reports at %llu Hz, the configuration expects %llu Hz "
+           "(hal.serial.report_rate_hz)",
+           h.report_rate_hz, config_.expected_report_rate_hz);
+    return SessionEvent::kRefused;
+  }
+  const unsigned missing = config_.required_capabilities & ~static_cast<unsigned>(h.capabilities);
+  if ((missing & kCapImu) != 0) {
+    refuse("the board has no IMU (capabilities 0x%llx), the configuration needs one (0x%llx: "
+           "estimator.yaw_fusion_time_constant_s >= 0)",
+           h.capabilities, config_.required_capabilities);
+    return SessionEvent::kRefused;
+  }
+  if (missing != 0) {
+    refuse("the board lacks capabilities (it has 0x%llx, the configuration needs 0x%llx)",
+           h.capabilities, config_.required_capabilities);
+    return SessionEvent::kRefused;
+  }
+  if (!has_board_) {
+    has_board_ = true;
+    have_report_ = false;
+    counts_break_ = false;
+    std::snprintf(last_event_, sizeof last_event_,
+                  "board firmware %u.%u, boot %08lx after %s, count epoch %08lx", h.firmware_major,
+                  h.firmware_minor, static_cast<unsigned long>(h.boot_id),
+                  describe_reset_cause(h.reset_cause), static_cast<unsigned long>(h.count_epoch));
+  } else if (h.boot_id != hello_.boot_id) {
+    ++counters_.board_restarts;
+    have_report_ = false;
+    const bool same_series = h.count_epoch == hello_.count_epoch &&
+                             (h.flags & kHelloCountsKept) != 0 &&
+                             (h.flags & kHelloMovingAtReset) == 0 &&
+                             (h.reset_cause & kCountsLostCauses) == 0;
+    if (same_series) {
+      std::snprintf(last_event_, sizeof last_event_,
+                    "board restarted (%s) at rest: its counts were kept",
+                    describe_reset_cause(h.reset_cause));
+    } else {
+      counts_break_ = true;
+      const char* why = (h.flags & kHelloCountsKept) == 0 ? "its encoder counts restarted"
+                        : (h.flags & kHelloMovingAtReset) != 0
+                            ? "the wheels were turning when it stopped counting"
+                            : "its counts are of another series";
+      std::snprintf(odometry_break_, sizeof odometry_break_,
+                    "the board restarted (%s): %s, so the motion while it was down was not "
+                    "measured",
+                    describe_reset_cause(h.reset_cause), why);
+      std::snprintf(last_event_, sizeof last_event_, "%s", odometry_break_);
+    }
+  }
+  hello_ = h;
+  state_ = SessionState::kActive;
+  return SessionEvent::kHello;
+}
+
+SessionEvent HostSession::on_report(const Frame& f, std::int64_t now_ns) noexcept {
+  SensorReportMsg r{};
+  if (!unpack_sensor_report(f.payload, f.length, &r)) {
+    ++counters_.malformed;
+    return SessionEvent::kDropped;
+  }
+  if (state_ != SessionState::kActive) {
+    ++counters_.dropped_reports;
+    return SessionEvent::kDropped;
+  }
+  if (r.boot_tag != static_cast<std::uint16_t>(hello_.boot_id) ||
+      (have_report_ && static_cast<std::int32_t>(r.mcu_time_us - last_raw_time_us_) < 0)) {
+    // A report of a boot we have no HELLO of (the board restarted and its HELLO was lost),
+    // or a clock that ran backwards: nothing of it is trusted until the board says who it is.
+    ++counters_.dropped_reports;
+    have_rx_sequence_ = false;
+    await_hello(now_ns);
+    return SessionEvent::kDropped;
+  }
+  if (have_rx_sequence_) {
+    const auto expected = static_cast<std::uint16_t>(rx_sequence_ + 1);
+    counters_.sequence_gaps += static_cast<std::uint16_t>(f.sequence - expected);
+  }
+  have_rx_sequence_ = true;
+  rx_sequence_ = f.sequence;
+
+  if (!have_report_) {
+    // The first report of this boot: its clock starts a new base, placed after the last
+    // report's time by the host's own elapsed time, so the extended clock never runs back.
+    if (counters_.reports == 0) {
+      time_base_us_ = 0;
+    } else {
+      const auto elapsed_us = static_cast<std::uint64_t>((now_ns - last_report_ns_) / 1000);
+      // Modulo 2^64, so a raw clock ahead of the base still adds up.
+      time_base_us_ = report_.mcu_time_us + (elapsed_us > 0 ? elapsed_us : 1) - r.mcu_time_us;
+    }
+    time_high_us_ = 0;
+    if (counters_.reports == 0 || counts_break_) {
+      // A new series: no delta to take from the previous one.
+      last_raw_left_ = r.left_counts;
+      last_raw_right_ = r.right_counts;
+      if (counts_break_) {
+        ++odometry_epoch_;
+        counts_break_ = false;
+      } else {
+        report_.left_counts = r.left_counts;
+        report_.right_counts = r.right_counts;
+      }
+    }
+    have_report_ = true;
+  } else if (r.mcu_time_us < last_raw_time_us_) {
+    time_high_us_ += 1ull << 32;  // the 71.6-minute wrap (forwards modulo 2^32)
+  }
+  // Counts are cumulative i32 on the board: extend them across a wrap.
+  report_.left_counts += static_cast<std::int32_t>(static_cast<std::uint32_t>(r.left_counts) -
+                                                   static_cast<std::uint32_t>(last_raw_left_));
+  report_.right_counts += static_cast<std::int32_t>(static_cast<std::uint32_t>(r.right_counts) -
+                                                    static_cast<std::uint32_t>(last_raw_right_));
+  last_raw_left_ = r.left_counts;
+  last_raw_right_ = r.right_counts;
+  last_raw_time_us_ = r.mcu_time_us;
+  report_.sequence = f.sequence;
+  report_.mcu_time_us = time_base_us_ + time_high_us_ + r.mcu_time_us;
+  report_.imu_yaw_urad = r.imu_yaw_urad;
+  report_.imu_yaw_rate_urad_s = r.imu_yaw_rate_urad_s;
+  report_.status = r.status;
+  report_.last_command_seq = r.last_command_seq;
+  report_.odometry_epoch = odometry_epoch_;
+  board_status_ = r.status;
+  last_report_ns_ = now_ns;
+  ++counters_.reports;
+  return SessionEvent::kReport;
+}
+
+}  // namespace ddmr::protocol

@@ -1,0 +1,164 @@
+#pragma once
+
+// The host's side of docs/protocol.md as a pure state machine: bytes and the time in,
+// events and bytes to send out; no I/O, no clock, no heap. The serial backend owns the port
+// and feeds this; tests drive it with a scripted board. Host only (C++20): the firmware
+// builds lib/protocol/src, and this lives in lib/protocol/host.
+//
+// What it decides, from the board's HELLOs and reports:
+// - whether a board is acceptable (protocol version, counts per revolution, report rate,
+//   capabilities against what the configuration expects): a mismatch is a refusal with
+//   one line naming both values;
+// - whether the board restarted (a new boot_id, or a report from an unknown boot), and if so
+//   whether its encoder counts are still one unbroken series with the earlier ones (the same
+//   count_epoch) or the motion made meanwhile is unknown (odometry_epoch is bumped);
+// - which reports to trust: only those of the boot of the last accepted HELLO.
+// Counts and the board's clock come out extended to 64 bits, continuous across wraps and
+// across board restarts.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "ddmr/protocol/frame.hpp"
+#include "ddmr/protocol/messages.hpp"
+
+namespace ddmr::protocol {
+
+struct HostSessionConfig {
+  std::int64_t hello_retry_ns = 200'000'000;  ///< HELLO_REQUEST at most this often
+  std::uint32_t expected_counts_per_rev = 0;  ///< 0: not checked
+  std::uint16_t expected_report_rate_hz = 0;  ///< 0: not checked
+  std::uint16_t required_capabilities = 0;    ///< Capability bits the run needs
+};
+
+enum class SessionEvent : std::uint8_t {
+  kNone,
+  kReport,    ///< report() holds a new trusted report
+  kHello,     ///< a HELLO was accepted (first contact, an answer, or a restarted board)
+  kRefused,   ///< the board was refused: refusal() says why; no report is trusted until
+              ///< the port is reopened
+  kDropped,   ///< a valid frame was not used (stale boot, before any HELLO, ...)
+  kBoardInfo  ///< STATUS or HEARTBEAT: board_status() / uptime
+};
+
+enum class SessionState : std::uint8_t {
+  kAwaitingHello,  ///< no HELLO of the board's current boot yet: reports are dropped
+  kActive,         ///< reports of the known boot are trusted
+  kRefused,
+};
+
+/// A trusted SENSOR_REPORT, extended.
+struct BoardReport {
+  std::uint16_t sequence = 0;
+  std::uint64_t mcu_time_us = 0;  ///< the board's clock, continuous across its restarts
+  std::int64_t left_counts = 0;   ///< cumulative, continuous while odometry_epoch holds
+  std::int64_t right_counts = 0;
+  std::int32_t imu_yaw_urad = 0;  ///< the IMU's own yaw (since the IMU's power-on)
+  std::int32_t imu_yaw_rate_urad_s = 0;
+  std::uint16_t status = 0;
+  std::uint16_t last_command_seq = 0;
+  /// +1 every time the counts stopped being one series with the earlier ones (a board
+  /// power loss, a reset while moving). Motion between two epochs was not measured.
+  std::uint32_t odometry_epoch = 0;
+};
+
+struct SessionCounters {
+  std::uint64_t frames_ok = 0;  ///< valid frames of any type
+  std::uint64_t reports = 0;    ///< trusted reports
+  std::uint64_t sequence_gaps = 0;
+  std::uint64_t dropped_reports = 0;  ///< valid but not trusted (unknown boot, refused)
+  std::uint64_t foreign_frames = 0;   ///< another protocol version
+  std::uint64_t hellos = 0;
+  std::uint64_t board_restarts = 0;  ///< a HELLO or report of a new boot
+  std::uint64_t hello_requests = 0;
+  std::uint64_t malformed = 0;  ///< a known type with the wrong payload length
+};
+
+class HostSession {
+ public:
+  explicit HostSession(const HostSessionConfig& config) noexcept : config_(config) {}
+
+  /// The port was (re)opened: a partial frame is forgotten, a HELLO is requested at once,
+  /// and reports are not trusted until one arrives. A refusal is forgotten too (the board
+  /// may have been replaced); what is known of the board's counts is kept.
+  void on_port_opened(std::int64_t now_ns) noexcept;
+
+  /// One received byte. Real-time safe.
+  SessionEvent feed(std::uint8_t byte, std::int64_t now_ns) noexcept;
+
+  /// Bytes to send now (a HELLO_REQUEST when one is due), into `out` (kMaxWireFrame bytes at
+  /// least); returns their count, 0 for none.
+  std::size_t poll(std::int64_t now_ns, std::uint8_t* out, std::size_t cap) noexcept;
+
+  /// A WHEEL_COMMAND frame with the next host sequence number into `out`; returns its length
+  /// (0 when the session is not active: no command goes to an unaccepted board).
+  std::size_t encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
+                             std::uint8_t* out, std::size_t cap) noexcept;
+
+  [[nodiscard]] SessionState state() const noexcept { return state_; }
+  [[nodiscard]] const BoardReport& report() const noexcept { return report_; }
+  [[nodiscard]] const SessionCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const DecoderCounters& decoder_counters() const noexcept {
+    return decoder_.counters();
+  }
+  /// True once a HELLO was accepted; hello() is the last one.
+  [[nodiscard]] bool has_board() const noexcept { return has_board_; }
+  [[nodiscard]] const HelloMsg& hello() const noexcept { return hello_; }
+  [[nodiscard]] std::uint16_t board_status() const noexcept { return board_status_; }
+  [[nodiscard]] std::uint8_t board_fault() const noexcept { return board_fault_; }
+  [[nodiscard]] std::uint32_t odometry_epoch() const noexcept { return odometry_epoch_; }
+  /// Host time of the newest valid frame of any type (0: none since the port opened).
+  [[nodiscard]] std::int64_t last_frame_ns() const noexcept { return last_frame_ns_; }
+  /// Why the board was refused (empty unless state() is kRefused).
+  [[nodiscard]] const char* refusal() const noexcept { return refusal_; }
+  /// The last notable thing the board did ("board restarted (watchdog reset): counts
+  /// kept"); empty at first. For the status line and the run's final report.
+  [[nodiscard]] const char* last_event() const noexcept { return last_event_; }
+  /// Why the odometry epoch last changed; empty while it never did.
+  [[nodiscard]] const char* odometry_break() const noexcept { return odometry_break_; }
+
+ private:
+  SessionEvent on_frame(const Frame& f, std::int64_t now_ns) noexcept;
+  SessionEvent on_hello(const Frame& f, std::int64_t now_ns) noexcept;
+  SessionEvent on_report(const Frame& f, std::int64_t now_ns) noexcept;
+  void refuse(const char* fmt, unsigned long long board, unsigned long long host) noexcept;
+  void await_hello(std::int64_t now_ns) noexcept;
+  std::size_t encode(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length,
+                     std::uint8_t* out, std::size_t cap) noexcept;
+
+  HostSessionConfig config_;
+  FrameDecoder decoder_;
+  SessionState state_ = SessionState::kAwaitingHello;
+  SessionCounters counters_;
+  BoardReport report_;
+  HelloMsg hello_{};
+  bool has_board_ = false;
+  std::int64_t next_request_ns_ = 0;
+  std::int64_t last_frame_ns_ = 0;
+  std::uint16_t tx_sequence_ = 0;
+  bool have_rx_sequence_ = false;
+  std::uint16_t rx_sequence_ = 0;
+  std::uint16_t board_status_ = 0;
+  std::uint8_t board_fault_ = 0;
+
+  // Continuity of counts and clock across wraps and restarts.
+  bool have_report_ = false;      ///< a report of the current boot was taken
+  bool counts_break_ = false;     ///< the next report starts a new odometry epoch
+  std::uint32_t odometry_epoch_ = 0;
+  std::uint32_t last_raw_time_us_ = 0;
+  std::int32_t last_raw_left_ = 0;
+  std::int32_t last_raw_right_ = 0;
+  std::uint64_t time_base_us_ = 0;  ///< extended time of raw 0 of the current boot
+  std::uint64_t time_high_us_ = 0;  ///< wraps of the current boot's clock
+  std::int64_t last_report_ns_ = 0;
+
+  char refusal_[160] = {};
+  char last_event_[160] = {};
+  char odometry_break_[160] = {};
+};
+
+/// "power-on", "external reset (DTR)", "brown-out", "watchdog reset" or "unknown reset",
+/// for a HELLO's reset_cause.
+[[nodiscard]] const char* describe_reset_cause(std::uint8_t reset_cause) noexcept;
+
+}  // namespace ddmr::protocol

@@ -1,0 +1,300 @@
+#include "ddmr/protocol/host_session.hpp"
+
+#include "ddmr/protocol/cobs.hpp"
+#include "ddmr/protocol/crc32.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace ddmr::protocol {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+// A scripted board: it builds the wire bytes a firmware would send, per docs/protocol.md.
+struct ScriptedBoard {
+  std::uint32_t boot_id = 0x1000;
+  std::uint32_t count_epoch = 0xE0;
+  std::uint8_t reset_cause = kResetExternal;
+  std::uint8_t flags = 0;
+  std::uint32_t counts_per_rev = 28000;
+  std::uint16_t rate_hz = 100;
+  std::uint16_t caps = kCapImu | kCapCommandWatchdog;
+  std::uint16_t seq = 0;
+
+  std::vector<std::uint8_t> frame(std::uint8_t type, const std::uint8_t* p, std::uint8_t n) {
+    std::uint8_t wire[kMaxWireFrame];
+    const std::size_t len = encode_frame(type, seq++, p, n, wire, sizeof wire);
+    return {wire, wire + len};
+  }
+  std::vector<std::uint8_t> hello() {
+    seq = 0;
+    HelloMsg h{kProtocolVersion, 0, 2, counts_per_rev, caps, rate_hz, boot_id, count_epoch,
+               reset_cause, flags};
+    std::uint8_t p[kHelloBytes];
+    return frame(kMsgHello, p, pack_hello(h, p));
+  }
+  std::vector<std::uint8_t> report(std::uint32_t t_us, std::int32_t left, std::int32_t right) {
+    SensorReportMsg r{t_us, left, right, 0, 0, kStatImuValid, 0,
+                      static_cast<std::uint16_t>(boot_id)};
+    std::uint8_t p[kSensorReportBytes];
+    return frame(kMsgSensorReport, p, pack_sensor_report(r, p));
+  }
+  /// The board restarts: a new boot id, its clock and sequence start again.
+  void restart(std::uint8_t cause, bool counts_kept, bool moving) {
+    ++boot_id;
+    reset_cause = cause;
+    flags = static_cast<std::uint8_t>((counts_kept ? kHelloCountsKept : 0) |
+                                      (moving ? kHelloMovingAtReset : 0));
+    if (!counts_kept || moving) {
+      ++count_epoch;
+    }
+  }
+};
+
+// Feeds bytes and returns the events other than kNone.
+std::vector<SessionEvent> feed(HostSession& s, const std::vector<std::uint8_t>& bytes,
+                               std::int64_t now_ns) {
+  std::vector<SessionEvent> out;
+  for (const std::uint8_t b : bytes) {
+    const SessionEvent e = s.feed(b, now_ns);
+    if (e != SessionEvent::kNone) {
+      out.push_back(e);
+    }
+  }
+  return out;
+}
+
+bool reported(HostSession& s, const std::vector<std::uint8_t>& bytes, std::int64_t now_ns) {
+  const auto e = feed(s, bytes, now_ns);
+  return e.size() == 1 && e[0] == SessionEvent::kReport;
+}
+
+// Decodes what the host sent.
+std::vector<Frame> host_frames(const std::uint8_t* p, std::size_t n) {
+  FrameDecoder d;
+  std::vector<Frame> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (d.feed(p[i]) == kDecodeFrame) {
+      out.push_back(d.frame());
+    }
+  }
+  return out;
+}
+
+HostSessionConfig expecting() {
+  HostSessionConfig c;
+  c.expected_counts_per_rev = 28000;
+  c.expected_report_rate_hz = 100;
+  c.required_capabilities = kCapImu;
+  return c;
+}
+
+TEST(HostSession, RequestsHelloOnOpenAndTrustsNoReportBeforeIt) {
+  HostSession s(expecting());
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  std::uint8_t out[kMaxWireFrame];
+  const std::size_t n = s.poll(0, out, sizeof out);
+  const auto frames = host_frames(out, n);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_EQ(frames[0].type, kMsgHelloRequest);
+  EXPECT_EQ(frames[0].sequence, 0u);
+  EXPECT_EQ(s.poll(100 * kMs, out, sizeof out), 0u);  // at most every 200 ms
+  EXPECT_GT(s.poll(200 * kMs, out, sizeof out), 0u);
+  EXPECT_EQ(s.encode_command(1, 1, out, sizeof out), 0u);  // nothing to an unknown board
+  EXPECT_EQ(feed(s, b.report(1000, 5, 5), 210 * kMs),
+            std::vector<SessionEvent>{SessionEvent::kDropped});
+  EXPECT_EQ(feed(s, b.hello(), 220 * kMs), std::vector<SessionEvent>{SessionEvent::kHello});
+  EXPECT_EQ(s.state(), SessionState::kActive);
+  EXPECT_EQ(s.poll(1000 * kMs, out, sizeof out), 0u);  // no more requests
+  EXPECT_TRUE(reported(s, b.report(2000, 7, 8), 230 * kMs));
+  EXPECT_EQ(s.report().left_counts, 7);
+  EXPECT_EQ(s.counters().dropped_reports, 1u);
+}
+
+TEST(HostSession, OneSequenceCounterPerDirectionRestartingAtEachHello) {
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  std::uint8_t out[kMaxWireFrame];
+  (void)s.poll(0, out, sizeof out);  // HELLO_REQUEST, sequence 0
+  (void)feed(s, b.hello(), kMs);
+  // After the HELLO the host's frames start at 0 again and every frame counts.
+  std::size_t n = s.encode_command(100, 200, out, sizeof out);
+  EXPECT_EQ(host_frames(out, n).at(0).sequence, 0u);
+  n = s.encode_command(100, 200, out, sizeof out);
+  EXPECT_EQ(host_frames(out, n).at(0).sequence, 1u);
+  // The board's reports follow its HELLO (sequence 0): 1, 2, then 4 (3 lost).
+  EXPECT_TRUE(reported(s, b.report(10'000, 0, 0), 2 * kMs));
+  EXPECT_TRUE(reported(s, b.report(20'000, 0, 0), 3 * kMs));
+  ++b.seq;
+  EXPECT_TRUE(reported(s, b.report(40'000, 0, 0), 4 * kMs));
+  EXPECT_EQ(s.counters().sequence_gaps, 1u);
+  // An answer to a request starts a new session: no gap is counted across it.
+  (void)feed(s, b.hello(), 5 * kMs);
+  EXPECT_TRUE(reported(s, b.report(50'000, 0, 0), 6 * kMs));
+  EXPECT_EQ(s.counters().sequence_gaps, 1u);
+}
+
+TEST(HostSession, ASilentBoardsReportsAreTrustedAgainWithoutAnotherHandshake) {
+  // The stall: the board lives, its reports stop for 1 s, the counts go on. With
+  // 5 % of bytes corrupted any HELLO would be a lottery; a report of the known boot is not.
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(10'000, 100, 100), 10 * kMs));
+  b.seq = static_cast<std::uint16_t>(b.seq + 100);  // frames the stall withheld
+  EXPECT_TRUE(reported(s, b.report(1'010'000, 5000, 5200), 1010 * kMs));
+  EXPECT_EQ(s.report().left_counts - 100, 4900);
+  EXPECT_EQ(s.report().odometry_epoch, 0u);
+  std::uint8_t out[kMaxWireFrame];
+  EXPECT_EQ(s.poll(1011 * kMs, out, sizeof out), 0u);  // no HELLO_REQUEST burst
+}
+
+TEST(HostSession, AnUnsolicitedHelloOfTheSameBootReanchorsNothing) {
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(10'000, 1000, 1000), 10 * kMs));
+  (void)feed(s, b.hello(), 15 * kMs);
+  EXPECT_TRUE(reported(s, b.report(20'000, 1500, 1400), 20 * kMs));
+  EXPECT_EQ(s.report().left_counts, 1500);
+  EXPECT_EQ(s.report().odometry_epoch, 0u);
+  EXPECT_EQ(s.counters().board_restarts, 0u);
+}
+
+TEST(HostSession, ARestartAtRestWithCountsKeptContinuesTheSeries) {
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(5'000'000, 9000, 9100), 5000 * kMs));
+  b.restart(kResetExternal, /*counts_kept=*/true, /*moving=*/false);
+  s.on_port_opened(6000 * kMs);  // a replug: the port is opened again, DTR resets the board
+  (void)feed(s, b.hello(), 7000 * kMs);
+  // The board's clock restarted (200 ms since its boot); the counts continued (+50).
+  EXPECT_TRUE(reported(s, b.report(200'000, 9050, 9150), 7010 * kMs));
+  EXPECT_EQ(s.report().left_counts, 9050);
+  EXPECT_EQ(s.report().odometry_epoch, 0u);
+  EXPECT_GT(s.report().mcu_time_us, 5'000'000u);  // the extended clock never runs back
+  EXPECT_EQ(s.counters().board_restarts, 1u);
+  EXPECT_NE(std::string(s.last_event()).find("(external reset (DTR)) at rest: its counts were kept"), std::string::npos)
+      << s.last_event();
+}
+
+TEST(HostSession, ARestartWhileMovingOrAPowerLossBreaksTheSeries) {
+  for (const bool power_loss : {false, true}) {
+    HostSession s({});
+    ScriptedBoard b;
+    s.on_port_opened(0);
+    (void)feed(s, b.hello(), 0);
+    EXPECT_TRUE(reported(s, b.report(1'000'000, 9000, 9100), 1000 * kMs));
+    if (power_loss) {
+      b.restart(kResetPowerOn, false, false);
+    } else {
+      b.restart(kResetWatchdog, true, true);
+    }
+    (void)feed(s, b.hello(), 1300 * kMs);
+    EXPECT_TRUE(reported(s, b.report(10'000, power_loss ? 3 : 9300, 0), 1310 * kMs));
+    EXPECT_EQ(s.report().odometry_epoch, 1u);
+    // The new series starts where the old one stood: no fake displacement either way.
+    EXPECT_EQ(s.report().left_counts, 9000);
+    const std::string why = s.odometry_break();
+    EXPECT_NE(why.find(power_loss ? "power-on" : "watchdog reset"), std::string::npos) << why;
+    EXPECT_NE(why.find("not measured"), std::string::npos) << why;
+  }
+}
+
+TEST(HostSession, AReportOfAnUnknownBootIsDroppedAndAHelloRequested) {
+  // The board restarted and its HELLO was lost to line noise.
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(10'000, 9000, 9000), 10 * kMs));
+  b.restart(kResetPowerOn, false, false);
+  b.seq = 1;
+  EXPECT_EQ(feed(s, b.report(5'000, 0, 0), 20 * kMs),
+            std::vector<SessionEvent>{SessionEvent::kDropped});
+  EXPECT_EQ(s.state(), SessionState::kAwaitingHello);
+  std::uint8_t out[kMaxWireFrame];
+  const std::size_t n = s.poll(20 * kMs, out, sizeof out);
+  ASSERT_EQ(host_frames(out, n).size(), 1u);
+  EXPECT_EQ(host_frames(out, n)[0].type, kMsgHelloRequest);
+  (void)feed(s, b.hello(), 30 * kMs);
+  EXPECT_TRUE(reported(s, b.report(15'000, 2, 2), 40 * kMs));
+  EXPECT_EQ(s.report().odometry_epoch, 1u);
+}
+
+TEST(HostSession, TheHelloIsCheckedAgainstTheConfiguration) {
+  struct Case {
+    const char* name;
+    void (*change)(ScriptedBoard&);
+    const char* message;
+  };
+  const Case cases[] = {
+      {"counts", [](ScriptedBoard& b) { b.counts_per_rev = 14000; },
+       "the board counts 14000 per wheel revolution, the configuration 28000 "
+       "(robot.encoder_counts_per_rev)"},
+      {"rate", [](ScriptedBoard& b) { b.rate_hz = 50; },
+       "the board reports at 50 Hz, the configuration expects 100 Hz"},
+      {"imu", [](ScriptedBoard& b) { b.caps = kCapCommandWatchdog; }, "the board has no IMU"},
+  };
+  for (const Case& c : cases) {
+    HostSession s(expecting());
+    ScriptedBoard b;
+    c.change(b);
+    s.on_port_opened(0);
+    EXPECT_EQ(feed(s, b.hello(), 0), std::vector<SessionEvent>{SessionEvent::kRefused}) << c.name;
+    EXPECT_EQ(s.state(), SessionState::kRefused);
+    EXPECT_NE(std::string(s.refusal()).find(c.message), std::string::npos) << s.refusal();
+    EXPECT_EQ(feed(s, b.report(1000, 1, 1), kMs),
+              std::vector<SessionEvent>{SessionEvent::kDropped});
+    std::uint8_t out[kMaxWireFrame];
+    EXPECT_EQ(s.encode_command(1, 1, out, sizeof out), 0u);
+  }
+}
+
+TEST(HostSession, AnOldFirmwareIsRefusedByName) {
+  // A protocol-1 board: frame version 1 and an 11-byte HELLO.
+  std::uint8_t raw[kMaxRawFrame];
+  raw[0] = 1;
+  raw[1] = kMsgHello;
+  raw[2] = raw[3] = 0;
+  raw[4] = 11;
+  const std::uint8_t hello_v1[11] = {1, 0, 1, 0x60, 0x6D, 0, 0, 1, 0, 100, 0};
+  std::memcpy(raw + kHeaderBytes, hello_v1, 11);
+  put_u32(raw + kHeaderBytes + 11, crc32(0, raw, kHeaderBytes + 11));
+  std::uint8_t wire[kMaxWireFrame];
+  const std::size_t n = cobs_encode(raw, kHeaderBytes + 11 + kCrcBytes, wire, sizeof wire - 1);
+  wire[n] = 0;
+  HostSession s({});
+  s.on_port_opened(0);
+  EXPECT_EQ(feed(s, {wire, wire + n + 1}, 0), std::vector<SessionEvent>{SessionEvent::kRefused});
+  EXPECT_NE(std::string(s.refusal()).find("firmware speaks protocol 1, this host speaks 2"),
+            std::string::npos)
+      << s.refusal();
+  s.on_port_opened(kMs);  // another board may be plugged in: the refusal is forgotten
+  EXPECT_EQ(s.state(), SessionState::kAwaitingHello);
+}
+
+TEST(HostSession, CountsAndClockAreExtendedAcrossTheirWraps) {
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(0xFFFFFF00u, INT32_MAX - 10, 0), kMs));
+  const BoardReport first = s.report();
+  EXPECT_TRUE(reported(s, b.report(0x00000100u, INT32_MIN + 9, 0), 2 * kMs));
+  EXPECT_EQ(s.report().left_counts - first.left_counts, 20);
+  EXPECT_EQ(s.report().mcu_time_us - first.mcu_time_us, 0x200u);
+}
+
+}  // namespace
+}  // namespace ddmr::protocol
