@@ -80,6 +80,7 @@ add_library(ddmr_firmware_portable STATIC ${PROJECT_SOURCE_DIR}/firmware/src/wt6
 target_include_directories(ddmr_firmware_portable PUBLIC ${PROJECT_SOURCE_DIR}/firmware/src)
 ddmr_add_test(firmware wt61_parser_test ddmr_firmware_portable)
 ddmr_add_test(firmware quadrature_test ddmr_firmware_portable)
+ddmr_add_test(firmware boot_record_test ddmr_firmware_portable ddmr_protocol)
 # The firmware image itself in simavr (a GPL-3.0 test program in its own folder).
 add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/sim ${CMAKE_CURRENT_BINARY_DIR}/firmware-sim)
 
@@ -91,6 +92,10 @@ add_test(NAME hal.serial_link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
+add_test(NAME hal.fault_matrix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/fault_matrix_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hal.fault_matrix PROPERTIES TIMEOUT 400 LABELS hal RUN_SERIAL TRUE)
 ddmr_add_test(hal serial_link_test ddmr_hal)
 
 # DDS telemetry.

@@ -594,6 +594,9 @@ class Harness {
       return;
     }
     const protocol::Frame& f = fw_decoder_.frame();
+    // One counter per direction, from 0 at the board's boot: the boot's first HELLO is
+    // sequence 0, and every frame after it (answers to HELLO_REQUEST too) follows on.
+    bool boot_hello = false;
     if (f.type == protocol::kMsgHello) {
       // Byte 0 first: an image of another protocol version is still counted and named.
       if (f.length > 0) {
@@ -602,19 +605,17 @@ class Harness {
       }
       protocol::HelloMsg h{};
       if (protocol::unpack_hello(f.payload, f.length, &h)) {
+        boot_hello = !have_sequence_ || h.boot_id != last_boot_id_;
         hello_received(h, f.sequence);
       }
-      if (f.sequence != 0) {
+      if (boot_hello && f.sequence != 0) {
         ++hello_nonzero_sequence_;
       }
-      have_sequence_ = true;
-    } else {
-      // One counter per direction, reset by each HELLO: gaps between frames after the same
-      // HELLO are frames the firmware numbered but did not send.
-      if (have_sequence_ && f.sequence != next_sequence_) {
-        ++sequence_gaps_;
-      }
     }
+    if (!boot_hello && have_sequence_ && f.sequence != next_sequence_) {
+      ++sequence_gaps_;  // a frame the firmware numbered but did not send
+    }
+    have_sequence_ = true;
     next_sequence_ = static_cast<std::uint16_t>(f.sequence + 1);
     if (f.type == protocol::kMsgSensorReport) {
       protocol::SensorReportMsg r{};

@@ -262,7 +262,6 @@ WheelPi g_pi_left = {0.02f, 0.2f, 1.0f / 30.0f, 0.0f};
 WheelPi g_pi_right = {0.02f, 0.2f, 1.0f / 30.0f, 0.0f};
 
 void send_hello() {
-  g_tx_sequence = 0;
   HelloMsg h;
   h.protocol_version = kProtocolVersion;
   h.firmware_major = kFirmwareMajor;

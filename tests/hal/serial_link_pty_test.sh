@@ -85,11 +85,11 @@ reconnects=$(sed -nE 's/^link .*reconnects ([0-9]+).*/\1/p' "$work/run3.log")
 echo "ok: 20 unplug/replug cycles, $reconnects reconnects, $fds_after descriptors before and after"
 
 # 4. A firmware that speaks another protocol version is refused with a clear error.
-start_emulator --protocol-version 2
+start_emulator --protocol-version 1
 "$ddmr" run --config "$work/short.yaml" --quiet >"$work/run4.log" 2>"$work/run4.err"
 rc=$?
 stop_emulator
 [ $rc -ne 0 ] || fail "a protocol mismatch was accepted"
-grep -q "firmware speaks protocol 2, this host speaks 1" "$work/run4.err" || fail "unclear: $(cat "$work/run4.err")"
+grep -q "firmware speaks protocol 1, this host speaks 2" "$work/run4.err" || fail "unclear: $(cat "$work/run4.err")"
 echo "ok: $(cat "$work/run4.err")"
 echo "1 passed, 0 failed"

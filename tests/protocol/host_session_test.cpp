@@ -31,7 +31,6 @@ struct ScriptedBoard {
     return {wire, wire + len};
   }
   std::vector<std::uint8_t> hello() {
-    seq = 0;
     HelloMsg h{kProtocolVersion, 0, 2, counts_per_rev, caps, rate_hz, boot_id, count_epoch,
                reset_cause, flags};
     std::uint8_t p[kHelloBytes];
@@ -46,6 +45,7 @@ struct ScriptedBoard {
   /// The board restarts: a new boot id, its clock and sequence start again.
   void restart(std::uint8_t cause, bool counts_kept, bool moving) {
     ++boot_id;
+    seq = 0;
     reset_cause = cause;
     flags = static_cast<std::uint8_t>((counts_kept ? kHelloCountsKept : 0) |
                                       (moving ? kHelloMovingAtReset : 0));
@@ -116,28 +116,38 @@ TEST(HostSession, RequestsHelloOnOpenAndTrustsNoReportBeforeIt) {
   EXPECT_EQ(s.counters().dropped_reports, 1u);
 }
 
-TEST(HostSession, OneSequenceCounterPerDirectionRestartingAtEachHello) {
+TEST(HostSession, OneSequenceCounterPerDirectionFromTheBoardsBootAndThePortsOpening) {
   HostSession s({});
   ScriptedBoard b;
   s.on_port_opened(0);
   std::uint8_t out[kMaxWireFrame];
   (void)s.poll(0, out, sizeof out);  // HELLO_REQUEST, sequence 0
-  (void)feed(s, b.hello(), kMs);
-  // After the HELLO the host's frames start at 0 again and every frame counts.
+  (void)feed(s, b.hello(), kMs);     // the board's sequence 0
+  // Every host frame counts, whatever its type: the command after the request is 1.
   std::size_t n = s.encode_command(100, 200, out, sizeof out);
-  EXPECT_EQ(host_frames(out, n).at(0).sequence, 0u);
-  n = s.encode_command(100, 200, out, sizeof out);
   EXPECT_EQ(host_frames(out, n).at(0).sequence, 1u);
-  // The board's reports follow its HELLO (sequence 0): 1, 2, then 4 (3 lost).
+  n = s.encode_command(100, 200, out, sizeof out);
+  EXPECT_EQ(host_frames(out, n).at(0).sequence, 2u);
+  // The board's reports follow its HELLO: 1, 2, then 4 (3 lost).
   EXPECT_TRUE(reported(s, b.report(10'000, 0, 0), 2 * kMs));
   EXPECT_TRUE(reported(s, b.report(20'000, 0, 0), 3 * kMs));
   ++b.seq;
   EXPECT_TRUE(reported(s, b.report(40'000, 0, 0), 4 * kMs));
   EXPECT_EQ(s.counters().sequence_gaps, 1u);
-  // An answer to a request starts a new session: no gap is counted across it.
+  // An answer to a request continues the board's count; one lost HELLO is one gap, and
+  // a lost answer never turns into 65 000 "gaps".
+  ++b.seq;
   (void)feed(s, b.hello(), 5 * kMs);
   EXPECT_TRUE(reported(s, b.report(50'000, 0, 0), 6 * kMs));
-  EXPECT_EQ(s.counters().sequence_gaps, 1u);
+  EXPECT_EQ(s.counters().sequence_gaps, 2u);
+  // A restarted board counts from 0 again: no gap across the restart.
+  b.restart(kResetExternal, true, false);
+  (void)feed(s, b.hello(), 7 * kMs);
+  EXPECT_TRUE(reported(s, b.report(10'000, 0, 0), 8 * kMs));
+  EXPECT_EQ(s.counters().sequence_gaps, 2u);
+  s.on_port_opened(9 * kMs);  // the host's count starts again with the port
+  n = s.poll(9 * kMs, out, sizeof out);
+  EXPECT_EQ(host_frames(out, n).at(0).sequence, 0u);
 }
 
 TEST(HostSession, ASilentBoardsReportsAreTrustedAgainWithoutAnotherHandshake) {

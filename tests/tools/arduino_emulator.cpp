@@ -410,6 +410,7 @@ class Emulator {
     boot_plant_s_ = plant_.time_s();
     next_report_ns_ = now + to_ns(1.0 / opt_.report_rate_hz);
     next_heartbeat_ns_ = now + kHeartbeatPeriodNs;
+    tx_sequence_ = 0;  // the board's frame counter starts at 0 at each boot
     std::fprintf(stderr,
                  "ddmr-arduino-emulator: %.3f s: board up: boot_id %08x count_epoch %08x "
                  "reset_cause 0x%02x flags 0x%02x\n",
@@ -593,7 +594,6 @@ class Emulator {
     h.reset_cause = boot_cause_;
     h.flags = hello_flags_;
     std::uint8_t p[kHelloBytes];
-    tx_sequence_ = 0;  // every HELLO carries sequence 0
     if (send(kMsgHello, p, pack_hello(h, p))) {
       ++hello_sent_;
     }

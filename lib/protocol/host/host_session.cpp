@@ -151,10 +151,14 @@ SessionEvent HostSession::on_hello(const Frame& f, std::int64_t now_ns) noexcept
   if (state_ == SessionState::kRefused) {
     return SessionEvent::kDropped;  // until the port is reopened
   }
-  // A session starts at every HELLO: the board's sequence restarts at the HELLO's, ours at 0.
+  // The board numbers its frames from 0 at each boot: a HELLO of the known boot continues
+  // the count (a gap before it is a lost frame), a new boot's starts it again.
+  if (have_rx_sequence_ && has_board_ && h.boot_id == hello_.boot_id) {
+    const auto expected = static_cast<std::uint16_t>(rx_sequence_ + 1);
+    counters_.sequence_gaps += static_cast<std::uint16_t>(f.sequence - expected);
+  }
   have_rx_sequence_ = true;
   rx_sequence_ = f.sequence;
-  tx_sequence_ = 0;
   if (config_.expected_counts_per_rev != 0 && h.counts_per_rev != config_.expected_counts_per_rev) {
     refuse(
         "the board counts %llu per wheel revolution, the configuration %llu "

@@ -78,7 +78,8 @@ class HostSession {
  public:
   explicit HostSession(const HostSessionConfig& config) noexcept : config_(config) {}
 
-  /// The port was (re)opened: a partial frame is forgotten, a HELLO is requested at once,
+  /// The port was (re)opened: a partial frame is forgotten, the host's frame counter starts
+  /// at 0 again, a HELLO is requested at once,
   /// and reports are not trusted until one arrives. A refusal is forgotten too (the board
   /// may have been replaced); what is known of the board's counts is kept.
   void on_port_opened(std::int64_t now_ns) noexcept;

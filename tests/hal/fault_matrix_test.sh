@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# The fault matrix (docs/protocol.md, "Faults"): `ddmr run` over the serial HAL against
+# ddmr-arduino-emulator, one fault per case. Each case asserts the exit code, what the board
+# saw (no non-zero command older than 250 ms after the last intact report; the age of the
+# first zero command after each outage) and the host's final estimate against the
+# emulator's ground truth. Prints one row per case: the matrix of the docs.
+# Usage: fault_matrix_test.sh DDMR EMULATOR SOURCE_DIR
+set -uo pipefail
+ddmr=$1
+emulator=$2
+src=$3
+source "$src/tests/support/shell_test.sh"
+dev=$work/ttyACM0
+sed "s|DEVICE|$dev|" "$src/tests/data/fault-matrix.yaml" >"$work/matrix.yaml"
+# At 10 % corruption a HELLO (32 bytes on the wire) gets through 3 % of the time: give the
+# first handshake 30 s instead of 2.5 s.
+sed 's/^    device: .*/&\n    hello_timeout_s: 30/' "$work/matrix.yaml" >"$work/noisy.yaml"
+emu_pid=""
+start_emulator() {
+  "$emulator" --link "$dev" --summary-out "$work/emu.summary" --command-log "$work/commands.csv" \
+    "$@" >"$work/emulator.log" 2>&1 &
+  emu_pid=$!
+  bg_pids+=($emu_pid)
+  for _ in $(seq 250); do [ -L "$dev" ] && return; sleep 0.02; done
+  fail "the emulator did not create $dev"
+}
+stop_emulator() { kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=""; }
+key() { sed -nE "s/^$1 (.*)$/\1/p" "$work/emu.summary"; }
+
+# run_case NAME EXPECTED_RC [emulator options...]: leaves run.log, run.err, run.csv,
+# emu.summary; sets rc, err_mm (|final estimate - truth|), max_age, zero_ages.
+run_case() {
+  local name=$1 expected=$2
+  shift 2
+  rm -f "$work"/run.* "$work/emu.summary"
+  start_emulator "$@"
+  "$ddmr" run --config "$work/matrix.yaml" --quiet --csv "$work/run.csv" \
+    >"$work/run.log" 2>"$work/run.err"
+  rc=$?
+  stop_emulator
+  [ -s "$work/emu.summary" ] || fail "$name: no emulator summary"
+  [ "$rc" -eq "$expected" ] || fail "$name: exit $rc, expected $expected"
+  max_age=$(key max_nonzero_command_age_ms)
+  zero_ages=$(key zero_command_ages_ms)
+  within "$max_age" 250 || fail "$name: a non-zero command reached the board $max_age ms after the last intact report"
+  err_mm=""
+  if [ -s "$work/run.csv" ] && [ "$(wc -l <"$work/run.csv")" -gt 1 ]; then
+    err_mm=$(tail -1 "$work/run.csv" | awk -F, -v x="$(key truth_x_m)" -v y="$(key truth_y_m)" \
+      '{ printf "%.1f", 1000 * sqrt(($9 - x)^2 + ($10 - y)^2) }')
+  fi
+  words=$(grep -hE "^result|fault:|error:" "$work/run.log" "$work/run.err" | head -1 | cut -c1-110)
+  printf '| %-26s | %3s | %7s | %-16s | %9s | %s |\n' "$name" "$rc" "$max_age" "$zero_ages" \
+    "${err_mm:--}" "$words"
+}
+# The first zero command after every outage reached the board within 250 ms of the last
+# intact report (outages the host could not send in, an unplug or a power loss, excluded).
+zero_within_250() {
+  local a
+  for a in ${zero_ages//,/ }; do
+    [ "$a" = never ] && fail "$1: no zero command after an outage"
+    within "$a" 250 || fail "$1: zero command $a ms after the last intact report"
+  done
+}
+estimate_within() {
+  [ -n "$err_mm" ] || fail "$1: no estimate"
+  within "$err_mm" "$2" || fail "$1: final estimate $err_mm mm from the ground truth (limit $2 mm)"
+}
+
+echo "| case                       | exit | max non-zero command age (ms) | zero command ages (ms) | estimate - truth (mm) | what ddmr said |"
+echo "|---|---:|---:|---|---:|---|"
+
+run_case "no fault" 0
+estimate_within "no fault" 10
+clean_mm=$err_mm
+
+run_case "stall 1 s" 3 --stall-at 2.0 --stall-for-s 1.0
+zero_within_250 "stall"
+estimate_within "stall" 50
+grep -q "recovered; the odometry was continuous" "$work/run.log" || fail "stall: no recovery line"
+
+run_case "five replugs (board alive)" 3 --disconnect-cycles 5 --disconnect-period-s 0.9 \
+  --disconnect-for-s 0.3 --boot-s 0.2
+estimate_within "replugs" 50
+[ "$(sed -nE 's/^link .*reconnects ([0-9]+).*/\1/p' "$work/run.log")" -ge 5 ] || fail "replugs: reconnects not counted"
+grep -q "sequence gaps 0," "$work/run.log" || fail "replugs: sequence gaps counted across restarts: $(grep '^link' "$work/run.log")"
+
+run_case "watchdog reset, moving" 1 --watchdog-reset-at 2.5 --boot-s 0.2
+grep -q "estimate lost at t = " "$work/run.err" || fail "watchdog: not reported as a lost estimate"
+grep -q "watchdog reset" "$work/run.err" || fail "watchdog: the cause is not named"
+grep -q "errors measured from   the estimate, lost at t = " "$work/run.log" || fail "watchdog: errors not qualified"
+
+run_case "power loss" 1 --power-cycle-at 2.5 --disconnect-for-s 0.5 --boot-s 0.2
+grep -q "estimate lost at t = " "$work/run.err" || fail "power loss: not reported as a lost estimate"
+grep -q "power-on" "$work/run.err" || fail "power loss: the cause is not named"
+! grep -q "recovered" "$work/run.log" || fail "power loss: reported as recovered"
+
+run_case "unsolicited HELLO" 0 --hello-at 2.0 2.5
+estimate_within "unsolicited HELLO" "$(awk -v c="$clean_mm" 'BEGIN { print c + 5 }')"
+
+run_case "1 % corruption" 0 --corrupt 0.01 --seed 3
+estimate_within "1 % corruption" 50
+grep -qE "crc errors [1-9]" "$work/run.log" || fail "1 %: no CRC error counted"
+
+# Recovery under corruption: a stall while 5 % (then 10 %) of the bytes are corrupted. The
+# link must come back (non-zero commands again) within 2 s of the stall's end at 5 %.
+run_case "5 % corruption + stall" 3 --corrupt 0.05 --stall-at 2.0 --stall-for-s 1.0 --seed 4
+stall_end=$(grep -oE '[0-9.]+ s: stalling' "$work/emulator.log" | cut -d' ' -f1 | awk '{ print $1 + 1.0 }')
+back=$(awk -F, -v s="$stall_end" 'NR > 1 && $1 > s && ($3 != 0 || $4 != 0) { print $1 - s; exit }' "$work/commands.csv")
+[ -n "$back" ] || fail "5 %: the link never came back"
+within "$back" 2.0 || fail "5 %: the link came back $back s after the stall ended (limit 2 s)"
+echo "|   link back after the stall |  |  |  | | ${back} s after the cause ended |"
+estimate_within "5 % corruption" 50
+
+# At 10 % a report (37 bytes on the wire) gets through 2 % of the time: the run crawls, so
+# it is stopped (SIGINT) once the link has come back after the stall.
+rm -f "$work"/run.* "$work/emu.summary"
+start_emulator --corrupt 0.10 --stall-at 2.0 --stall-for-s 1.0 --seed 5
+"$ddmr" run --config "$work/noisy.yaml" --quiet --csv "$work/run.csv" >"$work/run.log" 2>"$work/run.err" &
+pid=$!
+bg_pids+=($pid)
+back=""
+for _ in $(seq 1200); do
+  if grep -q stalling "$work/emulator.log" 2>/dev/null; then
+    stall_end=$(grep -oE '[0-9.]+ s: stalling' "$work/emulator.log" | cut -d' ' -f1 | awk '{ print $1 + 1.0 }')
+    back=$(awk -F, -v s="$stall_end" 'NR > 1 && $1 > s && ($3 != 0 || $4 != 0) { print $1 - s; exit }' "$work/commands.csv")
+    [ -n "$back" ] && break
+  fi
+  sleep 0.1
+done
+kill -INT $pid
+wait $pid
+rc=$?
+stop_emulator
+[ -n "$back" ] || fail "10 %: the link did not come back within 120 s"
+[ $rc -eq 130 ] || fail "10 %: exit $rc after SIGINT"
+max_age=$(key max_nonzero_command_age_ms)
+within "$max_age" 250 || fail "10 %: a non-zero command $max_age ms after the last intact report"
+printf '| %-26s | %3s | %7s | %-16s | %9s | %s |\n' "10 % corruption + stall" "$rc" "$max_age" \
+  "$(key zero_command_ages_ms | cut -c1-16)" "-" "link back ${back} s after the stall ended (then SIGINT)"
+
+run_case "garbage bursts" 0 --garbage-every-s 0.5 --garbage-bytes 1024
+estimate_within "garbage" 50
+
+run_case "counts_per_rev 14000" 1 --counts-per-rev 14000
+grep -q "the board counts 14000 per wheel revolution, the configuration 28000" "$work/run.err" ||
+  fail "counts_per_rev: $(cat "$work/run.err")"
+
+run_case "protocol 1 firmware" 1 --protocol-version 1
+grep -q "firmware speaks protocol 1, this host speaks 2" "$work/run.err" || fail "version: $(cat "$work/run.err")"
+
+run_case "board without IMU" 1 --no-imu
+grep -q "the board has no IMU" "$work/run.err" || fail "no IMU: $(cat "$work/run.err")"
+echo "1 passed, 0 failed"
