@@ -61,6 +61,9 @@ target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS app)
+add_test(NAME app.safe_stop
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/safe_stop_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS app RUN_SERIAL TRUE)
 
 # The wire protocol.
 ddmr_add_test(protocol crc32_test ddmr_protocol)
@@ -97,6 +100,7 @@ add_test(NAME hal.fault_matrix
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.fault_matrix PROPERTIES TIMEOUT 400 LABELS hal RUN_SERIAL TRUE)
 ddmr_add_test(hal serial_link_test ddmr_hal)
+ddmr_add_test(hal simulated_link_test ddmr_hal)
 
 # DDS telemetry.
 ddmr_add_test(telemetry ros2_cdr_test ddmr_telemetry)
