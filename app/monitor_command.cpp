@@ -64,6 +64,23 @@ void print_event_line(const telemetry::Event& e) {
               name_of(kEventNames, kEventCount, e.kind()), e.text().c_str());
 }
 
+void print_stats_line(const telemetry::LoopStats& l) {
+  std::printf("stats robot=%s cycles=%llu overruns=%llu wake_p99_us=%.0f link_losses=%llu "
+              "link_state=%s board_boot=%08x count_epoch=%08x odometry_epoch=%u crc=%llu "
+              "gaps=%llu reconnects=%llu board_restarts=%llu link_error=\"%s\" "
+              "board=\"%s\"\n",
+              l.robot_id().c_str(), static_cast<unsigned long long>(l.cycles()),
+              static_cast<unsigned long long>(l.overruns()), l.wake_p99_us(),
+              static_cast<unsigned long long>(l.link_faults()),
+              name_of(kLinkStateNames, 4, l.link_state()), l.board_boot_id(),
+              l.board_count_epoch(), l.odometry_epoch(),
+              static_cast<unsigned long long>(l.crc_errors()),
+              static_cast<unsigned long long>(l.sequence_gaps()),
+              static_cast<unsigned long long>(l.reconnects()),
+              static_cast<unsigned long long>(l.board_restarts()), l.link_error().c_str(),
+              l.link_event().c_str());
+}
+
 void draw_live(const std::optional<telemetry::RobotState>& s,
                const std::optional<telemetry::LoopStats>& l,
                const std::deque<telemetry::Event>& events, const MonitorOptions& opt,
@@ -167,6 +184,9 @@ int run_monitor(const MonitorOptions& opt) {
     while (auto l = monitor.take_stats()) {
       anything = true;
       last_stats = l;
+      if (!live && opt.count == 0) {
+        print_stats_line(*l);  // with --count only state lines are counted and shown
+      }
     }
     while (auto s = monitor.take_state()) {
       anything = true;

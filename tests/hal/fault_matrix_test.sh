@@ -84,7 +84,24 @@ estimate_within "replugs" 50
 [ "$(sed -nE 's/^link .*reconnects ([0-9]+).*/\1/p' "$work/run.log")" -ge 5 ] || fail "replugs: reconnects not counted"
 grep -q "sequence gaps 0," "$work/run.log" || fail "replugs: sequence gaps counted across restarts: $(grep '^link' "$work/run.log")"
 
+# This case also publishes on DDS: a monitor must see why the run stopped, and the board's
+# identity and restart, from the LoopStats and Event topics.
+domain=$((100 + RANDOM % 100))
+sed 's/^  dds: false/  dds: true\n  domain_id: '"$domain"'\n  robot_id: matrix/' "$work/matrix.yaml" >"$work/dds.yaml"
+"$ddmr" monitor --domain "$domain" --robot matrix --timeout 60 >"$work/monitor.txt" 2>"$work/monitor.err" &
+mon_pid=$!
+bg_pids+=($mon_pid)
+cp "$work/matrix.yaml" "$work/matrix.plain.yaml"
+cp "$work/dds.yaml" "$work/matrix.yaml"
 run_case "watchdog reset, moving" 1 --watchdog-reset-at 2.5 --boot-s 0.2
+cp "$work/matrix.plain.yaml" "$work/matrix.yaml"
+for _ in $(seq 100); do grep -q "kind=estimate lost" "$work/monitor.txt" && break; sleep 0.1; done
+kill -INT $mon_pid
+wait $mon_pid
+grep -q 'kind=estimate lost text="fault at t = ' "$work/monitor.txt" || fail "DDS: no estimate-lost event: $(grep event "$work/monitor.txt")"
+grep -q 'kind=board text="the board restarted (watchdog reset)' "$work/monitor.txt" || fail "DDS: no board event: $(grep event "$work/monitor.txt")"
+grep -qE '^stats robot=matrix .*link_state=active board_boot=[0-9a-f]{8} ' "$work/monitor.txt" || fail "DDS: no link status in LoopStats"
+grep -qE '^stats robot=matrix .*odometry_epoch=1 ' "$work/monitor.txt" || fail "DDS: the odometry break is not in LoopStats"
 grep -q "estimate lost at t = " "$work/run.err" || fail "watchdog: not reported as a lost estimate"
 grep -q "watchdog reset" "$work/run.err" || fail "watchdog: the cause is not named"
 grep -q "errors measured from   the estimate, lost at t = " "$work/run.log" || fail "watchdog: errors not qualified"

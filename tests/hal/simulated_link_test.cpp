@@ -104,8 +104,8 @@ TEST(SimulatedLink, OneCommandSpinsTheWheelsThenTheWatchdogStopsThem) {
   // Braking after it: 40 rad/s^2 down to 2 rad/s (~70 ms), then the time constant. By
   // 200 ms after the expiry the wheels are below 0.5 rad/s, and back at rest at the end.
   EXPECT_LT(peak(s, arrives + kTimeout + 200 * kMs, arrives + 10'000 * kMs), 0.5);
-  EXPECT_LT(std::abs(s.back().left), 0.01) << "at " << s.back().t_ns * 1e-9 << " s";
-  EXPECT_LT(std::abs(s.back().right), 0.01) << "at " << s.back().t_ns * 1e-9 << " s";
+  EXPECT_LT(std::abs(s.back().left), 0.01) << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
+  EXPECT_LT(std::abs(s.back().right), 0.01) << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
   EXPECT_EQ(link.counters().commands_expired, 1u);
   EXPECT_EQ(link.counters().commands_sent, 1u);
   link.close();
