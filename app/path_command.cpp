@@ -5,7 +5,7 @@
 #include <iostream>
 #include <memory>
 
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 #include "exit_codes.hpp"
 #include "scenario_overrides.hpp"
 
@@ -19,13 +19,13 @@ struct PathOptions {
 };
 
 int run_path(const PathOptions& opt) {
-  sim::Scenario scenario = opt.scenario.load();
+  scenario::Scenario scenario = opt.scenario.load();
   std::vector<std::string> warnings;
-  const auto curve = sim::build_curve(scenario.trajectory, warnings);
+  const auto curve = scenario::build_curve(scenario.trajectory, warnings);
   for (const auto& w : warnings) {
     std::cerr << "ddmr path: warning: " << opt.scenario.config_path << ": " << w << "\n";
   }
-  const auto reference = sim::build_reference(curve, scenario.profile, scenario.robot);
+  const auto reference = scenario::build_reference(curve, scenario.profile, scenario.robot);
   std::ofstream csv(opt.csv_path);
   if (!csv) {
     std::cerr << "ddmr path: cannot write " << opt.csv_path << "\n";

@@ -76,7 +76,7 @@ int run(RunCliOptions opt) {
     std::filesystem::create_directories(opt.report_dir);
     opt.csv_path = opt.report_dir + "/run.csv";
   }
-  sim::Scenario scenario = opt.scenario.load();
+  scenario::Scenario scenario = opt.scenario.load();
   if (opt.scenario.rate_hz > 0.0) {
     if (opt.scenario.rate_hz > 1000.0) {
       std::cerr << "ddmr run: --rate-hz must be <= 1000\n";
@@ -145,7 +145,7 @@ int run(RunCliOptions opt) {
   }
   std::fprintf(out_file, "\n");
   std::fflush(out_file);
-  sim::print_summary(out_stream, out.summary);
+  runlog::print_summary(out_stream, out.summary);
   out_stream.flush();
   runtime::print_loop_report(out_file, out.loop);
   const hal::LinkStatus& ls = out.link_status;
@@ -157,7 +157,7 @@ int run(RunCliOptions opt) {
                out.memory_locked ? "locked" : "not locked");
   if (!opt.summary_json_path.empty()) {
     std::ofstream json(opt.summary_json_path);
-    sim::write_summary_json(json, out.summary);
+    runlog::write_summary_json(json, out.summary);
   }
   if (out.state == runtime::RunState::kFault) {
     if (out.fault == runtime::Fault::kEstimateLost) {

@@ -21,20 +21,20 @@ void ScenarioOverrides::add_to(CLI::App& cmd, bool control_options) {
   cmd.add_option("--seed", seed, "Override plant.seed")->check(CLI::NonNegativeNumber);
 }
 
-sim::Scenario ScenarioOverrides::load() const {
-  sim::Scenario s = config::load_scenario(config_path);
+scenario::Scenario ScenarioOverrides::load() const {
+  scenario::Scenario s = config::load_scenario(config_path);
   if (!controller.empty()) {
     s.controller.kind = controller;
   }
   if (plant == "ideal") {
-    s.plant = sim::PlantKind::kIdeal;
+    s.plant = scenario::PlantKind::kIdeal;
   } else if (plant == "realistic") {
-    s.plant = sim::PlantKind::kRealistic;
+    s.plant = scenario::PlantKind::kRealistic;
   }
   if (profile == "paper") {
-    s.profile.kind = sim::ProfileConfig::Kind::kPaper;
+    s.profile.kind = scenario::ProfileConfig::Kind::kPaper;
   } else if (profile == "limited") {
-    s.profile.kind = sim::ProfileConfig::Kind::kLimited;
+    s.profile.kind = scenario::ProfileConfig::Kind::kLimited;
   }
   if (rate_hz > 0.0) {
     s.sim.rate_hz = rate_hz;

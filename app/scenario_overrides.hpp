@@ -5,7 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "ddmr/sim/scenario.hpp"
+#include "ddmr/scenario/scenario.hpp"
 
 namespace ddmr::app {
 
@@ -21,7 +21,7 @@ struct ScenarioOverrides {
   /// --profile, --rate-hz and --seed.
   void add_to(CLI::App& cmd, bool control_options);
   /// Loads config_path and applies the overrides. Throws config::ConfigError.
-  [[nodiscard]] sim::Scenario load() const;
+  [[nodiscard]] scenario::Scenario load() const;
 };
 
 }  // namespace ddmr::app

@@ -26,7 +26,7 @@ int run_sim(SimOptions opt) {
     std::filesystem::create_directories(opt.report_dir);
     opt.csv_path = opt.report_dir + "/run.csv";
   }
-  const sim::Scenario scenario = opt.scenario.load();
+  const scenario::Scenario scenario = opt.scenario.load();
   std::ofstream csv;
   if (!opt.csv_path.empty()) {
     csv.open(opt.csv_path);
@@ -34,12 +34,12 @@ int run_sim(SimOptions opt) {
       std::cerr << "ddmr sim: cannot write " << opt.csv_path << "\n";
       return kExitRuntime;
     }
-    csv << sim::csv_header() << '\n';
+    csv << runlog::csv_header() << '\n';
   }
-  std::function<void(const sim::StepRecord&)> on_step;
+  std::function<void(const runlog::StepRecord&)> on_step;
   if (csv.is_open()) {
-    on_step = [&csv](const sim::StepRecord& r) {
-      sim::write_csv_row(csv, r);
+    on_step = [&csv](const runlog::StepRecord& r) {
+      runlog::write_csv_row(csv, r);
       csv << '\n';
     };
   }
@@ -55,11 +55,11 @@ int run_sim(SimOptions opt) {
     }
   }
   if (!opt.quiet) {
-    sim::print_summary(std::cout, result.summary);
+    runlog::print_summary(std::cout, result.summary);
   }
   if (!opt.summary_json_path.empty()) {
     std::ofstream json(opt.summary_json_path);
-    sim::write_summary_json(json, result.summary);
+    runlog::write_summary_json(json, result.summary);
     if (!json) {
       std::cerr << "ddmr sim: cannot write " << opt.summary_json_path << "\n";
       return kExitRuntime;

@@ -28,13 +28,13 @@ struct TuneCliOptions {
   std::uint64_t validation_seed = 101;
 };
 
-double mean(const tune::Evaluation& e, double sim::RunSummary::*field) {
+double mean(const tune::Evaluation& e, double runlog::RunSummary::*field) {
   double s = 0.0;
   for (const auto& r : e.runs)
     s += r.*field;
   return s / static_cast<double>(e.runs.size());
 }
-double worst(const tune::Evaluation& e, double sim::RunSummary::*field) {
+double worst(const tune::Evaluation& e, double runlog::RunSummary::*field) {
   double m = 0.0;
   for (const auto& r : e.runs)
     m = std::max(m, r.*field);
@@ -45,8 +45,8 @@ int run_tune(TuneCliOptions opt) {
   if (opt.scenario.plant.empty()) {
     opt.scenario.plant = "realistic";
   }
-  sim::Scenario scenario = opt.scenario.load();
-  if (opt.scenario.rate_hz <= 0.0 && scenario.plant == sim::PlantKind::kRealistic) {
+  scenario::Scenario scenario = opt.scenario.load();
+  if (opt.scenario.rate_hz <= 0.0 && scenario.plant == scenario::PlantKind::kRealistic) {
     scenario.sim.rate_hz = 100.0;  // the rate of ddmr run
   }
   const std::string kind = scenario.controller.kind;
@@ -90,9 +90,9 @@ int run_tune(TuneCliOptions opt) {
            "|---|---:|---:|---:|---:|\n";
   auto row = [&](const char* name, const tune::Evaluation& e) {
     std::snprintf(line, sizeof line, "| %s | %.4f | %.3f | %.3f | %.3f |\n", name, e.cost,
-                  worst(e, &sim::RunSummary::e_max_m) * 1e3,
-                  mean(e, &sim::RunSummary::e_rms_m) * 1e3,
-                  worst(e, &sim::RunSummary::heading_err_max_rad) * 180.0 / std::numbers::pi);
+                  worst(e, &runlog::RunSummary::e_max_m) * 1e3,
+                  mean(e, &runlog::RunSummary::e_rms_m) * 1e3,
+                  worst(e, &runlog::RunSummary::heading_err_max_rad) * 180.0 / std::numbers::pi);
     table << line;
   };
   row("start, training plants", train_before);

@@ -11,17 +11,17 @@
 #include "ddmr/control/variable_pid_controller.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/loop/tracking_step.hpp"
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/trajectory/closest_point.hpp"
 
 namespace {
 
 struct Fixture {
-  ddmr::sim::Scenario scenario = ddmr::config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
+  ddmr::scenario::Scenario scenario = ddmr::config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
   std::vector<std::string> warnings;
-  ddmr::trajectory::NurbsCurve curve = ddmr::sim::build_curve(scenario.trajectory, warnings);
+  ddmr::trajectory::NurbsCurve curve = ddmr::scenario::build_curve(scenario.trajectory, warnings);
   ddmr::trajectory::ReferenceTable reference =
-      ddmr::sim::build_reference(curve, scenario.profile, scenario.robot);
+      ddmr::scenario::build_reference(curve, scenario.profile, scenario.robot);
 };
 
 Fixture& fixture() {

@@ -33,7 +33,7 @@ std::string robot_with(const std::string& line) {
 }
 
 TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
-  const sim::Scenario s = load_scenario(DDMR_SOURCE_DIR "/config/paper.yaml");
+  const scenario::Scenario s = load_scenario(DDMR_SOURCE_DIR "/config/paper.yaml");
   EXPECT_DOUBLE_EQ(s.robot.geometry.wheel_radius_m, 0.0475);
   EXPECT_DOUBLE_EQ(s.robot.geometry.wheel_separation_m, 0.3);
   ASSERT_EQ(s.trajectory.points.size(), 14u);
@@ -42,12 +42,12 @@ TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.x.b1, 1550.0);
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.theta.c2, 144.0);
   EXPECT_DOUBLE_EQ(s.profile.limits.v_max_m_s, 0.3);
-  EXPECT_EQ(s.plant, sim::PlantKind::kIdeal);
+  EXPECT_EQ(s.plant, scenario::PlantKind::kIdeal);
   EXPECT_DOUBLE_EQ(s.sim.rate_hz, 1000.0);
 }
 
 TEST(ScenarioLoader, DefaultsFillOptionalSections) {
-  const sim::Scenario s = parse_scenario(kMinimal, "min.yaml");
+  const scenario::Scenario s = parse_scenario(kMinimal, "min.yaml");
   EXPECT_EQ(s.controller.kind, "variable_pid");
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.y.a2, 100.0);
   EXPECT_EQ(s.trajectory.degree, 3);
@@ -207,7 +207,7 @@ TEST(ScenarioLoader, LinkLatencyIsBelowLinkTimeout) {
 
 TEST(ScenarioLoader, SerialReportRateIsAWholeRateUpTo1kHz) {
   EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").hal.serial_report_rate_hz, 100);
-  const sim::Scenario s =
+  const scenario::Scenario s =
       parse_scenario(kMinimal + "hal:\n  backend: serial\n  serial:\n    device: /dev/ttyACM0\n" +
                          "    report_rate_hz: 250\n",
                      "t.yaml");

@@ -17,7 +17,7 @@
 #include "ddmr/rt/process_setup.hpp"
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::runtime {
 namespace {
@@ -27,11 +27,11 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   constexpr std::uint64_t kMeasured = 100'000;
 
   // Start-up, as run_session does it.
-  sim::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
+  scenario::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
   std::vector<std::string> warnings;
-  const auto curve = sim::build_curve(s.trajectory, warnings);
-  s.profile.kind = sim::ProfileConfig::Kind::kPaper;  // 66 s: longer than the test
-  const auto reference = sim::build_reference(curve, s.profile, s.robot);
+  const auto curve = scenario::build_curve(s.trajectory, warnings);
+  s.profile.kind = scenario::ProfileConfig::Kind::kPaper;  // 66 s: longer than the test
+  const auto reference = scenario::build_reference(curve, s.profile, s.robot);
   const auto controller = control::make_controller(s.controller);
   estimation::OdometryEstimator estimator(s.robot.geometry, s.estimator);
   loop::TrackingStep tracking(reference, *controller, estimator,

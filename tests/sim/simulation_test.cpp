@@ -11,6 +11,9 @@
 namespace ddmr::sim {
 namespace {
 
+using namespace ddmr::scenario;
+using namespace ddmr::runlog;
+
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 Scenario paper() {

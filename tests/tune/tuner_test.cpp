@@ -9,9 +9,9 @@
 namespace ddmr::tune {
 namespace {
 
-sim::Scenario short_scenario(const std::string& controller) {
-  sim::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/tests/data/short-run.yaml");
-  s.plant = sim::PlantKind::kRealistic;
+scenario::Scenario short_scenario(const std::string& controller) {
+  scenario::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/tests/data/short-run.yaml");
+  s.plant = scenario::PlantKind::kRealistic;
   s.sim.rate_hz = 100.0;
   s.controller.kind = controller;
   return s;
@@ -19,7 +19,7 @@ sim::Scenario short_scenario(const std::string& controller) {
 
 // A small budget on a short trajectory: the tuned cost must beat Table II's.
 TEST(Tuner, SmallBudgetBeatsTheStartingCoefficients) {
-  const sim::Scenario s = short_scenario("variable_pid");
+  const scenario::Scenario s = short_scenario("variable_pid");
   const ParameterSpace space("variable_pid", s.controller);
   EXPECT_EQ(space.size(), 18u);
   const TuningObjective objective(s, perturbation_set(1), 2);
@@ -37,7 +37,7 @@ TEST(Tuner, SmallBudgetBeatsTheStartingCoefficients) {
 }
 
 TEST(Tuner, IsDeterministicForASeed) {
-  const sim::Scenario s = short_scenario("kanayama");
+  const scenario::Scenario s = short_scenario("kanayama");
   const ParameterSpace space("kanayama", s.controller);
   const TuningObjective objective(s, perturbation_set(1), 2);
   TuneOptions o;
@@ -53,7 +53,7 @@ TEST(Tuner, FeedforwardHasNothingToTune) {
 }
 
 TEST(TuningObjective, CostAddsTheNormalisedTerms) {
-  sim::RunSummary r;
+  runlog::RunSummary r;
   r.e_max_m = 0.005;             // 1
   r.e_rms_m = 0.002;             // 1
   r.heading_err_max_rad = 0.05;  // 1

@@ -64,7 +64,7 @@ double limited_number(YamlMapReader& r, const std::string& key, double fallback,
   return value;
 }
 
-void read_robot(YamlMapReader r, sim::RobotConfig& robot) {
+void read_robot(YamlMapReader r, scenario::RobotConfig& robot) {
   robot.geometry.wheel_radius_m = r.number("wheel_radius_m", std::nullopt, {0.0, 1.0, true});
   robot.geometry.wheel_separation_m =
       r.number("wheel_separation_m", std::nullopt, {0.0, 5.0, true});
@@ -114,10 +114,10 @@ std::vector<Eigen::Vector2d> read_points(YamlMapReader& r) {
   return points;
 }
 
-void read_trajectory(YamlMapReader r, sim::TrajectoryConfig& t) {
+void read_trajectory(YamlMapReader r, scenario::TrajectoryConfig& t) {
   const std::string mode = r.choice("mode", "control_points", {"control_points", "interpolate"});
-  t.mode = mode == "interpolate" ? sim::TrajectoryConfig::Mode::kInterpolate
-                                 : sim::TrajectoryConfig::Mode::kControlPoints;
+  t.mode = mode == "interpolate" ? scenario::TrajectoryConfig::Mode::kInterpolate
+                                 : scenario::TrajectoryConfig::Mode::kControlPoints;
   t.degree = static_cast<int>(r.integer("degree", 3, 1, 9));
   const std::string param =
       r.choice("parametrization", "chord_length", {"chord_length", "centripetal"});
@@ -139,17 +139,17 @@ void read_trajectory(YamlMapReader r, sim::TrajectoryConfig& t) {
       }
       t.weights.push_back(v);
     }
-    if (t.mode == sim::TrajectoryConfig::Mode::kInterpolate) {
+    if (t.mode == scenario::TrajectoryConfig::Mode::kInterpolate) {
       r.fail(w, r.key_path("weights"), "weights apply to mode control_points only");
     }
   }
   r.finish();
 }
 
-void read_profile(YamlMapReader r, sim::ProfileConfig& p) {
+void read_profile(YamlMapReader r, scenario::ProfileConfig& p) {
   const std::string kind = r.choice("kind", "paper", {"paper", "limited"});
   p.kind =
-      kind == "limited" ? sim::ProfileConfig::Kind::kLimited : sim::ProfileConfig::Kind::kPaper;
+      kind == "limited" ? scenario::ProfileConfig::Kind::kLimited : scenario::ProfileConfig::Kind::kPaper;
   p.limits.v_max_m_s = r.number("v_max_m_s", 0.3, {0.0, 10.0, true});
   const std::string traction =
       "tyre friction carries at most about 1.5 g (15 m/s^2); check the units";
@@ -225,9 +225,9 @@ void read_controller(YamlMapReader r, control::ControllerConfig& c) {
   r.finish();
 }
 
-void read_plant(YamlMapReader r, sim::Scenario& s) {
+void read_plant(YamlMapReader r, scenario::Scenario& s) {
   const std::string kind = r.choice("kind", "ideal", {"ideal", "realistic"});
-  s.plant = kind == "realistic" ? sim::PlantKind::kRealistic : sim::PlantKind::kIdeal;
+  s.plant = kind == "realistic" ? scenario::PlantKind::kRealistic : scenario::PlantKind::kIdeal;
   auto& p = s.realistic;
   p.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 1LL << 62));
   p.motor_time_constant_s = r.number("motor_time_constant_s", p.motor_time_constant_s, {0.0, 10.0});
@@ -243,17 +243,17 @@ void read_plant(YamlMapReader r, sim::Scenario& s) {
   r.finish();
 }
 
-void read_estimator(YamlMapReader r, sim::Scenario& s) {
+void read_estimator(YamlMapReader r, scenario::Scenario& s) {
   s.estimator.yaw_fusion_time_constant_s =
       r.number("yaw_fusion_time_constant_s", s.estimator.yaw_fusion_time_constant_s, {-1.0, 1e6});
   const std::string source = r.choice("state_source", "auto", {"auto", "ground_truth", "odometry"});
-  s.sim.state_source = source == "ground_truth" ? sim::StateSource::kGroundTruth
-                       : source == "odometry"   ? sim::StateSource::kOdometry
-                                                : sim::StateSource::kAuto;
+  s.sim.state_source = source == "ground_truth" ? scenario::StateSource::kGroundTruth
+                       : source == "odometry"   ? scenario::StateSource::kOdometry
+                                                : scenario::StateSource::kAuto;
   r.finish();
 }
 
-void read_sim(YamlMapReader r, sim::SimConfig& s) {
+void read_sim(YamlMapReader r, scenario::SimConfig& s) {
   s.rate_hz = r.number("rate_hz", s.rate_hz, {1.0, 100000.0});
   s.settle_s = r.number("settle_s", s.settle_s, {0.0, 3600.0});
   YamlMapReader o = r.map("initial_offset", true);
@@ -276,7 +276,7 @@ bool read_bool(YamlMapReader& r, const std::string& key, bool fallback) {
   return value;
 }
 
-void read_run(YamlMapReader r, sim::RunConfig& c) {
+void read_run(YamlMapReader r, scenario::RunConfig& c) {
   c.rate_hz = r.number("rate_hz", c.rate_hz, {1.0, 1000.0});
   c.control_priority = static_cast<int>(r.integer("control_priority", c.control_priority, 1, 99));
   c.control_cpu = static_cast<int>(r.integer("control_cpu", c.control_cpu, -1, 1023));
@@ -294,10 +294,10 @@ void read_run(YamlMapReader r, sim::RunConfig& c) {
   r.finish();
 }
 
-void read_hal(YamlMapReader r, sim::HalConfig& c) {
+void read_hal(YamlMapReader r, scenario::HalConfig& c) {
   const std::string backend = r.choice("backend", "simulated", {"simulated", "serial"});
   c.backend =
-      backend == "serial" ? sim::HalConfig::Backend::kSerial : sim::HalConfig::Backend::kSimulated;
+      backend == "serial" ? scenario::HalConfig::Backend::kSerial : scenario::HalConfig::Backend::kSimulated;
   {
     YamlMapReader s = r.map("simulated", true);
     c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
@@ -305,9 +305,9 @@ void read_hal(YamlMapReader r, sim::HalConfig& c) {
     s.finish();
   }
   {
-    YamlMapReader s = r.map("serial", c.backend != sim::HalConfig::Backend::kSerial);
-    if (c.backend == sim::HalConfig::Backend::kSerial || s.has("device")) {
-      const YAML::Node n = s.node("device", c.backend != sim::HalConfig::Backend::kSerial);
+    YamlMapReader s = r.map("serial", c.backend != scenario::HalConfig::Backend::kSerial);
+    if (c.backend == scenario::HalConfig::Backend::kSerial || s.has("device")) {
+      const YAML::Node n = s.node("device", c.backend != scenario::HalConfig::Backend::kSerial);
       if (n.IsDefined()) {
         if (!n.IsScalar() || n.Scalar().empty()) {
           s.fail(n, s.key_path("device"), "expected the path of the serial port");
@@ -344,7 +344,7 @@ std::string read_string(YamlMapReader& r, const std::string& key, const std::str
   return n.Scalar();
 }
 
-void read_telemetry(YamlMapReader r, sim::TelemetryConfig& c, const std::string& source) {
+void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::string& source) {
   c.dds = read_bool(r, "dds", c.dds);
   c.domain_id = static_cast<int>(r.integer("domain_id", c.domain_id, 0, 232));
   c.robot_id = read_string(r, "robot_id", c.robot_id);
@@ -402,7 +402,7 @@ YAML::Node written(const YAML::Node& at, const std::vector<std::string>& path, s
 /// The rules between the link timing keys (docs/config.md, "Link timing"). Checked after
 /// every section is read; a broken rule is reported at the first of `blame` that the file
 /// wrote (the defaults obey every rule, so one of them was written).
-void check_link_timing(const YAML::Node& root, const sim::Scenario& s, const std::string& file) {
+void check_link_timing(const YAML::Node& root, const scenario::Scenario& s, const std::string& file) {
   const auto fail = [&](const std::vector<std::vector<std::string>>& blame,
                         const std::string& why) {
     for (const auto& path : blame) {
@@ -417,7 +417,7 @@ void check_link_timing(const YAML::Node& root, const sim::Scenario& s, const std
     }
     throw ConfigError(file + ": " + why);
   };
-  const sim::RunConfig& run = s.run;
+  const scenario::RunConfig& run = s.run;
   const std::vector<std::string> timeout{"run", "link_timeout_s"};
   const std::vector<std::string> degraded{"run", "link_degraded_s"};
   if (!(run.link_degraded_s < run.link_timeout_s)) {
@@ -427,7 +427,7 @@ void check_link_timing(const YAML::Node& root, const sim::Scenario& s, const std
                                   " s): the link would be lost before it is ever degraded");
   }
   // Only the selected backend's section is used, so only its timing is checked.
-  const bool serial = s.hal.backend == sim::HalConfig::Backend::kSerial;
+  const bool serial = s.hal.backend == scenario::HalConfig::Backend::kSerial;
   const double rate_hz = serial ? s.hal.serial_report_rate_hz : s.hal.report_rate_hz;
   const std::vector<std::string> rate{"hal", serial ? "serial" : "simulated", "report_rate_hz"};
   // The host judges the link by the age of the newest report: reports further apart than
@@ -450,7 +450,7 @@ void check_link_timing(const YAML::Node& root, const sim::Scenario& s, const std
 
 }  // namespace
 
-sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
+scenario::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -460,7 +460,7 @@ sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& so
         << ": YAML syntax error: " << e.msg;
     throw ConfigError(out.str());
   }
-  sim::Scenario s;
+  scenario::Scenario s;
   s.source = source_name;
   try {
     if (!root.IsDefined() || root.IsNull()) {
@@ -487,7 +487,7 @@ sim::Scenario parse_scenario(const std::string& yaml_text, const std::string& so
   return s;
 }
 
-sim::Scenario load_scenario(const std::string& path) {
+scenario::Scenario load_scenario(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw ConfigError(path + ": cannot open config file: " + std::strerror(errno));

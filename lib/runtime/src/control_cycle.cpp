@@ -165,7 +165,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   StateSample sample;
   sample.cycle = info.index;
   sample.record =
-      sim::make_record(t, r, frame_.has_truth ? frame_.truth : r.estimate.pose,
+      runlog::make_record(t, r, frame_.has_truth ? frame_.truth : r.estimate.pose,
                        frame_.has_truth ? frame_.truth_wheels : r.estimate.wheel_speeds);
   sample.saturated = r.saturated;
   sample.has_truth = frame_.has_truth;

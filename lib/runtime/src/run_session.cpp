@@ -15,16 +15,16 @@
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/io_worker.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
-#include "ddmr/sim/control_stack.hpp"
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/control_stack.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::runtime {
 namespace {
 
-std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinematics::Pose2& start) {
+std::unique_ptr<hal::RobotLink> make_link(const scenario::Scenario& s, const kinematics::Pose2& start) {
   const hal::LinkHealthThresholds health{static_cast<std::int64_t>(s.run.link_degraded_s * 1e9),
                                          static_cast<std::int64_t>(s.run.link_timeout_s * 1e9)};
-  if (s.hal.backend == sim::HalConfig::Backend::kSerial) {
+  if (s.hal.backend == scenario::HalConfig::Backend::kSerial) {
     hal::SerialLinkConfig c;
     c.device = s.hal.device;
     c.baud = s.hal.baud;
@@ -52,17 +52,17 @@ std::unique_ptr<hal::RobotLink> make_link(const sim::Scenario& s, const kinemati
 
 }  // namespace
 
-RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
+RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
                        void (*on_warning)(const std::string&)) {
-  const sim::RunConfig& rc = scenario.run;
+  const scenario::RunConfig& rc = scenario.run;
   const bool require_rt = options.require_rt || rc.require_rt;
 
   // --- start-up: everything that allocates happens here ---
   std::vector<std::string> curve_warnings;
-  const trajectory::NurbsCurve curve = sim::build_curve(scenario.trajectory, curve_warnings);
+  const trajectory::NurbsCurve curve = scenario::build_curve(scenario.trajectory, curve_warnings);
   const trajectory::ReferenceTable reference =
-      sim::build_reference(curve, scenario.profile, scenario.robot);
-  sim::ControlStack stack(scenario, reference);
+      scenario::build_reference(curve, scenario.profile, scenario.robot);
+  scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};

@@ -25,7 +25,7 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::
     if (!csv_) {
       throw std::runtime_error("cannot write " + config_.csv_path);
     }
-    csv_ << sim::csv_header() << '\n';
+    csv_ << runlog::csv_header() << '\n';
   }
   status_is_tty_ = config_.status_out != nullptr && isatty(fileno(config_.status_out)) == 1;
 }
@@ -105,7 +105,7 @@ void TelemetryWorker::consume(const StateSample& s) {
   }
   metrics_.add(s.record, s.saturated);
   if (csv_.is_open()) {
-    sim::write_csv_row(csv_, s.record);
+    runlog::write_csv_row(csv_, s.record);
     csv_ << '\n';
   }
 }

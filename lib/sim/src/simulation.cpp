@@ -7,8 +7,8 @@
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/kinematics/angle.hpp"
 #include "ddmr/loop/tracking_step.hpp"
-#include "ddmr/sim/control_stack.hpp"
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/control_stack.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::sim {
 namespace {
@@ -19,25 +19,25 @@ estimation::EstimatorInput to_input(const plant::SensorReading& r) noexcept {
 
 }  // namespace
 
-SimulationResult run_simulation(const Scenario& scenario,
-                                const std::function<void(const StepRecord&)>& on_step) {
+SimulationResult run_simulation(const scenario::Scenario& scenario,
+                                const std::function<void(const runlog::StepRecord&)>& on_step) {
   SimulationResult result;
-  const trajectory::NurbsCurve curve = build_curve(scenario.trajectory, result.warnings);
+  const trajectory::NurbsCurve curve = scenario::build_curve(scenario.trajectory, result.warnings);
   const trajectory::ReferenceTable reference =
-      build_reference(curve, scenario.profile, scenario.robot);
+      scenario::build_reference(curve, scenario.profile, scenario.robot);
   result.summary = run_simulation(scenario, curve, reference, on_step);
   return result;
 }
 
-RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve& curve,
+runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const trajectory::NurbsCurve& curve,
                           const trajectory::ReferenceTable& reference,
-                          const std::function<void(const StepRecord&)>& on_step) {
+                          const std::function<void(const runlog::StepRecord&)>& on_step) {
   if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
     throw std::invalid_argument("sim.rate_hz must be > 0");
   }
-  ControlStack stack(scenario, reference);
+  scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
-  const auto robot = make_plant(scenario);
+  const auto robot = scenario::make_plant(scenario);
 
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{
@@ -45,26 +45,26 @@ RunSummary run_simulation(const Scenario& scenario, const trajectory::NurbsCurve
       kinematics::wrap_angle(first.theta_rad + scenario.sim.initial_offset.theta_rad)};
   robot->reset(start);
   tracking.start(start, to_input(robot->read_sensors()));
-  const bool truth = uses_ground_truth(scenario);
+  const bool truth = scenario::uses_ground_truth(scenario);
 
   const double dt = 1.0 / scenario.sim.rate_hz;
   const auto steps = static_cast<long>(
       std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
-  RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
+  runlog::RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
                      scenario.sim.contour_error);
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const kinematics::Pose2 true_pose = robot->true_pose();
     const loop::TrackingResult r =
         tracking.step(t, dt, to_input(robot->read_sensors()), truth ? &true_pose : nullptr);
-    const StepRecord record = make_record(t, r, true_pose, robot->wheel_speeds());
+    const runlog::StepRecord record = runlog::make_record(t, r, true_pose, robot->wheel_speeds());
     metrics.add(record, r.saturated);
     if (on_step) {
       on_step(record);
     }
     robot->step(r.wheel_command, dt);
   }
-  RunSummary summary = metrics.summary();
+  runlog::RunSummary summary = metrics.summary();
   summary.controller = std::string(stack.controller().name());
   summary.plant = std::string(robot->name());
   summary.rate_hz = scenario.sim.rate_hz;

@@ -5,15 +5,15 @@
 #include <cmath>
 #include <thread>
 
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/sim/simulation.hpp"
 
 namespace ddmr::tune {
 namespace {
 
-trajectory::NurbsCurve curve_of(const sim::Scenario& s) {
+trajectory::NurbsCurve curve_of(const scenario::Scenario& s) {
   std::vector<std::string> warnings;
-  return sim::build_curve(s.trajectory, warnings);
+  return scenario::build_curve(s.trajectory, warnings);
 }
 
 }  // namespace
@@ -24,7 +24,7 @@ std::vector<Perturbation> perturbation_set(std::uint64_t first_seed) {
           {first_seed + 4, 1.0, 0.98, -1.0}, {first_seed + 5, 1.3, 0.98, -3.0}};
 }
 
-double cost_of(const sim::RunSummary& s, const CostWeights& w) {
+double cost_of(const runlog::RunSummary& s, const CostWeights& w) {
   const double saturated =
       s.steps > 0 ? static_cast<double>(s.saturated_steps) / static_cast<double>(s.steps) : 0.0;
   const double c = w.e_max_per_m * s.e_max_m + w.e_rms_per_m * s.e_rms_m +
@@ -33,11 +33,11 @@ double cost_of(const sim::RunSummary& s, const CostWeights& w) {
   return std::isfinite(c) ? c : 1e9;  // a run that blew up is the worst there is
 }
 
-TuningObjective::TuningObjective(const sim::Scenario& base, std::vector<Perturbation> set,
+TuningObjective::TuningObjective(const scenario::Scenario& base, std::vector<Perturbation> set,
                                  int threads)
     : base_(base),
       curve_(curve_of(base)),
-      reference_(sim::build_reference(curve_, base.profile, base.robot)),
+      reference_(scenario::build_reference(curve_, base.profile, base.robot)),
       set_(std::move(set)),
       threads_(std::max(1, threads)) {
   base_.sim.contour_error = false;  // not in the cost; saves a projection per step
@@ -49,7 +49,7 @@ Evaluation TuningObjective::evaluate(const control::ControllerConfig& controller
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < set_.size(); i = next++) {
-      sim::Scenario s = base_;
+      scenario::Scenario s = base_;
       s.controller = controller;
       const Perturbation& p = set_[i];
       s.realistic.seed = p.seed;

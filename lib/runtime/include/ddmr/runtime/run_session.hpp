@@ -12,8 +12,8 @@
 #include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/runtime/loop_report.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
-#include "ddmr/sim/run_metrics.hpp"
-#include "ddmr/sim/scenario.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
+#include "ddmr/scenario/scenario.hpp"
 
 namespace ddmr::runtime {
 
@@ -37,7 +37,7 @@ struct RunOutcome {
   bool memory_locked = false;
   bool ground_truth = false;  ///< errors are against the simulator's truth, else the estimate
   std::string rt_warning;     ///< one line, empty when everything was granted
-  sim::RunSummary summary;
+  runlog::RunSummary summary;
   LoopReport loop;
   /// Trajectory time at which the estimate was lost (Fault::kEstimateLost), else negative.
   double estimate_lost_at_s = -1.0;
@@ -55,7 +55,7 @@ class RunError : public std::runtime_error {
 /// When the OS refuses real-time scheduling or memory locking, `on_warning` is called once,
 /// before the run starts, with one line saying what was refused (unless require_rt, which
 /// throws RunError or rt::RtError instead). Throws RunError on a start-up failure.
-[[nodiscard]] RunOutcome run_session(const sim::Scenario& scenario, const RunOptions& options,
+[[nodiscard]] RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
                                      void (*on_warning)(const std::string&));
 
 }  // namespace ddmr::runtime

@@ -15,7 +15,7 @@
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
-#include "ddmr/sim/run_metrics.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 
 namespace ddmr::runtime {
@@ -43,7 +43,7 @@ class TelemetryWorker {
   /// Runs until `control_done` is set and the queue is empty.
   void run(const std::atomic<bool>& control_done);
 
-  [[nodiscard]] sim::RunSummary summary() const { return metrics_.summary(); }
+  [[nodiscard]] runlog::RunSummary summary() const { return metrics_.summary(); }
   [[nodiscard]] std::uint64_t samples() const noexcept { return samples_; }
   /// Whether the samples carried the simulator's ground truth (else errors are against the
   /// estimate).
@@ -66,7 +66,7 @@ class TelemetryWorker {
   rt::SpscQueue<StateSample>& queue_;
   const rt::PeriodicLoop& loop_;
   TelemetryConfig config_;
-  sim::RunMetrics metrics_;
+  runlog::RunMetrics metrics_;
   std::ofstream csv_;
   std::uint64_t samples_ = 0;
   StateSample last_{};

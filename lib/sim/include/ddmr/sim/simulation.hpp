@@ -7,16 +7,16 @@
 #include <string>
 #include <vector>
 
-#include "ddmr/sim/run_metrics.hpp"
-#include "ddmr/sim/scenario.hpp"
-#include "ddmr/sim/step_record.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
+#include "ddmr/scenario/scenario.hpp"
+#include "ddmr/runlog/step_record.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
 
 namespace ddmr::sim {
 
 struct SimulationResult {
-  RunSummary summary;
+  runlog::RunSummary summary;
   std::vector<std::string> warnings;  ///< from building the curve
 };
 
@@ -24,13 +24,13 @@ struct SimulationResult {
 /// scenario.sim.rate_hz until the reference ends (plus settle_s). `on_step`, when set,
 /// sees every record (for the CSV). Throws on bad scenario input (see scenario_builder).
 [[nodiscard]] SimulationResult run_simulation(
-    const Scenario& scenario, const std::function<void(const StepRecord&)>& on_step = {});
+    const scenario::Scenario& scenario, const std::function<void(const runlog::StepRecord&)>& on_step = {});
 
 /// The same with the curve and reference already built (the tuner runs one scenario many
 /// times). They must come from the scenario's trajectory and profile.
-[[nodiscard]] RunSummary run_simulation(const Scenario& scenario,
+[[nodiscard]] runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
                                         const trajectory::NurbsCurve& curve,
                                         const trajectory::ReferenceTable& reference,
-                                        const std::function<void(const StepRecord&)>& on_step = {});
+                                        const std::function<void(const runlog::StepRecord&)>& on_step = {});
 
 }  // namespace ddmr::sim

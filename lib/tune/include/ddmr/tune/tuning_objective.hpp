@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "ddmr/control/controller_factory.hpp"
-#include "ddmr/sim/run_metrics.hpp"
-#include "ddmr/sim/scenario.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
+#include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
 
@@ -36,24 +36,24 @@ struct CostWeights {
   double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
 };
 
-[[nodiscard]] double cost_of(const sim::RunSummary& s, const CostWeights& w = {});
+[[nodiscard]] double cost_of(const runlog::RunSummary& s, const CostWeights& w = {});
 
 struct Evaluation {
   double cost = 0.0;                  ///< mean over the set
-  std::vector<sim::RunSummary> runs;  ///< one per perturbation
+  std::vector<runlog::RunSummary> runs;  ///< one per perturbation
 };
 
 class TuningObjective {
  public:
   /// `base` gives the robot, trajectory, profile, plant and rate; its curve and reference
   /// are built once. `threads` >= 1 evaluations run at once.
-  TuningObjective(const sim::Scenario& base, std::vector<Perturbation> set, int threads);
+  TuningObjective(const scenario::Scenario& base, std::vector<Perturbation> set, int threads);
 
   [[nodiscard]] Evaluation evaluate(const control::ControllerConfig& controller) const;
   [[nodiscard]] const std::vector<Perturbation>& perturbations() const noexcept { return set_; }
 
  private:
-  sim::Scenario base_;
+  scenario::Scenario base_;
   trajectory::NurbsCurve curve_;
   trajectory::ReferenceTable reference_;
   std::vector<Perturbation> set_;

@@ -16,7 +16,7 @@
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/limited_profile.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::scenario {
 
 struct RobotConfig {
   kinematics::DiffDriveGeometry geometry;
@@ -117,4 +117,4 @@ struct Scenario {
   TelemetryConfig telemetry;
 };
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::scenario

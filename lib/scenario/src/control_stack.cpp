@@ -1,8 +1,8 @@
-#include "ddmr/sim/control_stack.hpp"
+#include "ddmr/scenario/control_stack.hpp"
 
 #include "ddmr/control/controller_factory.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::scenario {
 namespace {
 
 estimation::EstimatorConfig estimator_config(const Scenario& s) {
@@ -20,4 +20,4 @@ ControlStack::ControlStack(const Scenario& scenario, const trajectory::Reference
                 {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
                  scenario.controller.feedforward_lead_s}) {}
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::scenario

@@ -8,7 +8,7 @@
 
 #include "ddmr/loop/tracking_step.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::runlog {
 
 struct StepRecord {
   double t_s = 0.0;
@@ -33,4 +33,4 @@ struct StepRecord {
 [[nodiscard]] std::string_view csv_header() noexcept;
 void write_csv_row(std::ostream& out, const StepRecord& r);
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::runlog

@@ -1,4 +1,4 @@
-#include "ddmr/sim/run_metrics.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "ddmr/trajectory/closest_point.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::runlog {
 
 RunMetrics::RunMetrics(const trajectory::NurbsCurve& curve, double reference_duration_s,
                        double reference_length_m, bool contour_error) noexcept
@@ -103,4 +103,4 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
   out << buf;
 }
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::runlog

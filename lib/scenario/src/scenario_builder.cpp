@@ -1,4 +1,4 @@
-#include "ddmr/sim/scenario_builder.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 
 #include "ddmr/plant/ideal_plant.hpp"
 #include "ddmr/plant/realistic_plant.hpp"
@@ -6,7 +6,7 @@
 #include "ddmr/trajectory/limited_profile.hpp"
 #include "ddmr/trajectory/paper_profile.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::scenario {
 
 trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
                                    std::vector<std::string>& warnings) {
@@ -53,4 +53,4 @@ bool uses_ground_truth(const Scenario& scenario) noexcept {
   return scenario.plant == PlantKind::kIdeal;
 }
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::scenario

@@ -9,10 +9,10 @@
 #include "ddmr/control/controller.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/loop/tracking_step.hpp"
-#include "ddmr/sim/scenario.hpp"
+#include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::scenario {
 
 class ControlStack {
  public:
@@ -31,4 +31,4 @@ class ControlStack {
   loop::TrackingStep tracking_;
 };
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::scenario

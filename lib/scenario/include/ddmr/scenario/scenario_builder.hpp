@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "ddmr/plant/plant.hpp"
-#include "ddmr/sim/scenario.hpp"
+#include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::scenario {
 
 [[nodiscard]] trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
                                                  std::vector<std::string>& warnings);
@@ -26,4 +26,4 @@ namespace ddmr::sim {
 
 [[nodiscard]] bool uses_ground_truth(const Scenario& scenario) noexcept;
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::scenario

@@ -6,10 +6,10 @@
 #include <ostream>
 #include <string>
 
-#include "ddmr/sim/step_record.hpp"
+#include "ddmr/runlog/step_record.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::runlog {
 
 struct RunSummary {
   std::string controller;
@@ -61,4 +61,4 @@ void print_summary(std::ostream& out, const RunSummary& s);
 /// contour_err_max_m, wheel_speed_max_rad_s, path_length_m, duration_s and the rest.
 void write_summary_json(std::ostream& out, const RunSummary& s);
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::runlog

@@ -1,11 +1,11 @@
-#include "ddmr/sim/step_record.hpp"
+#include "ddmr/runlog/step_record.hpp"
 
 #include <cmath>
 #include <cstdio>
 
 #include "ddmr/kinematics/angle.hpp"
 
-namespace ddmr::sim {
+namespace ddmr::runlog {
 
 StepRecord make_record(double t_s, const loop::TrackingResult& r, const kinematics::Pose2& truth,
                        const kinematics::WheelSpeeds& wheel_measured) noexcept {
@@ -47,4 +47,4 @@ void write_csv_row(std::ostream& out, const StepRecord& r) {
   out.write(buf, n);
 }
 
-}  // namespace ddmr::sim
+}  // namespace ddmr::runlog
