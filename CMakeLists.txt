@@ -53,9 +53,10 @@ add_subdirectory(app)
 
 if(DDMR_BUILD_TESTS)
   enable_testing()
+  add_subdirectory(tools)  # the emulated Arduino: the hal tests, scripts/pty-demo and bench/ use it
   add_subdirectory(tests)
   if(DDMR_BUILD_BENCH)
-    add_subdirectory(bench)  # uses the test fixtures (the emulated Arduino, the probe)
+    add_subdirectory(bench)  # uses the emulated Arduino (tools/) and the test probe
   endif()
 endif()
 

@@ -16,6 +16,7 @@
 
 #include "ddmr/telemetry/dds_monitor.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/wire_enums.hpp"
 #include "exit_codes.hpp"
 
 namespace ddmr::app {
@@ -35,18 +36,6 @@ struct MonitorOptions {
   std::string profile_file;
 };
 
-constexpr const char* kLinkNames[] = {"ok", "degraded", "lost"};
-constexpr const char* kStateNames[] = {"waiting", "tracking", "holding", "done", "fault"};
-constexpr const char* kEventNames[] = {"start",         "completed",     "stopped",
-                                       "fault",         "link lost",     "link restored",
-                                       "estimate lost", "board",         "link error"};
-constexpr std::size_t kEventCount = sizeof kEventNames / sizeof kEventNames[0];
-constexpr const char* kLinkStateNames[] = {"connecting", "awaiting HELLO", "active", "refused"};
-
-const char* name_of(const char* const* names, std::size_t n, unsigned v) {
-  return v < n ? names[v] : "?";
-}
-
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
 void print_state_line(const telemetry::RobotState& s) {
@@ -55,13 +44,13 @@ void print_state_line(const telemetry::RobotState& s) {
       "kp=%.4f ki=%.4f kd=%.4f v=%.4f omega=%.4f link=%s state=%s\n",
       s.robot_id().c_str(), static_cast<unsigned long long>(s.cycle()), s.t_s(), s.x_m(), s.y_m(),
       s.theta_rad(), s.e_m() * 1e3, s.e_theta_rad() * kDeg, s.kp(), s.ki(), s.kd(), s.v_m_s(),
-      s.omega_rad_s(), name_of(kLinkNames, 3, s.link_health()),
-      name_of(kStateNames, 5, s.run_state()));
+      s.omega_rad_s(), telemetry::to_string(s.link_health()),
+      telemetry::to_string(s.run_state()));
 }
 
 void print_event_line(const telemetry::Event& e) {
   std::printf("event robot=%s number=%u kind=%s text=\"%s\"\n", e.robot_id().c_str(), e.number(),
-              name_of(kEventNames, kEventCount, e.kind()), e.text().c_str());
+              telemetry::to_string(e.kind()), e.text().c_str());
 }
 
 void print_stats_line(const telemetry::LoopStats& l) {
@@ -72,7 +61,7 @@ void print_stats_line(const telemetry::LoopStats& l) {
               l.robot_id().c_str(), static_cast<unsigned long long>(l.cycles()),
               static_cast<unsigned long long>(l.overruns()), l.wake_p99_us(),
               static_cast<unsigned long long>(l.link_faults()),
-              name_of(kLinkStateNames, 4, l.link_state()), l.board_boot_id(),
+              telemetry::to_string(l.link_state()), l.board_boot_id(),
               l.board_count_epoch(), l.odometry_epoch(),
               static_cast<unsigned long long>(l.crc_errors()),
               static_cast<unsigned long long>(l.sequence_gaps()),
@@ -91,8 +80,8 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
               static_cast<unsigned long long>(samples));
   if (s) {
     std::printf("robot %-12s  state %-8s  link %-8s  t %7.2f s  progress %5.1f %%\n",
-                s->robot_id().c_str(), name_of(kStateNames, 5, s->run_state()),
-                name_of(kLinkNames, 3, s->link_health()), s->t_s(), 100.0 * s->progress());
+                s->robot_id().c_str(), telemetry::to_string(s->run_state()),
+                telemetry::to_string(s->link_health()), s->t_s(), 100.0 * s->progress());
     std::printf("pose       x %8.4f m  y %8.4f m  theta %8.3f deg\n", s->x_m(), s->y_m(),
                 s->theta_rad() * kDeg);
     std::printf("reference  x %8.4f m  y %8.4f m  theta %8.3f deg  v %6.3f m/s  w %6.3f rad/s\n",
@@ -123,7 +112,7 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
         static_cast<unsigned long long>(l->link_faults()));
     std::printf("link       %s  board boot %08x  count epoch %08x  odometry epoch %u  crc %llu  "
                 "gaps %llu  reconnects %llu  restarts %llu\n",
-                name_of(kLinkStateNames, 4, l->link_state()), l->board_boot_id(),
+                telemetry::to_string(l->link_state()), l->board_boot_id(),
                 l->board_count_epoch(), l->odometry_epoch(),
                 static_cast<unsigned long long>(l->crc_errors()),
                 static_cast<unsigned long long>(l->sequence_gaps()),
@@ -138,7 +127,7 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
   }
   std::printf("\nevents\n");
   for (const auto& e : events) {
-    std::printf("  #%-3u %-13s %s\n", e.number(), name_of(kEventNames, kEventCount, e.kind()),
+    std::printf("  #%-3u %-13s %s\n", e.number(), telemetry::to_string(e.kind()),
                 e.text().c_str());
   }
   std::fflush(stdout);
@@ -202,8 +191,9 @@ int run_monitor(const MonitorOptions& opt) {
                       s->theta_rad(), s->ref_x_m(), s->ref_y_m(), s->ref_theta_rad(), s->e_x_m(),
                       s->e_y_m(), s->e_theta_rad(), s->e_m(), s->kp(), s->ki(), s->kd(), s->v_m_s(),
                       s->omega_rad_s(), s->wheel_left_cmd_rad_s(), s->wheel_right_cmd_rad_s(),
-                      s->wheel_left_rad_s(), s->wheel_right_rad_s(), s->link_health(),
-                      s->run_state());
+                      s->wheel_left_rad_s(), s->wheel_right_rad_s(),
+                      static_cast<unsigned>(s->link_health()),
+                      static_cast<unsigned>(s->run_state()));
         csv << line;
       }
       if (!live) {

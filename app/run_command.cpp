@@ -82,7 +82,7 @@ int run(RunCliOptions opt) {
       std::cerr << "ddmr run: --rate-hz must be <= 1000\n";
       return kExitConfig;
     }
-    scenario.run.rate_hz = opt.scenario.rate_hz;
+    scenario.control_rate_hz = opt.scenario.rate_hz;
   }
   // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
   // flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an
@@ -109,8 +109,8 @@ int run(RunCliOptions opt) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;
     }
-    const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.run.rate_hz);
-    state_every_n = std::max(1, static_cast<int>(std::lround(scenario.run.rate_hz / rate)));
+    const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
+    state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
   }
   runtime::RunOptions ro;
   ro.sink = dds.get();

@@ -37,7 +37,7 @@ scenario::Scenario ScenarioOverrides::load() const {
     s.profile.kind = scenario::ProfileConfig::Kind::kLimited;
   }
   if (rate_hz > 0.0) {
-    s.sim.rate_hz = rate_hz;
+    s.control_rate_hz = rate_hz;
   }
   if (seed >= 0) {
     s.realistic.seed = static_cast<std::uint64_t>(seed);

@@ -46,9 +46,6 @@ int run_tune(TuneCliOptions opt) {
     opt.scenario.plant = "realistic";
   }
   scenario::Scenario scenario = opt.scenario.load();
-  if (opt.scenario.rate_hz <= 0.0 && scenario.plant == scenario::PlantKind::kRealistic) {
-    scenario.sim.rate_hz = 100.0;  // the rate of ddmr run
-  }
   const std::string kind = scenario.controller.kind;
   const tune::ParameterSpace space(kind, scenario.controller);
   const int threads =
@@ -60,7 +57,7 @@ int run_tune(TuneCliOptions opt) {
       "tuning %s: %zu coefficients, budget %d evaluations x %zu plants, %d threads, "
       "%s plant at %.0f Hz\n",
       kind.c_str(), space.size(), opt.budget, train.perturbations().size(), threads,
-      opt.scenario.plant.c_str(), scenario.sim.rate_hz);
+      opt.scenario.plant.c_str(), scenario.control_rate_hz);
   std::fflush(stdout);
   tune::TuneOptions to;
   to.budget = opt.budget;
@@ -116,7 +113,7 @@ int run_tune(TuneCliOptions opt) {
            << table.str();
     std::ofstream out(opt.out_path);
     out << config::tuned_config_yaml(opt.scenario.config_path, kind, values, opt.scenario.plant,
-                                     scenario.sim.rate_hz, header.str());
+                                     scenario.control_rate_hz, header.str());
     if (!out) {
       std::cerr << "ddmr tune: cannot write " << opt.out_path << "\n";
       return kExitRuntime;

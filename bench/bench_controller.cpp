@@ -39,7 +39,7 @@ void report_allocations(benchmark::State& state, const ddmr::test::RtProbeCounts
 void BM_ControllerStep(benchmark::State& state) {
   Fixture& f = fixture();
   ddmr::control::VariablePidController controller(f.scenario.controller.variable_pid);
-  ddmr::estimation::OdometryEstimator estimator(f.scenario.robot.geometry, f.scenario.estimator);
+  ddmr::estimation::OdometryEstimator estimator(f.scenario.robot, f.scenario.estimator);
   ddmr::loop::TrackingStep step(
       f.reference, controller, estimator,
       {f.scenario.robot.geometry, f.scenario.robot.wheel_speed_max_rad_s});

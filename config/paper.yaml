@@ -38,8 +38,9 @@ controller:
     y:     {a1: 12, a2: 100, b1: 1550, b2: 0.1, c1: 0.3, c2: 144}
     theta: {a1: 12, a2: 100, b1: 1550, b2: 0.1, c1: 0.3, c2: 144}
 
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 1000
+
 plant:
   kind: ideal
 
-sim:
-  rate_hz: 1000

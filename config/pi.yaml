@@ -57,8 +57,10 @@ controller:
       c1: 0.005136142758453731
       c2: 65.502939719371682
 
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 run:
-  rate_hz: 100
   control_priority: 80
   control_cpu: 3          # isolate it: isolcpus=3 nohz_full=3 (docs/realtime.md)
   require_rt: true

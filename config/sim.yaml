@@ -34,12 +34,14 @@ profile:
 controller:
   kind: variable_pid
 
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 plant:
   kind: realistic
   seed: 1
 
 run:
-  rate_hz: 100
   control_priority: 80
   control_cpu: 1
 

@@ -13,7 +13,8 @@ CXX      := avr-g++
 OBJCOPY  := avr-objcopy
 SIZE     := avr-size
 
-SOURCES  := src/main.cpp src/wt61_parser.cpp $(wildcard ../lib/protocol/src/*.cpp)
+SOURCES  := src/main.cpp src/boot.cpp src/clock.cpp src/uart.cpp src/encoders.cpp src/motors.cpp \
+            src/imu.cpp src/link.cpp src/wt61_parser.cpp $(wildcard ../lib/protocol/src/*.cpp)
 CXXFLAGS := -mmcu=$(MCU) -DF_CPU=$(F_CPU) -DDDMR_UART_BAUD=$(BAUD) \
             $(if $(PROTOCOL),-DDDMR_PROTOCOL_VERSION=$(PROTOCOL)) -Os -std=gnu++11 -Wall -Wextra -Werror \
             -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections \

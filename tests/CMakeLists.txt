@@ -84,13 +84,12 @@ target_include_directories(ddmr_firmware_portable PUBLIC ${PROJECT_SOURCE_DIR}/f
 ddmr_add_test(firmware wt61_parser_test ddmr_firmware_portable)
 ddmr_add_test(firmware quadrature_test ddmr_firmware_portable)
 ddmr_add_test(firmware boot_record_test ddmr_firmware_portable ddmr_protocol)
+ddmr_add_test(firmware schedule_test ddmr_firmware_portable)
+ddmr_add_test(firmware ring_test ddmr_firmware_portable)
 # The firmware image itself in simavr (a GPL-3.0 test program in its own folder).
 add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/sim ${CMAKE_CURRENT_BINARY_DIR}/firmware-sim)
 
-# The emulated Arduino on a pty (a test fixture and a demo backend).
-add_executable(ddmr-arduino-emulator tools/arduino_emulator.cpp)
-target_link_libraries(ddmr-arduino-emulator PRIVATE ddmr_plant ddmr_protocol ddmr_rt CLI11::CLI11)
-target_include_directories(ddmr-arduino-emulator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Against the emulated Arduino on a pty (ddmr-arduino-emulator, tools/CMakeLists.txt).
 add_test(NAME hal.serial_link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})

@@ -61,11 +61,13 @@ controller:
       kp: 7.3621480586555634
       ki: 300.33911039360487
       kd: 2.8439436170597725
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 plant:
   kind: realistic
   seed: 1
 run:
-  rate_hz: 100
   control_priority: 80
   control_cpu: 1
 hal:
@@ -73,5 +75,3 @@ hal:
   simulated:
     report_rate_hz: 200
     link_latency_s: 0.002
-sim:
-  rate_hz: 100

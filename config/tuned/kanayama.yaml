@@ -46,11 +46,13 @@ controller:
     kx_1_s: 17.797263617129374
     ky_1_m2: 0.10000000000000001
     ktheta_1_m: 215.94199898322776
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 plant:
   kind: realistic
   seed: 1
 run:
-  rate_hz: 100
   control_priority: 80
   control_cpu: 1
 hal:
@@ -58,5 +60,3 @@ hal:
   simulated:
     report_rate_hz: 200
     link_latency_s: 0.002
-sim:
-  rate_hz: 100

@@ -79,11 +79,13 @@ controller:
       b2: 0.044823538218441802
       c1: 0.005136142758453731
       c2: 65.502939719371682
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 plant:
   kind: realistic
   seed: 1
 run:
-  rate_hz: 100
   control_priority: 80
   control_cpu: 1
 hal:
@@ -91,5 +93,3 @@ hal:
   simulated:
     report_rate_hz: 200
     link_latency_s: 0.002
-sim:
-  rate_hz: 100

@@ -22,7 +22,7 @@ libelf-dev and gcc-avr/avr-libc (scripts/install-deps installs them)'; exit 77")
 endif()
 
 add_executable(ddmr-simavr-harness simavr_harness.cpp)
-target_include_directories(ddmr-simavr-harness PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(ddmr-simavr-harness PRIVATE ${PROJECT_SOURCE_DIR}/tools/arduino-emulator)  # pty_device.hpp
 target_link_libraries(ddmr-simavr-harness PRIVATE PkgConfig::SIMAVR ${DDMR_LIBELF} ddmr_protocol
                                                   ddmr_rt CLI11::CLI11)
 

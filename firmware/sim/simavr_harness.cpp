@@ -45,7 +45,7 @@ extern "C" {
 #include "ddmr/protocol/frame.hpp"
 #include "ddmr/protocol/messages.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
-#include "support/pty_device.hpp"
+#include "pty_device.hpp"
 #include "wheel_model.hpp"
 #include "wt61_packets.hpp"
 
@@ -801,7 +801,7 @@ class Harness {
   avr_irq_t* left_b_ = nullptr;
   avr_irq_t* right_a_ = nullptr;
   avr_irq_t* right_b_ = nullptr;
-  testing::PtyDevice pty_;
+  tools::PtyDevice pty_;
   bool connected_ = false;
   Wheel left_;
   Wheel right_;

@@ -43,7 +43,7 @@ TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
   EXPECT_DOUBLE_EQ(s.controller.variable_pid.theta.c2, 144.0);
   EXPECT_DOUBLE_EQ(s.profile.limits.v_max_m_s, 0.3);
   EXPECT_EQ(s.plant, scenario::PlantKind::kIdeal);
-  EXPECT_DOUBLE_EQ(s.sim.rate_hz, 1000.0);
+  EXPECT_DOUBLE_EQ(s.control_rate_hz, 1000.0);
 }
 
 TEST(ScenarioLoader, DefaultsFillOptionalSections) {
@@ -54,8 +54,19 @@ TEST(ScenarioLoader, DefaultsFillOptionalSections) {
 }
 
 TEST(ScenarioLoader, UnknownKeyNamesFileLineColumnAndKey) {
-  EXPECT_EQ(error_of(kMinimal + "sim:\n  rate_hz: 100\n  rate: 5\n"),
+  EXPECT_EQ(error_of(kMinimal + "sim:\n  settle_s: 1\n  rate: 5\n"),
             "test.yaml:8:3: sim.rate: unknown key");
+}
+
+TEST(ScenarioLoader, TheOldRateKeysAreRejectedWithTheNewName) {
+  // One control rate for ddmr sim and ddmr run: sim.rate_hz and run.rate_hz are gone.
+  const std::string hint =
+      ": moved: the control rate is the top-level key control_rate_hz, one for ddmr sim and "
+      "ddmr run alike";
+  EXPECT_EQ(error_of(kMinimal + "sim:\n  rate_hz: 1000\n"), "test.yaml:7:12: sim.rate_hz" + hint);
+  EXPECT_EQ(error_of(kMinimal + "run:\n  rate_hz: 100\n"), "test.yaml:7:12: run.rate_hz" + hint);
+  EXPECT_DOUBLE_EQ(parse_scenario(kMinimal + "control_rate_hz: 250\n", "t.yaml").control_rate_hz,
+                   250.0);
 }
 
 TEST(ScenarioLoader, MissingKey) {
@@ -71,10 +82,10 @@ TEST(ScenarioLoader, DuplicateKeyIsAnErrorThoughYamlCppAcceptsIt) {
 }
 
 TEST(ScenarioLoader, WrongTypeAndOutOfRange) {
-  EXPECT_EQ(error_of(kMinimal + "sim:\n  rate_hz: fast\n"),
-            "test.yaml:7:12: sim.rate_hz: expected a finite number, got 'fast'");
-  EXPECT_EQ(error_of(kMinimal + "sim:\n  rate_hz: 0\n"),
-            "test.yaml:7:12: sim.rate_hz: value 0 is out of range [1, 100000]");
+  EXPECT_EQ(error_of(kMinimal + "control_rate_hz: fast\n"),
+            "test.yaml:6:18: control_rate_hz: expected a finite number, got 'fast'");
+  EXPECT_EQ(error_of(kMinimal + "control_rate_hz: 0\n"),
+            "test.yaml:6:18: control_rate_hz: value 0 is out of range [1, 100000]");
   EXPECT_EQ(error_of(kMinimal + "controller:\n  kind: lqr\n"),
             "test.yaml:7:9: controller.kind: 'lqr' is not one of: variable_pid, fixed_pid, "
             "kanayama, feedforward");

@@ -10,8 +10,10 @@ profile:
   kind: limited
 controller:
   kind: kanayama
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 run:
-  rate_hz: 100
   status_period_s: 0.5
   settle_s: 0.2
   max_outage_s: 30

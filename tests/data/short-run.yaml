@@ -9,9 +9,11 @@ profile:
   kind: limited
 controller:
   kind: kanayama
+# The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
+control_rate_hz: 100
+
 plant:
   kind: realistic
 run:
-  rate_hz: 100
   status_period_s: 0.5
   settle_s: 0.2

@@ -11,14 +11,14 @@ namespace ddmr::estimation {
 namespace {
 
 constexpr double kCounts = 28000.0;
-const kinematics::DiffDriveGeometry kRobot{0.0475, 0.3};
+const kinematics::RobotDescription kRobot{{0.0475, 0.3}, 10.0, 40.0, kCounts};
 
 EstimatorInput counts(double t, double left_rev, double right_rev, double yaw = 0.0) {
   return {t, std::llround(left_rev * kCounts), std::llround(right_rev * kCounts), yaw, true};
 }
 
 TEST(OdometryEstimator, StraightLineFromCounts) {
-  OdometryEstimator est(kRobot, {kCounts, -1.0});
+  OdometryEstimator est(kRobot, {-1.0});
   est.reset({1.0, 2.0, std::numbers::pi / 2}, counts(0.0, 0, 0));
   const EstimatedState& s = est.update(counts(1.0, 1.0, 1.0));
   // One revolution of both wheels: 2 pi r forward along +y.
@@ -29,7 +29,7 @@ TEST(OdometryEstimator, StraightLineFromCounts) {
 }
 
 TEST(OdometryEstimator, TurnInPlace) {
-  OdometryEstimator est(kRobot, {kCounts, -1.0});
+  OdometryEstimator est(kRobot, {-1.0});
   est.reset({}, counts(0.0, 0, 0));
   // Wheels opposite by a quarter revolution each: turn = r (dR - dL) / 2l.
   const EstimatedState& s = est.update(counts(1.0, -0.25, 0.25));
@@ -38,9 +38,9 @@ TEST(OdometryEstimator, TurnInPlace) {
 }
 
 TEST(OdometryEstimator, MatchesAnIdealPlantOnAnArc) {
-  plant::IdealPlant robot(kRobot, kCounts);
+  plant::IdealPlant robot(kRobot);
   robot.reset({});
-  OdometryEstimator est(kRobot, {kCounts, -1.0});
+  OdometryEstimator est(kRobot, {-1.0});
   const auto read = [&] {
     const auto r = robot.read_sensors();
     return EstimatorInput{r.t_s, r.left_counts, r.right_counts, r.imu_yaw_rad, true};
@@ -57,7 +57,7 @@ TEST(OdometryEstimator, MatchesAnIdealPlantOnAnArc) {
 }
 
 TEST(OdometryEstimator, ImuPullsTheHeadingWithItsTimeConstant) {
-  OdometryEstimator est(kRobot, {kCounts, 1.0});
+  OdometryEstimator est(kRobot, {1.0});
   est.reset({}, counts(0.0, 0, 0, 0.3));  // the IMU's frame is 0.3 rad off the world's
   // The IMU then reports 0.1 rad more than at start, the wheels say no turn.
   for (int i = 1; i <= 1000; ++i) {

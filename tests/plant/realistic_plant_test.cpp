@@ -14,15 +14,19 @@ RealisticPlantParams quiet() {
   p.imu_yaw_noise_rad = 0.0;
   p.imu_yaw_drift_rad_s = 0.0;
   p.imu_yaw_rate_noise_rad_s = 0.0;
-  p.wheel_accel_max_rad_s2 = 1e6;
   return p;
+}
+
+// The paper's robot with a practically unlimited wheel acceleration.
+kinematics::RobotDescription robot(double speed_max = 10.0, double accel_max = 1e6) {
+  return {{0.0475, 0.3}, speed_max, accel_max, 28000.0};
 }
 
 TEST(RealisticPlant, MotorIsFirstOrderBehindOnePeriodOfLatency) {
   RealisticPlantParams p = quiet();
   p.motor_time_constant_s = 0.05;
   p.command_latency_steps = 1;
-  RealisticPlant plant({0.0475, 0.3}, p);
+  RealisticPlant plant(robot(), p);
   const double dt = 0.01;
   plant.step({2.0, 2.0}, dt);  // applies the previous (zero) command
   EXPECT_DOUBLE_EQ(plant.wheel_speeds().left_rad_s, 0.0);
@@ -37,9 +41,7 @@ TEST(RealisticPlant, SaturatesWheelSpeedAndAcceleration) {
   RealisticPlantParams p = quiet();
   p.command_latency_steps = 0;
   p.motor_time_constant_s = 0.0;
-  p.wheel_speed_max_rad_s = 5.0;
-  p.wheel_accel_max_rad_s2 = 10.0;
-  RealisticPlant plant({0.0475, 0.3}, p);
+  RealisticPlant plant(robot(5.0, 10.0), p);
   plant.step({100.0, -100.0}, 0.1);
   EXPECT_NEAR(plant.wheel_speeds().left_rad_s, 1.0, 1e-12);  // 10 rad/s^2 for 0.1 s
   for (int i = 0; i < 20; ++i) {
@@ -53,7 +55,7 @@ TEST(RealisticPlant, EncoderCountsOneRevolution) {
   RealisticPlantParams p = quiet();
   p.command_latency_steps = 0;
   p.motor_time_constant_s = 0.0;
-  RealisticPlant plant({0.0475, 0.3}, p);
+  RealisticPlant plant(robot(), p);
   // 2 pi rad/s for 1 s on the left wheel only: 28 000 counts (500 x 4 x 14).
   for (int i = 0; i < 100; ++i) {
     plant.step({2.0 * std::numbers::pi, 0.0}, 0.01);
@@ -67,10 +69,10 @@ TEST(RealisticPlant, EncoderCountsOneRevolution) {
 TEST(RealisticPlant, SameSeedSameRunOtherSeedOtherNoise) {
   RealisticPlantParams p;
   p.slip_std = 0.05;
-  RealisticPlant a({0.0475, 0.3}, p);
-  RealisticPlant b({0.0475, 0.3}, p);
+  RealisticPlant a(robot(), p);
+  RealisticPlant b(robot(), p);
   p.seed = 2;
-  RealisticPlant c({0.0475, 0.3}, p);
+  RealisticPlant c(robot(), p);
   for (int i = 0; i < 200; ++i) {
     a.step({3.0, 4.0}, 0.01);
     b.step({3.0, 4.0}, 0.01);
@@ -84,7 +86,7 @@ TEST(RealisticPlant, SameSeedSameRunOtherSeedOtherNoise) {
 TEST(RealisticPlant, RejectsBadParameters) {
   RealisticPlantParams p;
   p.command_latency_steps = 9;
-  EXPECT_THROW(RealisticPlant({0.0475, 0.3}, p), std::invalid_argument);
+  EXPECT_THROW(RealisticPlant(robot(), p), std::invalid_argument);
 }
 
 }  // namespace

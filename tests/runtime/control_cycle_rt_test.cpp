@@ -33,7 +33,7 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   s.profile.kind = scenario::ProfileConfig::Kind::kPaper;  // 66 s: longer than the test
   const auto reference = scenario::build_reference(curve, s.profile, s.robot);
   const auto controller = control::make_controller(s.controller);
-  estimation::OdometryEstimator estimator(s.robot.geometry, s.estimator);
+  estimation::OdometryEstimator estimator(s.robot, s.estimator);
   loop::TrackingStep tracking(reference, *controller, estimator,
                               {s.robot.geometry, s.robot.wheel_speed_max_rad_s});
   rt::SpscQueue<hal::SensorFrame> sensors(256);

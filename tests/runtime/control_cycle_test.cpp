@@ -19,7 +19,7 @@ struct Fixture {
   trajectory::ReferenceTable reference = trajectory::make_paper_profile(
       trajectory::curve_from_control_points({{0, 0}, {0.5, 0}, {1, 0}}, 2), 0.2, 0.001);
   control::KanayamaController controller{{}};
-  estimation::OdometryEstimator estimator{{0.0475, 0.3}, {28000.0, -1.0}};
+  estimation::OdometryEstimator estimator{{{0.0475, 0.3}, 10.0, 40.0, 28000.0}, {-1.0}};
   loop::TrackingStep tracking{reference, controller, estimator, {{0.0475, 0.3}, 10.0}};
   rt::SpscQueue<hal::SensorFrame> sensors{16};
   rt::SpscQueue<hal::WheelCommand> commands{16};

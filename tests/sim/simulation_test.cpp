@@ -89,7 +89,7 @@ TEST(Simulation, PaperLiteralSignDiverges) {
 TEST(Simulation, RealisticPlantRunsRepeatForASeed) {
   Scenario s = paper();
   s.plant = PlantKind::kRealistic;
-  s.sim.rate_hz = 100.0;
+  s.control_rate_hz = 100.0;
   s.controller.kind = "kanayama";
   const RunSummary a = run_simulation(s).summary;
   const RunSummary b = run_simulation(s).summary;
@@ -109,7 +109,7 @@ TEST(Simulation, EveryControllerPlantAndProfileGivesFiniteResults) {
         s.controller.kind = controller;
         s.plant = plant;
         s.profile.kind = profile;
-        s.sim.rate_hz = 100.0;
+        s.control_rate_hz = 100.0;
         const RunSummary r = run_simulation(s).summary;
         EXPECT_TRUE(std::isfinite(r.e_max_m) && std::isfinite(r.e_rms_m)) << controller;
         EXPECT_LE(r.e_rms_m, r.e_max_m);

@@ -12,7 +12,7 @@ namespace {
 scenario::Scenario short_scenario(const std::string& controller) {
   scenario::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/tests/data/short-run.yaml");
   s.plant = scenario::PlantKind::kRealistic;
-  s.sim.rate_hz = 100.0;
+  s.control_rate_hz = 100.0;
   s.controller.kind = controller;
   return s;
 }

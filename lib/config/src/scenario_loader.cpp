@@ -64,7 +64,7 @@ double limited_number(YamlMapReader& r, const std::string& key, double fallback,
   return value;
 }
 
-void read_robot(YamlMapReader r, scenario::RobotConfig& robot) {
+void read_robot(YamlMapReader r, kinematics::RobotDescription& robot) {
   robot.geometry.wheel_radius_m = r.number("wheel_radius_m", std::nullopt, {0.0, 1.0, true});
   robot.geometry.wheel_separation_m =
       r.number("wheel_separation_m", std::nullopt, {0.0, 5.0, true});
@@ -253,8 +253,17 @@ void read_estimator(YamlMapReader r, scenario::Scenario& s) {
   r.finish();
 }
 
+/// The control rate was once sim.rate_hz and run.rate_hz: say where it went.
+void reject_moved_rate(YamlMapReader& r) {
+  if (r.has("rate_hz")) {
+    r.fail(r.node("rate_hz", true), r.key_path("rate_hz"),
+           "moved: the control rate is the top-level key control_rate_hz, one for ddmr sim and "
+           "ddmr run alike");
+  }
+}
+
 void read_sim(YamlMapReader r, scenario::SimConfig& s) {
-  s.rate_hz = r.number("rate_hz", s.rate_hz, {1.0, 100000.0});
+  reject_moved_rate(r);
   s.settle_s = r.number("settle_s", s.settle_s, {0.0, 3600.0});
   YamlMapReader o = r.map("initial_offset", true);
   s.initial_offset.x_m = o.number("x_m", 0.0, {-100.0, 100.0});
@@ -277,7 +286,7 @@ bool read_bool(YamlMapReader& r, const std::string& key, bool fallback) {
 }
 
 void read_run(YamlMapReader r, scenario::RunConfig& c) {
-  c.rate_hz = r.number("rate_hz", c.rate_hz, {1.0, 1000.0});
+  reject_moved_rate(r);
   c.control_priority = static_cast<int>(r.integer("control_priority", c.control_priority, 1, 99));
   c.control_cpu = static_cast<int>(r.integer("control_cpu", c.control_cpu, -1, 1023));
   c.require_rt = read_bool(r, "require_rt", c.require_rt);
@@ -467,6 +476,7 @@ scenario::Scenario parse_scenario(const std::string& yaml_text, const std::strin
       throw ConfigError(source_name + ": the file is empty");
     }
     YamlMapReader top(root, "", source_name);
+    s.control_rate_hz = top.number("control_rate_hz", s.control_rate_hz, {1.0, 100000.0});
     read_robot(top.map("robot", false), s.robot);
     read_trajectory(top.map("trajectory", false), s.trajectory);
     read_profile(top.map("profile", true), s.profile);

@@ -29,7 +29,7 @@ std::string tuned_config_yaml(const std::string& source_path, const std::string&
     }
   }
   root["plant"]["kind"] = plant_kind;
-  root["sim"]["rate_hz"] = rate_hz;
+  root["control_rate_hz"] = rate_hz;
   YAML::Emitter out;
   out.SetDoublePrecision(6);
   out << root;

@@ -24,7 +24,7 @@ EstimatedState OdometryEstimator::extrapolated(double age_s) const noexcept {
 }
 
 const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexcept {
-  const double rad_per_count = 2.0 * std::numbers::pi / config_.counts_per_rev;
+  const double rad_per_count = 2.0 * std::numbers::pi / counts_per_rev_;
   const double d_left = static_cast<double>(in.left_counts - last_.left_counts) * rad_per_count;
   const double d_right = static_cast<double>(in.right_counts - last_.right_counts) * rad_per_count;
   const double r = geometry_.wheel_radius_m;

@@ -17,7 +17,7 @@ SimulatedLink::SimulatedLink(const SimulatedLinkConfig& config) : config_(config
   }
   plant::RealisticPlantParams params = config.plant;
   params.command_latency_steps = 0;
-  plant_ = std::make_unique<plant::RealisticPlant>(config.geometry, params);
+  plant_ = std::make_unique<plant::RealisticPlant>(config.robot, params);
   report_period_ns_ = static_cast<std::int64_t>(std::llround(1e9 / config.report_rate_hz));
 }
 

@@ -35,15 +35,15 @@ double advance_wheel(double& speed, double target, double alpha, double tau, dou
 
 }  // namespace
 
-RealisticPlant::RealisticPlant(const kinematics::DiffDriveGeometry& nominal,
+RealisticPlant::RealisticPlant(const kinematics::RobotDescription& robot,
                                const RealisticPlantParams& params)
-    : geometry_(nominal), params_(params), rng_(params.seed) {
+    : geometry_(robot.geometry), robot_(robot), params_(params), rng_(params.seed) {
   require(params.motor_time_constant_s >= 0.0, "motor_time_constant_s must be >= 0");
-  require(params.wheel_speed_max_rad_s > 0.0, "wheel_speed_max_rad_s must be > 0");
-  require(params.wheel_accel_max_rad_s2 > 0.0, "wheel_accel_max_rad_s2 must be > 0");
+  require(robot.wheel_speed_max_rad_s > 0.0, "wheel_speed_max_rad_s must be > 0");
+  require(robot.wheel_accel_max_rad_s2 > 0.0, "wheel_accel_max_rad_s2 must be > 0");
   require(params.command_latency_steps >= 0 && params.command_latency_steps <= kMaxLatencySteps,
           "command_latency_steps must be in 0..8");
-  require(params.counts_per_rev > 0.0, "counts_per_rev must be > 0");
+  require(robot.encoder_counts_per_rev > 0.0, "encoder_counts_per_rev must be > 0");
   require(params.imu_yaw_noise_rad >= 0.0 && params.imu_yaw_rate_noise_rad_s >= 0.0 &&
               params.slip_std >= 0.0,
           "noise levels must be >= 0");
@@ -77,7 +77,7 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
   if (params_.command_latency_steps == 0) {
     applied = command;
   }
-  const double w_max = params_.wheel_speed_max_rad_s;
+  const double w_max = robot_.wheel_speed_max_rad_s;
   applied.left_rad_s = std::clamp(applied.left_rad_s, -w_max, w_max);
   applied.right_rad_s = std::clamp(applied.right_rad_s, -w_max, w_max);
 
@@ -85,7 +85,7 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
   const double h = dt_s / substeps;
   const double tau = params_.motor_time_constant_s;
   const double alpha = tau > 0.0 ? 1.0 - std::exp(-h / tau) : 1.0;
-  const double max_step = params_.wheel_accel_max_rad_s2 * h;
+  const double max_step = robot_.wheel_accel_max_rad_s2 * h;
   const double slip_left = 1.0 + params_.slip_std * normal_(rng_);
   const double slip_right = 1.0 + params_.slip_std * normal_(rng_);
   for (int i = 0; i < substeps; ++i) {
@@ -107,7 +107,7 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
 }
 
 void RealisticPlant::sample_sensors() noexcept {
-  const double scale = params_.counts_per_rev / (2.0 * std::numbers::pi);
+  const double scale = robot_.encoder_counts_per_rev / (2.0 * std::numbers::pi);
   reading_.t_s = t_s_;
   reading_.left_counts = static_cast<std::int64_t>(std::floor(left_angle_rad_ * scale));
   reading_.right_counts = static_cast<std::int64_t>(std::floor(right_angle_rad_ * scale));

@@ -38,11 +38,8 @@ std::unique_ptr<hal::RobotLink> make_link(const scenario::Scenario& s, const kin
     return std::make_unique<hal::SerialLink>(c);
   }
   hal::SimulatedLinkConfig c;
-  c.geometry = s.robot.geometry;
+  c.robot = s.robot;
   c.plant = s.realistic;
-  c.plant.wheel_speed_max_rad_s = s.robot.wheel_speed_max_rad_s;
-  c.plant.wheel_accel_max_rad_s2 = s.robot.wheel_accel_max_rad_s2;
-  c.plant.counts_per_rev = s.robot.encoder_counts_per_rev;
   c.start_pose = start;
   c.report_rate_hz = s.hal.report_rate_hz;
   c.link_latency_ns = static_cast<std::int64_t>(s.hal.link_latency_s * 1e9);
@@ -82,7 +79,11 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   cc.initial_pose = start;
   cc.link_refused = &link_refused;
   rt::PeriodicLoopConfig lc;
-  lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / rc.rate_hz));
+  if (!(scenario.control_rate_hz <= 1000.0)) {
+    throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +
+                   " is above the 1000 Hz that ddmr run supports (" + scenario.source + ")");
+  }
+  lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.control_rate_hz));
   // The zero command leaves one period plus 10 ms (the way through the I/O thread and the
   // serial line) before the loss threshold, so that it is at the board within it.
   cc.zero_margin_ns = lc.period_ns + 10'000'000;
@@ -90,7 +91,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
 
   rt::PeriodicLoop loop(lc);
 
-  TelemetryConfig tc;
+  TelemetryWorkerConfig tc;
   tc.csv_path = options.csv_path;
   tc.status_period_s = rc.status_period_s;
   tc.reference_duration_s = reference.duration_s();
@@ -216,7 +217,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   outcome.ground_truth = telemetry.had_truth();
   outcome.summary.controller = std::string(stack.controller().name());
   outcome.summary.plant = std::string(link->name());
-  outcome.summary.rate_hz = rc.rate_hz;
+  outcome.summary.rate_hz = scenario.control_rate_hz;
   outcome.loop = report();
   outcome.estimate_lost_at_s = cycle.estimate_lost_at_s();
   outcome.loop.link_status = outcome.link_status;

@@ -15,7 +15,7 @@
 namespace ddmr::runtime {
 
 TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::PeriodicLoop& loop,
-                                 const trajectory::NurbsCurve& curve, const TelemetryConfig& config)
+                                 const trajectory::NurbsCurve& curve, const TelemetryWorkerConfig& config)
     : queue_(samples),
       loop_(loop),
       config_(config),

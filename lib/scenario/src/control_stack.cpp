@@ -3,19 +3,9 @@
 #include "ddmr/control/controller_factory.hpp"
 
 namespace ddmr::scenario {
-namespace {
-
-estimation::EstimatorConfig estimator_config(const Scenario& s) {
-  estimation::EstimatorConfig c = s.estimator;
-  c.counts_per_rev = s.robot.encoder_counts_per_rev;
-  return c;
-}
-
-}  // namespace
-
 ControlStack::ControlStack(const Scenario& scenario, const trajectory::ReferenceTable& reference)
     : controller_(control::make_controller(scenario.controller)),
-      estimator_(scenario.robot.geometry, estimator_config(scenario)),
+      estimator_(scenario.robot, scenario.estimator),
       tracking_(reference, *controller_, estimator_,
                 {scenario.robot.geometry, scenario.robot.wheel_speed_max_rad_s,
                  scenario.controller.feedforward_lead_s}) {}

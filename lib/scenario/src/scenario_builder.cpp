@@ -18,7 +18,7 @@ trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
 }
 
 trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
-                                           const ProfileConfig& profile, const RobotConfig& robot) {
+                                           const ProfileConfig& profile, const kinematics::RobotDescription& robot) {
   if (profile.kind == ProfileConfig::Kind::kPaper) {
     return trajectory::make_paper_profile(curve, profile.limits.v_max_m_s, profile.table_period_s);
   }
@@ -31,14 +31,9 @@ trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
 
 std::unique_ptr<plant::Plant> make_plant(const Scenario& scenario) {
   if (scenario.plant == PlantKind::kIdeal) {
-    return std::make_unique<plant::IdealPlant>(scenario.robot.geometry,
-                                               scenario.robot.encoder_counts_per_rev);
+    return std::make_unique<plant::IdealPlant>(scenario.robot);
   }
-  plant::RealisticPlantParams params = scenario.realistic;
-  params.wheel_speed_max_rad_s = scenario.robot.wheel_speed_max_rad_s;
-  params.wheel_accel_max_rad_s2 = scenario.robot.wheel_accel_max_rad_s2;
-  params.counts_per_rev = scenario.robot.encoder_counts_per_rev;
-  return std::make_unique<plant::RealisticPlant>(scenario.robot.geometry, params);
+  return std::make_unique<plant::RealisticPlant>(scenario.robot, scenario.realistic);
 }
 
 bool uses_ground_truth(const Scenario& scenario) noexcept {

@@ -32,8 +32,8 @@ SimulationResult run_simulation(const scenario::Scenario& scenario,
 runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const trajectory::NurbsCurve& curve,
                           const trajectory::ReferenceTable& reference,
                           const std::function<void(const runlog::StepRecord&)>& on_step) {
-  if (!(scenario.sim.rate_hz > 0.0) || !std::isfinite(scenario.sim.rate_hz)) {
-    throw std::invalid_argument("sim.rate_hz must be > 0");
+  if (!(scenario.control_rate_hz > 0.0) || !std::isfinite(scenario.control_rate_hz)) {
+    throw std::invalid_argument("control_rate_hz must be > 0");
   }
   scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
@@ -47,7 +47,7 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const traj
   tracking.start(start, to_input(robot->read_sensors()));
   const bool truth = scenario::uses_ground_truth(scenario);
 
-  const double dt = 1.0 / scenario.sim.rate_hz;
+  const double dt = 1.0 / scenario.control_rate_hz;
   const auto steps = static_cast<long>(
       std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
   runlog::RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
@@ -67,7 +67,7 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const traj
   runlog::RunSummary summary = metrics.summary();
   summary.controller = std::string(stack.controller().name());
   summary.plant = std::string(robot->name());
-  summary.rate_hz = scenario.sim.rate_hz;
+  summary.rate_hz = scenario.control_rate_hz;
   return summary;
 }
 

@@ -2,17 +2,16 @@
 
 #include <time.h>
 
+#include <array>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "ddmr/telemetry/dds_participant.hpp"
-#include "ddmr/telemetry/gen/ddmr_telemetryPubSubTypes.h"
-#include "ddmr/telemetry/gen/ros2_msgsPubSubTypes.h"
+#include "ddmr/telemetry/dds_topic.hpp"
+#include "ddmr/telemetry/gen/ddmr_telemetry.h"
 #include "ddmr/telemetry/ros2_messages.hpp"
+#include "ddmr/telemetry/wire_enums.hpp"
 
 namespace ddmr::telemetry {
 
@@ -25,30 +24,12 @@ std::uint64_t wall_clock_ns() noexcept {
          static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
-namespace {
-
-DataWriterQos writer_qos(bool reliable, bool transient_local, int depth) {
-  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
-  q.reliability().kind = reliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
-  // A writer may wait this long for room, never longer: the telemetry thread must not stall.
-  q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(0, 1'000'000);
-  q.durability().kind = transient_local ? TRANSIENT_LOCAL_DURABILITY_QOS : VOLATILE_DURABILITY_QOS;
-  q.history().kind = KEEP_LAST_HISTORY_QOS;
-  q.history().depth = depth;
-  return q;
-}
-
-}  // namespace
-
 struct DdsTelemetry::Impl {
   DdsConfig config;
   DdsParticipant participant;
   Publisher* publisher = nullptr;
-  DataWriter* state = nullptr;
-  DataWriter* stats = nullptr;
-  DataWriter* events = nullptr;
-  DataWriter* odom = nullptr;
-  DataWriter* reference = nullptr;
+  /// By TopicId; null for a topic not published (the ROS 2 ones without ros2_compat).
+  std::array<DataWriter*, kTopicCount> writers{};
   std::uint32_t event_number = 0;
   ddmr::telemetry::RobotState state_msg;
 
@@ -58,37 +39,16 @@ struct DdsTelemetry::Impl {
     if (publisher == nullptr) {
       throw DdsError("cannot create a DDS publisher");
     }
-    state = make_writer(new ddmr::telemetry::RobotStatePubSubType(), kStateTopic,
-                        writer_qos(false, false, 8));
-    stats = make_writer(new ddmr::telemetry::LoopStatsPubSubType(), kLoopStatsTopic,
-                        writer_qos(true, false, 4));
-    events = make_writer(new ddmr::telemetry::EventPubSubType(), kEventsTopic,
-                         writer_qos(true, true, 32));
-    if (c.ros2_compat) {
-      // Reliable with keep-last 1 matches both reliable and best-effort ROS 2 readers.
-      odom = make_writer(new nav_msgs::msg::dds_::Odometry_PubSubType(), kRos2OdomTopic,
-                         writer_qos(true, false, 1));
-      reference = make_writer(new geometry_msgs::msg::dds_::PoseStamped_PubSubType(),
-                              kRos2ReferenceTopic, writer_qos(true, false, 1));
+    for (const TopicSpec& t : kTopics) {
+      if (t.family == TopicFamily::kDdmr || c.ros2_compat) {
+        writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
+      }
     }
     state_msg.robot_id(c.robot_id);
   }
 
-  DataWriter* make_writer(TopicDataType* type, const char* topic_name, const DataWriterQos& qos) {
-    TypeSupport support(type);
-    DomainParticipant* p = participant.get();
-    if (support.register_type(p) != ReturnCode_t::RETCODE_OK) {
-      throw DdsError(std::string("cannot register DDS type ") + support.get_type_name());
-    }
-    Topic* topic = p->create_topic(topic_name, support.get_type_name(), TOPIC_QOS_DEFAULT);
-    if (topic == nullptr) {
-      throw DdsError(std::string("cannot create DDS topic ") + topic_name);
-    }
-    DataWriter* w = publisher->create_datawriter(topic, qos);
-    if (w == nullptr) {
-      throw DdsError(std::string("cannot create a DDS writer for ") + topic_name);
-    }
-    return w;
+  [[nodiscard]] DataWriter* writer(TopicId id) const {
+    return writers[static_cast<std::size_t>(id)];
   }
 };
 
@@ -124,17 +84,19 @@ void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
   m.wheel_right_cmd_rad_s(s.record.wheel_command.right_rad_s);
   m.wheel_left_rad_s(s.record.wheel_measured.left_rad_s);
   m.wheel_right_rad_s(s.record.wheel_measured.right_rad_s);
-  m.link_health(static_cast<std::uint8_t>(s.link));
-  m.run_state(s.run_state);
+  m.link_health(to_wire(s.link));
+  m.run_state(run_state_to_wire(s.run_state));
   auto count = [this](bool ok) {
     (ok ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
   };
-  count(impl_->state->write(&m));
-  if (impl_->odom != nullptr) {
+  count(impl_->writer(TopicId::kRobotState)->write(&m));
+  if (DataWriter* w = impl_->writer(TopicId::kRos2Odometry); w != nullptr) {
     auto odom = to_odometry(s, stamp);
-    count(impl_->odom->write(&odom));
+    count(w->write(&odom));
+  }
+  if (DataWriter* w = impl_->writer(TopicId::kRos2ReferencePose); w != nullptr) {
     auto ref = to_reference_pose(s, stamp);
-    count(impl_->reference->write(&ref));
+    count(w->write(&ref));
   }
 }
 
@@ -157,7 +119,7 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
   m.dds_drops(dropped());
   m.link_faults(r.link_faults);
   const hal::LinkStatus& ls = r.link_status;
-  m.link_state(static_cast<std::uint8_t>(ls.state));
+  m.link_state(to_wire(ls.state));
   m.board_boot_id(ls.boot_id);
   m.board_count_epoch(ls.count_epoch);
   m.board_reset_cause(ls.reset_cause);
@@ -169,7 +131,7 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
   m.dropped_reports(r.link.dropped_reports);
   m.link_error(ls.last_error);
   m.link_event(ls.last_event);
-  (impl_->stats->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+  (impl_->writer(TopicId::kLoopStats)->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
 }
 
 void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
@@ -177,9 +139,9 @@ void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
   m.robot_id(impl_->config.robot_id);
   m.stamp_ns(wall_clock_ns());
   m.number(++impl_->event_number);
-  m.kind(static_cast<std::uint8_t>(kind));
+  m.kind(to_wire(kind));
   m.text(text);
-  (impl_->events->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+  (impl_->writer(TopicId::kEvents)->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace ddmr::telemetry

@@ -7,12 +7,12 @@
 #include <cstdint>
 
 #include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 #include "ddmr/kinematics/pose.hpp"
 
 namespace ddmr::estimation {
 
 struct EstimatorConfig {
-  double counts_per_rev = 28000.0;
   /// Time constant of the yaw fusion: the odometry heading converges to the IMU's with this
   /// time constant. 0 trusts the IMU alone; a negative value ignores it (pure odometry).
   double yaw_fusion_time_constant_s = 30.0;
@@ -34,9 +34,9 @@ struct EstimatedState {
 
 class OdometryEstimator {
  public:
-  OdometryEstimator(const kinematics::DiffDriveGeometry& geometry,
+  OdometryEstimator(const kinematics::RobotDescription& robot,
                     const EstimatorConfig& config) noexcept
-      : geometry_(geometry), config_(config) {}
+      : geometry_(robot.geometry), counts_per_rev_(robot.encoder_counts_per_rev), config_(config) {}
 
   /// Start at a known pose. The first reading's counts and IMU yaw become the zero
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
@@ -59,6 +59,7 @@ class OdometryEstimator {
 
  private:
   kinematics::DiffDriveGeometry geometry_;
+  double counts_per_rev_;
   EstimatorConfig config_;
   EstimatedState state_;
   EstimatorInput last_;

@@ -17,7 +17,7 @@
 namespace ddmr::hal {
 
 struct SimulatedLinkConfig {
-  kinematics::DiffDriveGeometry geometry;
+  kinematics::RobotDescription robot;
   plant::RealisticPlantParams plant;  ///< its command_latency_steps is ignored: latency is
                                       ///< the link's, in real time
   kinematics::Pose2 start_pose;

@@ -4,14 +4,15 @@
 // (arc integration), sensors are exact (encoder counts are rounded to the nearest count).
 
 #include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 #include "ddmr/plant/plant.hpp"
 
 namespace ddmr::plant {
 
 class IdealPlant final : public Plant {
  public:
-  IdealPlant(const kinematics::DiffDriveGeometry& geometry, double counts_per_rev) noexcept
-      : geometry_(geometry), counts_per_rev_(counts_per_rev) {}
+  explicit IdealPlant(const kinematics::RobotDescription& robot) noexcept
+      : geometry_(robot.geometry), counts_per_rev_(robot.encoder_counts_per_rev) {}
   void reset(const kinematics::Pose2& pose) override;
   void step(const kinematics::WheelSpeeds& command, double dt_s) noexcept override;
   [[nodiscard]] SensorReading read_sensors() const noexcept override;

@@ -5,25 +5,25 @@
 //   saturation, behind `command_latency_steps` periods of command latency;
 // - optional slip: each wheel's ground speed is r w (1 + slip_std N(0,1)), so encoders
 //   and ground truth disagree;
-// - quadrature encoders with counts_per_rev counts (500 CPR x 4 edges x 14 = 28 000);
+// - quadrature encoders with the robot's encoder_counts_per_rev counts;
 // - a SEN0386-style IMU yaw with white noise and a slow drift (gyro bias integrated).
 // The true geometry may differ from the controller's nominal one (wheel_radius_scale).
+// The robot's facts (geometry, wheel limits, counts) come from kinematics::RobotDescription;
+// these parameters are the plant's own imperfections.
 
 #include <array>
 #include <cstdint>
 #include <random>
 
 #include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 #include "ddmr/plant/plant.hpp"
 
 namespace ddmr::plant {
 
 struct RealisticPlantParams {
   double motor_time_constant_s = 0.05;
-  double wheel_speed_max_rad_s = 10.0;
-  double wheel_accel_max_rad_s2 = 40.0;
   int command_latency_steps = 1;  ///< 0..8 control periods
-  double counts_per_rev = 28000.0;
   double imu_yaw_noise_rad = 0.002;     ///< white noise std on yaw
   double imu_yaw_drift_rad_s = 0.0002;  ///< yaw drift from an uncorrected gyro bias
   double imu_yaw_rate_noise_rad_s = 0.01;
@@ -39,7 +39,8 @@ class RealisticPlant final : public Plant {
   static constexpr int kMaxLatencySteps = 8;
 
   /// Throws std::invalid_argument when a parameter is out of range.
-  RealisticPlant(const kinematics::DiffDriveGeometry& nominal, const RealisticPlantParams& params);
+  /// `robot` is the nominal robot (the true one differs by wheel_radius_scale).
+  RealisticPlant(const kinematics::RobotDescription& robot, const RealisticPlantParams& params);
   void reset(const kinematics::Pose2& pose) override;
   void step(const kinematics::WheelSpeeds& command, double dt_s) noexcept override;
   [[nodiscard]] SensorReading read_sensors() const noexcept override { return reading_; }
@@ -52,6 +53,7 @@ class RealisticPlant final : public Plant {
   void sample_sensors() noexcept;
 
   kinematics::DiffDriveGeometry geometry_;
+  kinematics::RobotDescription robot_;
   RealisticPlantParams params_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

@@ -20,7 +20,7 @@
 
 namespace ddmr::runtime {
 
-struct TelemetryConfig {
+struct TelemetryWorkerConfig {
   std::string csv_path;          ///< empty: no log
   double status_period_s = 1.0;  ///< <= 0: no status line
   double reference_duration_s = 0.0;
@@ -38,7 +38,7 @@ class TelemetryWorker {
  public:
   /// Opens the CSV (throws std::runtime_error when it cannot). Not real-time safe.
   TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::PeriodicLoop& loop,
-                  const trajectory::NurbsCurve& curve, const TelemetryConfig& config);
+                  const trajectory::NurbsCurve& curve, const TelemetryWorkerConfig& config);
 
   /// Runs until `control_done` is set and the queue is empty.
   void run(const std::atomic<bool>& control_done);
@@ -65,7 +65,7 @@ class TelemetryWorker {
 
   rt::SpscQueue<StateSample>& queue_;
   const rt::PeriodicLoop& loop_;
-  TelemetryConfig config_;
+  TelemetryWorkerConfig config_;
   runlog::RunMetrics metrics_;
   std::ofstream csv_;
   std::uint64_t samples_ = 0;

@@ -12,18 +12,12 @@
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 #include "ddmr/plant/realistic_plant.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/limited_profile.hpp"
 
 namespace ddmr::scenario {
-
-struct RobotConfig {
-  kinematics::DiffDriveGeometry geometry;
-  double wheel_speed_max_rad_s = 10.0;
-  double wheel_accel_max_rad_s2 = 40.0;
-  double encoder_counts_per_rev = 28000.0;  ///< 500 CPR x 4 edges x 14:1 gearbox
-};
 
 struct TrajectoryConfig {
   enum class Mode { kControlPoints, kInterpolate };
@@ -38,7 +32,7 @@ struct ProfileConfig {
   enum class Kind { kPaper, kLimited };
   Kind kind = Kind::kPaper;
   /// v_max applies to both kinds; the rest to `limited` (the wheel limit and geometry come
-  /// from RobotConfig).
+  /// from the RobotDescription).
   trajectory::SpeedLimits limits;
   /// The limited profile plans with this fraction of the robot's wheel-speed limit, so
   /// that the feedback keeps headroom at the corners where the faster wheel is the limit.
@@ -53,7 +47,6 @@ enum class PlantKind { kIdeal, kRealistic };
 enum class StateSource { kAuto, kGroundTruth, kOdometry };
 
 struct SimConfig {
-  double rate_hz = 1000.0;
   kinematics::Pose2 initial_offset;  ///< start pose minus the reference's first pose (world)
   double settle_s = 0.0;             ///< extra time simulated after the reference ends
   StateSource state_source = StateSource::kAuto;
@@ -62,7 +55,6 @@ struct SimConfig {
 
 /// `ddmr run`: the real-time app (ignored by `ddmr sim`).
 struct RunConfig {
-  double rate_hz = 100.0;     ///< control rate, 1..1000 Hz
   int control_priority = 80;  ///< SCHED_FIFO priority of the control thread
   int control_cpu = 1;        ///< pin the control thread to this CPU (-1: any)
   bool require_rt = false;    ///< refusal of SCHED_FIFO or mlockall is fatal
@@ -104,7 +96,10 @@ struct TelemetryConfig {
 
 struct Scenario {
   std::string source;  ///< the file it came from, for messages
-  RobotConfig robot;
+  /// The control rate (`control_rate_hz`), one for `ddmr sim` and `ddmr run` alike: the
+  /// period of the tracking step. `ddmr run` takes at most 1000 Hz.
+  double control_rate_hz = 100.0;
+  kinematics::RobotDescription robot;  ///< the one description of the robot
   TrajectoryConfig trajectory;
   ProfileConfig profile;
   control::ControllerConfig controller;

@@ -19,7 +19,7 @@ namespace ddmr::scenario {
 
 [[nodiscard]] trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
                                                          const ProfileConfig& profile,
-                                                         const RobotConfig& robot);
+                                                         const kinematics::RobotDescription& robot);
 
 /// The plant the scenario names; the realistic plant takes the robot's wheel limits.
 [[nodiscard]] std::unique_ptr<plant::Plant> make_plant(const Scenario& scenario);

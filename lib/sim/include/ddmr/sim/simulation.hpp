@@ -21,7 +21,7 @@ struct SimulationResult {
 };
 
 /// Builds the curve, reference, controller and plant from the scenario and runs it at
-/// scenario.sim.rate_hz until the reference ends (plus settle_s). `on_step`, when set,
+/// scenario.control_rate_hz until the reference ends (plus settle_s). `on_step`, when set,
 /// sees every record (for the CSV). Throws on bad scenario input (see scenario_builder).
 [[nodiscard]] SimulationResult run_simulation(
     const scenario::Scenario& scenario, const std::function<void(const runlog::StepRecord&)>& on_step = {});

@@ -1,8 +1,9 @@
 #pragma once
 
 // The DDS side of the telemetry thread: robot state, loop statistics and events on
-// Fast DDS (docs/telemetry.md), and optionally the ROS 2 messages. It runs on the
-// telemetry thread only; a writer that cannot take a sample at once drops it and counts.
+// Fast DDS (docs/telemetry.md), and optionally the ROS 2 messages, one writer per row of
+// the topics table. It runs on the telemetry thread only; a writer that cannot take a
+// sample at once drops it and counts.
 
 #include <atomic>
 #include <cstdint>
@@ -10,15 +11,17 @@
 
 #include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/telemetry/dds_config.hpp"
+#include "ddmr/telemetry/topics.hpp"
 
 namespace ddmr::telemetry {
 
-/// DDS topic names (ROS 2 names get the rt/ prefix).
-inline constexpr const char* kStateTopic = "ddmr/robot_state";
-inline constexpr const char* kLoopStatsTopic = "ddmr/loop_stats";
-inline constexpr const char* kEventsTopic = "ddmr/events";
-inline constexpr const char* kRos2OdomTopic = "rt/ddmr/odom";
-inline constexpr const char* kRos2ReferenceTopic = "rt/ddmr/reference_pose";
+/// The topic names, from the table (topics.hpp), for code that builds its own entities
+/// (bench/bench_dds_latency.cpp).
+inline constexpr const char* kStateTopic = topic(TopicId::kRobotState).name;
+inline constexpr const char* kLoopStatsTopic = topic(TopicId::kLoopStats).name;
+inline constexpr const char* kEventsTopic = topic(TopicId::kEvents).name;
+inline constexpr const char* kRos2OdomTopic = topic(TopicId::kRos2Odometry).name;
+inline constexpr const char* kRos2ReferenceTopic = topic(TopicId::kRos2ReferencePose).name;
 
 class DdsTelemetry final : public runtime::TelemetrySink {
  public:

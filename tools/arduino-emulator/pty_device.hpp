@@ -1,10 +1,11 @@
-#ifndef DDMR_TESTS_SUPPORT_PTY_DEVICE_HPP
-#define DDMR_TESTS_SUPPORT_PTY_DEVICE_HPP
+#ifndef DDMR_TOOLS_PTY_DEVICE_HPP
+#define DDMR_TOOLS_PTY_DEVICE_HPP
 
 // The board side of a pseudo-terminal, published at a path of the test's choosing (a symlink
 // to the slave), so that the host opens it as it would open /dev/ttyACM0. Used by the
-// emulated Arduino and by the simavr harness. Each test passes its own path, so that tests
-// running in parallel never share a device.
+// emulated Arduino (this folder) and by the simavr harness (firmware/sim, GPL-3.0, which may
+// include this Apache-2.0 header). Each test passes its own path, so that tests running in
+// parallel never share a device.
 
 #include <fcntl.h>
 #include <poll.h>
@@ -14,7 +15,7 @@
 #include <cstdio>
 #include <string>
 
-namespace ddmr::testing {
+namespace ddmr::tools {
 
 class PtyDevice {
  public:
@@ -70,6 +71,6 @@ class PtyDevice {
   std::string link_;
 };
 
-}  // namespace ddmr::testing
+}  // namespace ddmr::tools
 
 #endif

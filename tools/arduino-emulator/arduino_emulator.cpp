@@ -9,9 +9,10 @@
 //   report carries are the plant's less the motion that happened while the board was down.
 // - Boot: after any reset, boot_s of bootloader (host bytes ignored), then one HELLO
 //   unprompted (boot_id, count_epoch, reset_cause, flags), a STATUS after a watchdog reset,
-//   sensor reports at the fixed rate at once, a HEARTBEAT each second. Every HELLO (at boot,
-//   on HELLO_REQUEST, --hello-at) resets the board's frame sequence to 0; reports carry
-//   boot_tag (boot_id's low 16 bits) and the frame sequence of the last WHEEL_COMMAND.
+//   sensor reports at the fixed rate at once, a HEARTBEAT each second. The board's frame
+//   sequence starts at 0 at each boot and counts every frame, HELLOs answering HELLO_REQUEST
+//   or --hello-at included (docs/protocol.md); reports carry boot_tag (boot_id's low 16 bits)
+//   and the frame sequence of the last WHEEL_COMMAND.
 // - The .noinit record: boot_id increments at every boot, and is reseeded at power-on;
 //   count_epoch and the counts are kept across an external (DTR) or watchdog reset, the epoch
 //   bumped with kHelloMovingAtReset when the robot moved at the reset (a wheel above
@@ -59,7 +60,7 @@
 #include "ddmr/protocol/frame.hpp"
 #include "ddmr/protocol/messages.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
-#include "support/pty_device.hpp"
+#include "pty_device.hpp"
 
 namespace {
 
@@ -151,7 +152,7 @@ class Emulator {
         rng_(o.seed),
         board_rng_(o.seed ^ 0x9E3779B97F4A7C15ull),
         plant_params_(plant_params(o)),
-        plant_({0.0475, 0.3}, plant_params_),
+        plant_(robot(o), plant_params_),
         stalls_(o.stall_at),
         disconnects_(o.disconnect_at),
         watchdog_resets_(o.watchdog_reset_at),
@@ -302,9 +303,14 @@ class Emulator {
   static plant::RealisticPlantParams plant_params(const Options& o) {
     plant::RealisticPlantParams p;
     p.command_latency_steps = 0;
-    p.counts_per_rev = static_cast<double>(o.counts_per_rev);
     p.seed = o.seed;
     return p;
+  }
+  /// The paper's robot, with the encoders the board says it has.
+  static kinematics::RobotDescription robot(const Options& o) {
+    kinematics::RobotDescription r;
+    r.encoder_counts_per_rev = static_cast<double>(o.counts_per_rev);
+    return r;
   }
 
   bool timed_out(std::int64_t now) const {
@@ -671,7 +677,7 @@ class Emulator {
   plant::RealisticPlantParams plant_params_;
   plant::RealisticPlant plant_;
   Schedule stalls_, disconnects_, watchdog_resets_, power_cycles_, hellos_;
-  testing::PtyDevice pty_;
+  tools::PtyDevice pty_;
   FrameDecoder decoder_;    ///< the application's
   FrameDecoder monitor_;    ///< every host frame on the wire, for the measurements
   FrameDecoder host_view_;  ///< the host's decoder, fed what was written to it

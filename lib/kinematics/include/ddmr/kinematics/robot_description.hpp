@@ -1,0 +1,22 @@
+#pragma once
+
+// The robot, once: its geometry, its wheels' limits and its encoders. Built once from the
+// configuration (robot.*) and passed by const reference to everything that needs a
+// physical fact of the robot (the plants, the estimator, the tracking step, the profile, the
+// simulated board, the serial link's HELLO check), so that each fact has one default, here.
+// The firmware states its own counts per revolution in its HELLO, which the host checks
+// against this (docs/protocol.md).
+
+#include "ddmr/kinematics/diff_drive.hpp"
+
+namespace ddmr::kinematics {
+
+struct RobotDescription {
+  DiffDriveGeometry geometry;  ///< r = 0.0475 m, 2l = 0.3 m (the paper's robot)
+  double wheel_speed_max_rad_s = 10.0;
+  double wheel_accel_max_rad_s2 = 40.0;
+  /// Encoder counts per wheel revolution: 500 CPR x 4 edges x 14:1 gearbox.
+  double encoder_counts_per_rev = 28000.0;
+};
+
+}  // namespace ddmr::kinematics

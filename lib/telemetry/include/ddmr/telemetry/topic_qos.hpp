@@ -1,0 +1,21 @@
+#pragma once
+
+// A topics-table row's QoS (topics.hpp) as Fast DDS writer and reader QoS: the only place
+// where ddmr sets DDS QoS, so that the publisher and `ddmr monitor` always agree.
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include "ddmr/telemetry/topics.hpp"
+
+namespace ddmr::telemetry {
+
+/// A reliable writer waits at most this long for room in a reader's history, then the
+/// write fails and the sample is counted as dropped: the telemetry thread never stalls.
+inline constexpr std::int64_t kWriterMaxBlockingNs = 1'000'000;
+
+[[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicQos& qos);
+/// With the row's reader depth.
+[[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicQos& qos);
+
+}  // namespace ddmr::telemetry

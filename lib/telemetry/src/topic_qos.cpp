@@ -1,0 +1,50 @@
+#include "ddmr/telemetry/topic_qos.hpp"
+
+namespace ddmr::telemetry {
+
+using namespace eprosima::fastdds::dds;
+
+namespace {
+
+ReliabilityQosPolicyKind reliability_kind(Reliability r) {
+  return r == Reliability::kReliable ? RELIABLE_RELIABILITY_QOS : BEST_EFFORT_RELIABILITY_QOS;
+}
+
+DurabilityQosPolicyKind durability_kind(Durability d) {
+  return d == Durability::kTransientLocal ? TRANSIENT_LOCAL_DURABILITY_QOS
+                                          : VOLATILE_DURABILITY_QOS;
+}
+
+eprosima::fastrtps::Duration_t duration_of_ns(std::int64_t ns) {
+  return {static_cast<std::int32_t>(ns / 1'000'000'000),
+          static_cast<std::uint32_t>(ns % 1'000'000'000)};
+}
+
+// The policies writers and readers share; deadline 0 keeps the default (infinite).
+template <typename Qos>
+void set_common(Qos& q, const TopicQos& t, int depth) {
+  q.reliability().kind = reliability_kind(t.reliability);
+  q.durability().kind = durability_kind(t.durability);
+  q.history().kind = KEEP_LAST_HISTORY_QOS;
+  q.history().depth = depth;
+  if (t.deadline_ms > 0) {
+    q.deadline().period = duration_of_ns(t.deadline_ms * 1'000'000);
+  }
+}
+
+}  // namespace
+
+DataWriterQos writer_qos(const TopicQos& t) {
+  DataWriterQos q = DATAWRITER_QOS_DEFAULT;
+  set_common(q, t, t.writer_depth);
+  q.reliability().max_blocking_time = duration_of_ns(kWriterMaxBlockingNs);
+  return q;
+}
+
+DataReaderQos reader_qos(const TopicQos& t) {
+  DataReaderQos q = DATAREADER_QOS_DEFAULT;
+  set_common(q, t, t.reader_depth);
+  return q;
+}
+
+}  // namespace ddmr::telemetry
