@@ -44,8 +44,7 @@ void print_state_line(const telemetry::RobotState& s) {
       "kp=%.4f ki=%.4f kd=%.4f v=%.4f omega=%.4f link=%s state=%s\n",
       s.robot_id().c_str(), static_cast<unsigned long long>(s.cycle()), s.t_s(), s.x_m(), s.y_m(),
       s.theta_rad(), s.e_m() * 1e3, s.e_theta_rad() * kDeg, s.kp(), s.ki(), s.kd(), s.v_m_s(),
-      s.omega_rad_s(), telemetry::to_string(s.link_health()),
-      telemetry::to_string(s.run_state()));
+      s.omega_rad_s(), telemetry::to_string(s.link_health()), telemetry::to_string(s.run_state()));
 }
 
 void print_event_line(const telemetry::Event& e) {
@@ -54,20 +53,20 @@ void print_event_line(const telemetry::Event& e) {
 }
 
 void print_stats_line(const telemetry::LoopStats& l) {
-  std::printf("stats robot=%s cycles=%llu overruns=%llu wake_p99_us=%.0f link_losses=%llu "
-              "link_state=%s board_boot=%08x count_epoch=%08x odometry_epoch=%u crc=%llu "
-              "gaps=%llu reconnects=%llu board_restarts=%llu link_error=\"%s\" "
-              "board=\"%s\"\n",
-              l.robot_id().c_str(), static_cast<unsigned long long>(l.cycles()),
-              static_cast<unsigned long long>(l.overruns()), l.wake_p99_us(),
-              static_cast<unsigned long long>(l.link_faults()),
-              telemetry::to_string(l.link_state()), l.board_boot_id(),
-              l.board_count_epoch(), l.odometry_epoch(),
-              static_cast<unsigned long long>(l.crc_errors()),
-              static_cast<unsigned long long>(l.sequence_gaps()),
-              static_cast<unsigned long long>(l.reconnects()),
-              static_cast<unsigned long long>(l.board_restarts()), l.link_error().c_str(),
-              l.link_event().c_str());
+  std::printf(
+      "stats robot=%s cycles=%llu overruns=%llu wake_p99_us=%.0f link_losses=%llu "
+      "link_state=%s board_boot=%08x count_epoch=%08x odometry_epoch=%u crc=%llu "
+      "gaps=%llu reconnects=%llu board_restarts=%llu link_error=\"%s\" "
+      "board=\"%s\"\n",
+      l.robot_id().c_str(), static_cast<unsigned long long>(l.cycles()),
+      static_cast<unsigned long long>(l.overruns()), l.wake_p99_us(),
+      static_cast<unsigned long long>(l.link_faults()), telemetry::to_string(l.link_state()),
+      l.board_boot_id(), l.board_count_epoch(), l.odometry_epoch(),
+      static_cast<unsigned long long>(l.crc_errors()),
+      static_cast<unsigned long long>(l.sequence_gaps()),
+      static_cast<unsigned long long>(l.reconnects()),
+      static_cast<unsigned long long>(l.board_restarts()), l.link_error().c_str(),
+      l.link_event().c_str());
 }
 
 void draw_live(const std::optional<telemetry::RobotState>& s,
@@ -110,14 +109,14 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
         static_cast<unsigned long long>(l->telemetry_drops()),
         static_cast<unsigned long long>(l->dds_drops()),
         static_cast<unsigned long long>(l->link_faults()));
-    std::printf("link       %s  board boot %08x  count epoch %08x  odometry epoch %u  crc %llu  "
-                "gaps %llu  reconnects %llu  restarts %llu\n",
-                telemetry::to_string(l->link_state()), l->board_boot_id(),
-                l->board_count_epoch(), l->odometry_epoch(),
-                static_cast<unsigned long long>(l->crc_errors()),
-                static_cast<unsigned long long>(l->sequence_gaps()),
-                static_cast<unsigned long long>(l->reconnects()),
-                static_cast<unsigned long long>(l->board_restarts()));
+    std::printf(
+        "link       %s  board boot %08x  count epoch %08x  odometry epoch %u  crc %llu  "
+        "gaps %llu  reconnects %llu  restarts %llu\n",
+        telemetry::to_string(l->link_state()), l->board_boot_id(), l->board_count_epoch(),
+        l->odometry_epoch(), static_cast<unsigned long long>(l->crc_errors()),
+        static_cast<unsigned long long>(l->sequence_gaps()),
+        static_cast<unsigned long long>(l->reconnects()),
+        static_cast<unsigned long long>(l->board_restarts()));
     if (l->link_error().c_str()[0] != '\0') {
       std::printf("           last error: %s\n", l->link_error().c_str());
     }
@@ -127,8 +126,7 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
   }
   std::printf("\nevents\n");
   for (const auto& e : events) {
-    std::printf("  #%-3u %-13s %s\n", e.number(), telemetry::to_string(e.kind()),
-                e.text().c_str());
+    std::printf("  #%-3u %-13s %s\n", e.number(), telemetry::to_string(e.kind()), e.text().c_str());
   }
   std::fflush(stdout);
 }

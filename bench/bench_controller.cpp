@@ -38,7 +38,8 @@ void report_allocations(benchmark::State& state, const ddmr::test::RtProbeCounts
 
 void BM_ControllerStep(benchmark::State& state) {
   Fixture& f = fixture();
-  ddmr::control::VariablePidController controller(f.scenario.controller.variable_pid);
+  ddmr::control::VariablePidController controller(
+      ddmr::control::variable_pid_config(f.scenario.controller));
   ddmr::estimation::OdometryEstimator estimator(f.scenario.robot, f.scenario.estimator);
   ddmr::loop::TrackingStep step(
       f.reference, controller, estimator,

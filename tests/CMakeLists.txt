@@ -31,6 +31,8 @@ ddmr_add_test(kinematics tracking_error_test ddmr_kinematics)
 ddmr_add_test(control pid_channel_test ddmr_control)
 ddmr_add_test(control variable_pid_controller_test ddmr_control)
 ddmr_add_test(control kanayama_controller_test ddmr_control)
+# A throw-away controller registered at run time, loaded, tuned and simulated.
+ddmr_add_test(control controller_registry_test ddmr_control ddmr_config ddmr_sim ddmr_tune)
 ddmr_add_test(plant realistic_plant_test ddmr_plant)
 ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
 ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
@@ -99,7 +101,9 @@ add_test(NAME hal.fault_matrix
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.fault_matrix PROPERTIES TIMEOUT 400 LABELS hal RUN_SERIAL TRUE)
 ddmr_add_test(hal serial_link_test ddmr_hal)
-ddmr_add_test(hal simulated_link_test ddmr_hal)
+ddmr_add_test(hal link_health_test ddmr_hal)
+ddmr_add_test(hal_sim simulated_link_test ddmr_hal_sim)
+ddmr_add_test(runtime hal_backends_test ddmr_runtime)
 
 # DDS telemetry.
 ddmr_add_test(telemetry ros2_cdr_test ddmr_telemetry)
@@ -109,6 +113,15 @@ add_test(NAME telemetry.dds_pubsub
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/dds_pubsub_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetry)
+ddmr_add_test(telemetry topics_test ddmr_telemetry)
+ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
+# docs/telemetry.md's topics table is the one lib/telemetry's table prints.
+add_executable(ddmr-topics-table tools/topics_table.cpp)
+target_link_libraries(ddmr-topics-table PRIVATE ddmr_telemetry ddmr_warnings)
+add_test(NAME telemetry.topics_doc
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/topics_doc_test.sh
+                 $<TARGET_FILE:ddmr-topics-table> ${PROJECT_SOURCE_DIR}/docs/telemetry.md)
+set_tests_properties(telemetry.topics_doc PROPERTIES LABELS telemetry)
 
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)

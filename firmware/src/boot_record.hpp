@@ -6,7 +6,7 @@
 // flags). The record lives in SRAM's .noinit section, which the C runtime does not clear: an
 // external (DTR), watchdog or JTAG reset leaves it as it was; a power loss leaves noise.
 // The encoder counters are in it, so the counts survive exactly when nothing moved.
-// Portable C++11 (also compiled by the host's unit test); the AVR glue is in main.cpp.
+// Portable C++11 (also compiled by the host's unit test); the AVR glue is in boot.{hpp,cpp}.
 
 #include <stdint.h>
 

@@ -39,8 +39,8 @@ TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
   ASSERT_EQ(s.trajectory.points.size(), 14u);
   EXPECT_EQ(s.trajectory.points[6], Eigen::Vector2d(1.2, 3.0));  // A7
   EXPECT_EQ(s.trajectory.points[12], s.trajectory.points[13]);   // A13 = A14
-  EXPECT_DOUBLE_EQ(s.controller.variable_pid.x.b1, 1550.0);
-  EXPECT_DOUBLE_EQ(s.controller.variable_pid.theta.c2, 144.0);
+  EXPECT_DOUBLE_EQ(s.controller.value("variable_pid.x.b1"), 1550.0);
+  EXPECT_DOUBLE_EQ(s.controller.value("variable_pid.theta.c2"), 144.0);
   EXPECT_DOUBLE_EQ(s.profile.limits.v_max_m_s, 0.3);
   EXPECT_EQ(s.plant, scenario::PlantKind::kIdeal);
   EXPECT_DOUBLE_EQ(s.control_rate_hz, 1000.0);
@@ -49,7 +49,7 @@ TEST(ScenarioLoader, PaperYamlHoldsTablesIAndII) {
 TEST(ScenarioLoader, DefaultsFillOptionalSections) {
   const scenario::Scenario s = parse_scenario(kMinimal, "min.yaml");
   EXPECT_EQ(s.controller.kind, "variable_pid");
-  EXPECT_DOUBLE_EQ(s.controller.variable_pid.y.a2, 100.0);
+  EXPECT_DOUBLE_EQ(s.controller.value("variable_pid.y.a2"), 100.0);
   EXPECT_EQ(s.trajectory.degree, 3);
 }
 

@@ -40,8 +40,8 @@ class Board {
     send(kMsgHello, p, pack_hello(h, p), seq_++);
   }
   void report(std::uint32_t t_us, std::int32_t left, std::int32_t right, std::uint16_t seq) {
-    SensorReportMsg r{t_us, left, right, 1'000'000, 0, kStatImuValid, 0,
-                      static_cast<std::uint16_t>(kBootId)};
+    SensorReportMsg r{t_us, left,          right, 1'000'000,
+                      0,    kStatImuValid, 0,     static_cast<std::uint16_t>(kBootId)};
     std::uint8_t p[kSensorReportBytes];
     send(kMsgSensorReport, p, pack_sensor_report(r, p), seq);
   }
@@ -99,8 +99,9 @@ TEST(SerialLink, HandshakesThenDeliversReportsWithWrapsUndone) {
   EXPECT_EQ(link.status(f3.host_receive_ns).state, LinkState::kActive);
   EXPECT_EQ(link.counters().frames_ok, 3u);
   EXPECT_EQ(link.counters().sequence_gaps, 2u);
-  EXPECT_EQ(link.health(f3.host_receive_ns), LinkHealth::kOk);
-  EXPECT_EQ(link.health(f3.host_receive_ns + 300'000'000), LinkHealth::kLost);
+  // The link's health is judged from this, by the control thread (link_health_test.cpp).
+  EXPECT_GE(f3.host_receive_ns, f2.host_receive_ns);
+  EXPECT_GT(f1.host_receive_ns, 0);
 }
 
 TEST(SerialLink, RefusesAnotherProtocolVersion) {

@@ -35,8 +35,8 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   const auto controller = control::make_controller(s.controller);
   estimation::OdometryEstimator estimator(s.robot, s.estimator);
   loop::TrackingStep tracking(reference, *controller, estimator,
-                              {s.robot.geometry, s.robot.wheel_speed_max_rad_s});
-  rt::SpscQueue<hal::SensorFrame> sensors(256);
+                              {s.robot.geometry, s.robot.wheel_speed_max_rad_s, {}});
+  rt::SpscQueue<SensorSample> sensors(256);
   rt::SpscQueue<hal::WheelCommand> commands(256);
   rt::SpscQueue<StateSample> telemetry(4096);
   ControlCycleConfig cc;
@@ -46,7 +46,9 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
 
   std::atomic<bool> done{false};
   std::thread feeder([&] {  // the I/O thread's side: frames in, commands and samples out
-    hal::SensorFrame f;
+    SensorSample sample_in;
+    hal::SensorFrame& f = sample_in.frame;
+    sample_in.truth.valid = true;  // as the simulated board's: the log path is exercised too
     hal::WheelCommand c;
     StateSample sample;
     std::int64_t counts = 0;
@@ -58,7 +60,8 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
       f.right_counts = counts + counts / 100;
       f.status = hal::kStatusImuValid;
       f.host_receive_ns = rt::monotonic_ns();
-      (void)sensors.try_push(f);
+      sample_in.truth.sequence = f.sequence;
+      (void)sensors.try_push(sample_in);
       while (commands.try_pop(c)) {
       }
       while (telemetry.try_pop(sample)) {

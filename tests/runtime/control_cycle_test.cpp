@@ -20,8 +20,8 @@ struct Fixture {
       trajectory::curve_from_control_points({{0, 0}, {0.5, 0}, {1, 0}}, 2), 0.2, 0.001);
   control::KanayamaController controller{{}};
   estimation::OdometryEstimator estimator{{{0.0475, 0.3}, 10.0, 40.0, 28000.0}, {-1.0}};
-  loop::TrackingStep tracking{reference, controller, estimator, {{0.0475, 0.3}, 10.0}};
-  rt::SpscQueue<hal::SensorFrame> sensors{16};
+  loop::TrackingStep tracking{reference, controller, estimator, {{0.0475, 0.3}, 10.0, {}}};
+  rt::SpscQueue<SensorSample> sensors{16};
   rt::SpscQueue<hal::WheelCommand> commands{16};
   rt::SpscQueue<StateSample> telemetry{16};
   ControlCycle cycle;
@@ -34,10 +34,10 @@ struct Fixture {
     return cycle({k, t0 + ms * kMs, t0 + ms * kMs, 10 * kMs});
   }
   void frame(std::int64_t received_ms, std::uint64_t mcu_us = 0) {
-    hal::SensorFrame f;
-    f.host_receive_ns = t0 + received_ms * kMs;
-    f.mcu_time_us = mcu_us;
-    (void)sensors.try_push(f);
+    SensorSample s;
+    s.frame.host_receive_ns = t0 + received_ms * kMs;
+    s.frame.mcu_time_us = mcu_us;
+    (void)sensors.try_push(s);
   }
   hal::WheelCommand last_command() {
     hal::WheelCommand c{};
@@ -60,6 +60,45 @@ TEST(ControlCycle, WaitsForTheFirstFrameThenTracks) {
   StateSample s;
   ASSERT_TRUE(f.telemetry.try_pop(s));
   EXPECT_EQ(s.link, hal::LinkHealth::kOk);
+}
+
+TEST(ControlCycle, TheGroundTruthBesideAFrameReachesTheLogOnlyAndOnlyForThatFrame) {
+  Fixture f;
+  SensorSample in;
+  in.frame.sequence = 4;
+  in.frame.host_receive_ns = f.t0;
+  in.truth.valid = true;
+  in.truth.sequence = 4;
+  in.truth.pose = {0.02, -0.01, 0.05};
+  in.truth.wheels = {1.0, 2.0};
+  ASSERT_TRUE(f.sensors.try_push(in));
+  EXPECT_TRUE(f.at(0, 0));
+  const hal::WheelCommand with_truth = f.last_command();
+  StateSample s;
+  ASSERT_TRUE(f.telemetry.pop_latest(s));
+  EXPECT_TRUE(s.has_truth);
+  EXPECT_EQ(s.record.truth.x_m, 0.02);
+  EXPECT_EQ(s.record.truth.y_m, -0.01);
+  EXPECT_EQ(s.record.wheel_measured.left_rad_s, 1.0);
+  // The controller steered from the frame, not from the truth: the same command without it.
+  Fixture g;
+  in.truth = {};
+  ASSERT_TRUE(g.sensors.try_push(in));
+  EXPECT_TRUE(g.at(0, 0));
+  const hal::WheelCommand without = g.last_command();
+  EXPECT_EQ(with_truth.left_rad_s, without.left_rad_s);
+  EXPECT_EQ(with_truth.right_rad_s, without.right_rad_s);
+  ASSERT_TRUE(g.telemetry.pop_latest(s));
+  EXPECT_FALSE(s.has_truth);
+  EXPECT_EQ(s.record.truth.x_m, s.record.estimate.x_m);  // the log falls back to the estimate
+  // A truth of another frame is not this frame's.
+  Fixture h;
+  in.truth.valid = true;
+  in.truth.sequence = 3;
+  ASSERT_TRUE(h.sensors.try_push(in));
+  EXPECT_TRUE(h.at(0, 0));
+  ASSERT_TRUE(h.telemetry.pop_latest(s));
+  EXPECT_FALSE(s.has_truth);
 }
 
 TEST(ControlCycle, NoFirstFrameIsAFault) {
@@ -99,7 +138,7 @@ TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesKeepingTheMotionMadeMeanwh
   back.host_receive_ns = f.t0 + 1005 * kMs;
   back.mcu_time_us = 1'005'000;
   back.left_counts = back.right_counts = 9382;
-  ASSERT_TRUE(f.sensors.try_push(back));
+  ASSERT_TRUE(f.sensors.try_push({back, {}}));
   EXPECT_TRUE(f.at(4, 1010));
   EXPECT_EQ(f.cycle.state(), RunState::kTracking);
   // The reference clock paused: it ran at most the loss threshold past the last frame.
@@ -119,7 +158,7 @@ TEST(ControlCycle, ABreakInTheBoardsCountsIsAFaultNeverARecovery) {
   hal::SensorFrame back;  // the board lost power: a new odometry epoch
   back.host_receive_ns = f.t0 + 1005 * kMs;
   back.odometry_epoch = 1;
-  ASSERT_TRUE(f.sensors.try_push(back));
+  ASSERT_TRUE(f.sensors.try_push({back, {}}));
   EXPECT_FALSE(f.at(2, 1010));
   EXPECT_EQ(f.cycle.state(), RunState::kFault);
   EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
@@ -134,7 +173,7 @@ TEST(ControlCycle, ABreakWhileTrackingStopsAtOnce) {
   hal::SensorFrame next;
   next.host_receive_ns = f.t0 + 10 * kMs;
   next.odometry_epoch = 3;
-  ASSERT_TRUE(f.sensors.try_push(next));
+  ASSERT_TRUE(f.sensors.try_push({next, {}}));
   EXPECT_FALSE(f.at(1, 10));
   EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
 }

@@ -16,9 +16,13 @@ TEST(IoWorker, MovesFramesInAndCommandsOutThenZeroes) {
   for (std::uint32_t i = 1; i <= 3; ++i) {
     hal::SensorFrame f;
     f.sequence = i;
-    link.push_frame(f);
+    hal::GroundTruth truth;  // the second frame comes with a simulated board's truth
+    truth.valid = i == 2;
+    truth.sequence = i;
+    truth.pose.x_m = 0.5;
+    link.push_frame(f, truth);
   }
-  rt::SpscQueue<hal::SensorFrame> sensors(8);
+  rt::SpscQueue<SensorSample> sensors(8);
   rt::SpscQueue<hal::WheelCommand> commands(8);
   hal::WheelCommand c;
   c.sequence = 7;
@@ -35,13 +39,21 @@ TEST(IoWorker, MovesFramesInAndCommandsOutThenZeroes) {
   stop = true;
   t.join();
 
-  hal::SensorFrame f;
+  SensorSample sample;
   std::vector<std::uint32_t> seen;
-  while (sensors.try_pop(f)) {
-    seen.push_back(f.sequence);
-    EXPECT_GT(f.host_receive_ns, 0);
+  std::vector<bool> with_truth;
+  while (sensors.try_pop(sample)) {
+    seen.push_back(sample.frame.sequence);
+    EXPECT_GT(sample.frame.host_receive_ns, 0);
+    with_truth.push_back(sample.truth.valid);
+    if (sample.truth.valid) {
+      EXPECT_EQ(sample.truth.sequence, sample.frame.sequence);
+      EXPECT_EQ(sample.truth.pose.x_m, 0.5);
+    }
   }
   EXPECT_EQ(seen, (std::vector<std::uint32_t>{1, 2, 3}));
+  // The truth travels beside its own frame only, never left over onto the next.
+  EXPECT_EQ(with_truth, (std::vector<bool>{false, true, false}));
   ASSERT_EQ(link.commands().size(), 2u);
   EXPECT_EQ(link.commands()[0].left_rad_s, 1.5);
   EXPECT_EQ(link.commands()[1].left_rad_s, 0.0);  // the final zero

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "ddmr/config/scenario_loader.hpp"
+#include "ddmr/control/controller_registry.hpp"
 
 namespace ddmr::sim {
 namespace {
@@ -40,10 +41,11 @@ struct Convergence {
   double final_m = 0.0;
 };
 
-Convergence from_offset(const std::string& controller, control::SignConvention sign) {
+/// `sign`: controller.sign, "stable" or "paper_literal".
+Convergence from_offset(const std::string& controller, const std::string& sign) {
   Scenario s = paper();
   s.controller.kind = controller;
-  s.controller.variable_pid.sign = sign;
+  s.controller.choose("sign", sign);
   s.sim.initial_offset = {0.0, 0.1, 10.0 * kDeg};  // 0.1 m to the left, 10 deg
   Convergence c;
   double duration = 0.0;
@@ -66,14 +68,14 @@ Convergence from_offset(const std::string& controller, control::SignConvention s
 }
 
 TEST(Simulation, VariablePidConvergesFromAnOffset) {
-  const Convergence c = from_offset("variable_pid", control::SignConvention::kStable);
+  const Convergence c = from_offset("variable_pid", "stable");
   EXPECT_LT(c.e_max_m, 0.11);     // never much worse than the 0.1 m start
   EXPECT_LT(c.tail_max_m, 1e-4);  // and gone well before the end
   EXPECT_LT(c.final_m, 1e-4);
 }
 
 TEST(Simulation, KanayamaConvergesFromAnOffset) {
-  const Convergence c = from_offset("kanayama", control::SignConvention::kStable);
+  const Convergence c = from_offset("kanayama", "stable");
   EXPECT_LT(c.e_max_m, 0.11);
   EXPECT_LT(c.tail_max_m, 1e-3);
   EXPECT_LT(c.final_m, 1e-3);
@@ -82,7 +84,7 @@ TEST(Simulation, KanayamaConvergesFromAnOffset) {
 // The paper's u = [V_d - V_G, theta-dot_d - theta-dot] read literally puts +K on the
 // error's own derivative: the same offset grows instead of shrinking.
 TEST(Simulation, PaperLiteralSignDiverges) {
-  const Convergence c = from_offset("variable_pid", control::SignConvention::kPaperLiteral);
+  const Convergence c = from_offset("variable_pid", "paper_literal");
   EXPECT_GT(c.e_max_m, 1.0);  // ten times the initial offset
 }
 
@@ -99,6 +101,20 @@ TEST(Simulation, RealisticPlantRunsRepeatForASeed) {
   const RunSummary c = run_simulation(s).summary;
   EXPECT_NE(a.e_max_m, c.e_max_m);
   EXPECT_EQ(a.plant, "realistic");
+}
+
+// The lead is the tracking step's (Scenario::tracking), whichever controller runs.
+TEST(Simulation, FeedforwardLeadShapesTheReferenceOfEveryController) {
+  for (const std::string controller : {"kanayama", "feedforward"}) {
+    Scenario s = paper();
+    s.plant = PlantKind::kRealistic;
+    s.control_rate_hz = 100.0;
+    s.controller.kind = controller;
+    const RunSummary without = run_simulation(s).summary;
+    s.tracking.feedforward_lead_s = 0.05;
+    const RunSummary with = run_simulation(s).summary;
+    EXPECT_NE(without.e_max_m, with.e_max_m) << controller;
+  }
 }
 
 TEST(Simulation, EveryControllerPlantAndProfileGivesFiniteResults) {

@@ -59,7 +59,9 @@ echo "ok: $(cat "$work/silent.txt")"
 sleep 1
 kill -STOP $stalled
 sed -e "s/^run:$/telemetry:\n  domain_id: $domain\n  state_rate_hz: 1000\n  ros2_compat: true\nrun:/" \
-    -e 's/^  rate_hz: 100$/  rate_hz: 1000/' "$src/config/sim.yaml" >"$work/stall.yaml"
+    -e 's/^control_rate_hz: 100$/control_rate_hz: 1000/' "$src/config/sim.yaml" >"$work/stall.yaml"
+grep -q '^control_rate_hz: 1000$' "$work/stall.yaml" && grep -q '^  state_rate_hz: 1000$' "$work/stall.yaml" ||
+  fail "config/sim.yaml changed shape: cannot set 1 kHz control and telemetry in $work/stall.yaml"
 "$ddmr" run --config "$work/stall.yaml" --quiet >"$work/run.txt" 2>&1 & run=$!
 sleep 11
 kill -INT $run

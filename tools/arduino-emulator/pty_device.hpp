@@ -12,7 +12,9 @@
 #include <stdlib.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 namespace ddmr::tools {
@@ -29,7 +31,7 @@ class PtyDevice {
   bool create(const std::string& link, const char* who) {
     master_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (master_ < 0 || grantpt(master_) != 0 || unlockpt(master_) != 0) {
-      std::fprintf(stderr, "%s: posix_openpt: %m\n", who);
+      std::fprintf(stderr, "%s: posix_openpt: %s\n", who, std::strerror(errno));
       return false;
     }
     const char* name = ptsname(master_);
@@ -41,7 +43,7 @@ class PtyDevice {
     }
     unlink(link.c_str());
     if (symlink(name, link.c_str()) != 0) {
-      std::fprintf(stderr, "%s: symlink %s: %m\n", who, link.c_str());
+      std::fprintf(stderr, "%s: symlink %s: %s\n", who, link.c_str(), std::strerror(errno));
       return false;
     }
     link_ = link;

@@ -1,13 +1,16 @@
 #include "ddmr/config/scenario_loader.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <vector>
 
+#include "ddmr/control/controller_registry.hpp"
 #include "yaml_map_reader.hpp"
 
 namespace ddmr::config {
@@ -164,65 +167,68 @@ void read_profile(YamlMapReader r, scenario::ProfileConfig& p) {
   r.finish();
 }
 
-void read_schedule(YamlMapReader r, control::GainSchedule& g) {
-  g.a1 = r.number("a1", g.a1, kNonNegative);
-  g.a2 = r.number("a2", g.a2, kNonNegative);
-  g.b1 = r.number("b1", g.b1, kNonNegative);
-  g.b2 = r.number("b2", g.b2, kNonNegative);
-  g.c1 = r.number("c1", g.c1, kNonNegative);
-  g.c2 = r.number("c2", g.c2, kNonNegative);
+/// The keys below `controller` that the registered controllers declare, as a tree: each
+/// node a YAML mapping, each leaf a parameter. Children in the order of first declaration
+/// (registry order, then each descriptor's), which is the order they are read in.
+struct ParameterNode {
+  std::string name;
+  const control::ControllerParameter* leaf = nullptr;
+  std::vector<ParameterNode> children;
+};
+
+ParameterNode controller_parameter_tree() {
+  ParameterNode root;
+  for (const auto& d : control::controllers()) {
+    for (const auto& p : d.parameters) {
+      ParameterNode* at = &root;
+      for (std::size_t begin = 0;;) {
+        const std::size_t dot = p.key.find('.', begin);
+        const std::string part = p.key.substr(begin, dot == std::string::npos ? dot : dot - begin);
+        auto it = std::find_if(at->children.begin(), at->children.end(),
+                               [&](const ParameterNode& n) { return n.name == part; });
+        if (it == at->children.end()) {
+          at->children.push_back({part, nullptr, {}});
+          it = std::prev(at->children.end());
+        }
+        at = &*it;
+        if (dot == std::string::npos) {
+          break;
+        }
+        begin = dot + 1;
+      }
+      if (at->leaf == nullptr) {  // a shared key (controller.sign) is read once
+        at->leaf = &p;
+      }
+    }
+  }
+  return root;
+}
+
+/// Reads the mapping `r` as `node` describes it into `c`, each value defaulting to the one
+/// `c` has, and rejects any other key.
+void read_parameters(YamlMapReader r, const ParameterNode& node, control::ControllerConfig& c) {
+  for (const auto& child : node.children) {
+    if (child.leaf == nullptr) {
+      read_parameters(r.map(child.name, true), child, c);
+      continue;
+    }
+    const control::ControllerParameter& p = *child.leaf;
+    if (p.choices.empty()) {
+      c.set(p.key, r.number(child.name, c.value(p.key),
+                            {p.range.min, p.range.max, p.range.min_exclusive}));
+    } else {
+      c.choose(p.key, r.choice(child.name, c.choice(p.key), p.choices));
+    }
+  }
   r.finish();
 }
 
-void read_limits(YamlMapReader r, control::PidChannelLimits& l) {
-  l.output_limit = r.number("output_limit", l.output_limit, kPositive);
-  l.integral_limit = r.number("integral_limit", l.integral_limit, kNonNegative);
-  l.anti_windup_time_s = r.number("anti_windup_time_s", l.anti_windup_time_s, kNonNegative);
-  l.derivative_filter_tau_s =
-      r.number("derivative_filter_tau_s", l.derivative_filter_tau_s, kNonNegative);
-  r.finish();
-}
-
-void read_gains(YamlMapReader r, control::PidGains& g) {
-  g.kp = r.number("kp", g.kp, kNonNegative);
-  g.ki = r.number("ki", g.ki, kNonNegative);
-  g.kd = r.number("kd", g.kd, kNonNegative);
-  r.finish();
-}
-
-void read_controller(YamlMapReader r, control::ControllerConfig& c) {
+/// controller: kind, the tracking step's feed-forward lead, and every registered
+/// controller's parameters (each controller's descriptor lists its keys: lib/control).
+void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::TrackingOptions& t) {
   c.kind = r.choice("kind", "variable_pid", control::controller_kinds());
-  const std::string sign = r.choice("sign", "stable", {"stable", "paper_literal"});
-  c.variable_pid.sign = sign == "paper_literal" ? control::SignConvention::kPaperLiteral
-                                                : control::SignConvention::kStable;
-  c.feedforward_lead_s = r.number("feedforward_lead_s", c.feedforward_lead_s, {0.0, 1.0});
-  {
-    YamlMapReader v = r.map("variable_pid", true);
-    read_schedule(v.map("x", true), c.variable_pid.x);
-    read_schedule(v.map("y", true), c.variable_pid.y);
-    read_schedule(v.map("theta", true), c.variable_pid.theta);
-    read_limits(v.map("x_limits", true), c.variable_pid.x_limits);
-    read_limits(v.map("y_limits", true), c.variable_pid.y_limits);
-    read_limits(v.map("theta_limits", true), c.variable_pid.theta_limits);
-    c.variable_pid.omega_correction_limit_rad_s = v.number(
-        "omega_correction_limit_rad_s", c.variable_pid.omega_correction_limit_rad_s, kPositive);
-    v.finish();
-  }
-  {
-    YamlMapReader f = r.map("fixed_pid", true);
-    read_gains(f.map("x", true), c.fixed_x);
-    read_gains(f.map("y", true), c.fixed_y);
-    read_gains(f.map("theta", true), c.fixed_theta);
-    f.finish();
-  }
-  {
-    YamlMapReader k = r.map("kanayama", true);
-    c.kanayama.kx_1_s = k.number("kx_1_s", c.kanayama.kx_1_s, kNonNegative);
-    c.kanayama.ky_1_m2 = k.number("ky_1_m2", c.kanayama.ky_1_m2, kNonNegative);
-    c.kanayama.ktheta_1_m = k.number("ktheta_1_m", c.kanayama.ktheta_1_m, kNonNegative);
-    k.finish();
-  }
-  r.finish();
+  t.feedforward_lead_s = r.number("feedforward_lead_s", t.feedforward_lead_s, {0.0, 1.0});
+  read_parameters(std::move(r), controller_parameter_tree(), c);
 }
 
 void read_plant(YamlMapReader r, scenario::Scenario& s) {
@@ -304,9 +310,12 @@ void read_run(YamlMapReader r, scenario::RunConfig& c) {
 }
 
 void read_hal(YamlMapReader r, scenario::HalConfig& c) {
-  const std::string backend = r.choice("backend", "simulated", {"simulated", "serial"});
-  c.backend =
-      backend == "serial" ? scenario::HalConfig::Backend::kSerial : scenario::HalConfig::Backend::kSimulated;
+  // The names are the schema's list, the one the runtime's backend registry is checked
+  // against at compile time.
+  const std::vector<std::string> backends(scenario::HalConfig::kBackends.begin(),
+                                          scenario::HalConfig::kBackends.end());
+  c.backend = r.choice("backend", std::string(scenario::HalConfig::kSimulated), backends);
+  const bool serial = c.backend == scenario::HalConfig::kSerial;
   {
     YamlMapReader s = r.map("simulated", true);
     c.report_rate_hz = s.number("report_rate_hz", c.report_rate_hz, {1.0, 10000.0});
@@ -314,9 +323,9 @@ void read_hal(YamlMapReader r, scenario::HalConfig& c) {
     s.finish();
   }
   {
-    YamlMapReader s = r.map("serial", c.backend != scenario::HalConfig::Backend::kSerial);
-    if (c.backend == scenario::HalConfig::Backend::kSerial || s.has("device")) {
-      const YAML::Node n = s.node("device", c.backend != scenario::HalConfig::Backend::kSerial);
+    YamlMapReader s = r.map("serial", !serial);
+    if (serial || s.has("device")) {
+      const YAML::Node n = s.node("device", !serial);
       if (n.IsDefined()) {
         if (!n.IsScalar() || n.Scalar().empty()) {
           s.fail(n, s.key_path("device"), "expected the path of the serial port");
@@ -436,7 +445,7 @@ void check_link_timing(const YAML::Node& root, const scenario::Scenario& s, cons
                                   " s): the link would be lost before it is ever degraded");
   }
   // Only the selected backend's section is used, so only its timing is checked.
-  const bool serial = s.hal.backend == scenario::HalConfig::Backend::kSerial;
+  const bool serial = s.hal.backend == scenario::HalConfig::kSerial;
   const double rate_hz = serial ? s.hal.serial_report_rate_hz : s.hal.report_rate_hz;
   const std::vector<std::string> rate{"hal", serial ? "serial" : "simulated", "report_rate_hz"};
   // The host judges the link by the age of the newest report: reports further apart than
@@ -480,7 +489,7 @@ scenario::Scenario parse_scenario(const std::string& yaml_text, const std::strin
     read_robot(top.map("robot", false), s.robot);
     read_trajectory(top.map("trajectory", false), s.trajectory);
     read_profile(top.map("profile", true), s.profile);
-    read_controller(top.map("controller", true), s.controller);
+    read_controller(top.map("controller", true), s.controller, s.tracking);
     read_plant(top.map("plant", true), s);
     read_estimator(top.map("estimator", true), s);
     read_sim(top.map("sim", true), s.sim);

@@ -7,6 +7,20 @@
 #include "ddmr/config/config_error.hpp"
 
 namespace ddmr::config {
+namespace {
+
+/// node[a][b]...[z] = value for the dotted path "a.b...z" (any depth: each descriptor's
+/// parameters decide theirs).
+void set_at(YAML::Node node, const std::string& path, double value) {
+  const auto dot = path.find('.');
+  if (dot == std::string::npos) {
+    node[path] = value;
+  } else {
+    set_at(node[path.substr(0, dot)], path.substr(dot + 1), value);
+  }
+}
+
+}  // namespace
 
 std::string tuned_config_yaml(const std::string& source_path, const std::string& kind,
                               const std::vector<std::pair<std::string, double>>& values,
@@ -21,12 +35,7 @@ std::string tuned_config_yaml(const std::string& source_path, const std::string&
   root["controller"]["kind"] = kind;
   YAML::Node section = root["controller"][kind];
   for (const auto& [key, value] : values) {
-    const auto dot = key.find('.');
-    if (dot == std::string::npos) {
-      section[key] = value;
-    } else {
-      section[key.substr(0, dot)][key.substr(dot + 1)] = value;
-    }
+    set_at(section, key, value);
   }
   root["plant"]["kind"] = plant_kind;
   root["control_rate_hz"] = rate_hz;

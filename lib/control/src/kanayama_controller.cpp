@@ -1,6 +1,9 @@
 #include "ddmr/control/kanayama_controller.hpp"
 
 #include <cmath>
+#include <memory>
+
+#include "ddmr/control/parameter_table.hpp"
 
 namespace ddmr::control {
 
@@ -13,6 +16,22 @@ ControllerOutput KanayamaController::step(const ControllerInput& in) noexcept {
       in.desired_twist.omega_rad_s +
       vr * (config_.ky_1_m2 * out.error.y_m + config_.ktheta_1_m * std::sin(out.error.theta_rad));
   return out;
+}
+
+ControllerDescriptor kanayama_descriptor() {
+  static const ParameterTable<KanayamaConfig> table = [] {
+    ParameterTable<KanayamaConfig> t;
+    t.number("kanayama.kx_1_s", [](KanayamaConfig& c) -> double& { return c.kx_1_s; }, kNonNegative,
+             {0.1, 100.0});
+    t.number("kanayama.ky_1_m2", [](KanayamaConfig& c) -> double& { return c.ky_1_m2; },
+             kNonNegative, {0.1, 1e4});
+    t.number("kanayama.ktheta_1_m", [](KanayamaConfig& c) -> double& { return c.ktheta_1_m; },
+             kNonNegative, {0.1, 500.0});
+    return t;
+  }();
+  return {"kanayama", table.parameters(), [](const ControllerConfig& config) {
+            return std::make_unique<KanayamaController>(table.build(config));
+          }};
 }
 
 }  // namespace ddmr::control

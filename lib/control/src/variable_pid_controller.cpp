@@ -1,6 +1,12 @@
 #include "ddmr/control/variable_pid_controller.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "ddmr/control/parameter_table.hpp"
+#include "ddmr/control/pid_shared_parameters.hpp"
 
 namespace ddmr::control {
 
@@ -34,6 +40,54 @@ ControllerOutput VariablePidController::step(const ControllerInput& in) noexcept
   out.command.v_m_s = in.desired_twist.v_m_s + sign * e_v;
   out.command.omega_rad_s = in.desired_twist.omega_rad_s + sign * e_theta;
   return out;
+}
+
+namespace {
+
+const ParameterTable<VariablePidConfig>& parameter_table() {
+  static const ParameterTable<VariablePidConfig> table = [] {
+    ParameterTable<VariablePidConfig> t;
+    const auto self = [](VariablePidConfig& c) -> VariablePidConfig& { return c; };
+    add_sign_parameter(t, self);
+    // Eq. 14's coefficients of each channel, with the bounds `ddmr tune` searches (the order
+    // of the search: docs/tuning.md's tables).
+    const std::pair<const char*, GainSchedule VariablePidConfig::*> channels[] = {
+        {"x", &VariablePidConfig::x},
+        {"y", &VariablePidConfig::y},
+        {"theta", &VariablePidConfig::theta}};
+    struct Coefficient {
+      const char* key;
+      double GainSchedule::*member;
+      TuneRange tune;
+    };
+    const Coefficient coefficients[] = {
+        {"a1", &GainSchedule::a1, {0.01, 200.0}},  {"a2", &GainSchedule::a2, {1e-3, 1e4}},
+        {"b1", &GainSchedule::b1, {1e-3, 5000.0}}, {"b2", &GainSchedule::b2, {1e-4, 1e4}},
+        {"c1", &GainSchedule::c1, {1e-4, 50.0}},   {"c2", &GainSchedule::c2, {1e-3, 1e3}}};
+    for (const auto& [channel, schedule] : channels) {
+      for (const Coefficient& k : coefficients) {
+        t.number(
+            std::string("variable_pid.") + channel + "." + k.key,
+            [schedule, m = k.member](VariablePidConfig& c) -> double& { return (c.*schedule).*m; },
+            kNonNegative, k.tune);
+      }
+    }
+    add_limit_parameters(t, self);
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+VariablePidConfig variable_pid_config(const ControllerConfig& config) {
+  return parameter_table().build(config);
+}
+
+ControllerDescriptor variable_pid_descriptor() {
+  return {"variable_pid", parameter_table().parameters(), [](const ControllerConfig& config) {
+            return std::make_unique<VariablePidController>(variable_pid_config(config));
+          }};
 }
 
 }  // namespace ddmr::control

@@ -19,7 +19,8 @@ std::int32_t to_mrad(double rad_s) {
 protocol::HostSessionConfig session_config(const SerialLinkConfig& c) {
   protocol::HostSessionConfig s = c.session;
   if (c.require_imu) {
-    s.required_capabilities = static_cast<std::uint16_t>(s.required_capabilities | protocol::kCapImu);
+    s.required_capabilities =
+        static_cast<std::uint16_t>(s.required_capabilities | protocol::kCapImu);
   }
   return s;
 }
@@ -197,11 +198,6 @@ bool SerialLink::write_command(const WheelCommand& command) {
   return true;
 }
 
-LinkHealth SerialLink::health(std::int64_t now_ns) const noexcept {
-  return health_from_last_frame(last_report_ns_.load(std::memory_order_relaxed), now_ns,
-                                config_.health);
-}
-
 LinkCounters SerialLink::counters() const noexcept {
   LinkCounters c;
   c.frames_ok = frames_ok_.load(std::memory_order_relaxed);
@@ -221,7 +217,6 @@ LinkCounters SerialLink::counters() const noexcept {
 LinkStatus SerialLink::status(std::int64_t now_ns) const noexcept {
   LinkStatus s;
   s.taken_ns = now_ns;
-  s.health = health(now_ns);
   s.counters = counters();
   if (!port_.is_open()) {
     s.state = LinkState::kConnecting;

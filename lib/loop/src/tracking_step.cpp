@@ -26,10 +26,11 @@ TrackingResult TrackingStep::step(double t_s, double dt_s,
   r.finished = t_s >= reference_.duration_s();
   control::ControllerInput in;
   in.desired = {r.reference.x_m, r.reference.y_m, r.reference.theta_rad};
-  if (config_.feedforward_lead_s > 0.0) {
+  if (config_.options.feedforward_lead_s > 0.0) {
     // Feed forward the twist the reference will have one actuator delay from now, so that
     // the lagging wheels reach it on time; the pose error is still taken now.
-    const trajectory::ReferenceSample ahead = reference_.sample(t_s + config_.feedforward_lead_s);
+    const trajectory::ReferenceSample ahead =
+        reference_.sample(t_s + config_.options.feedforward_lead_s);
     in.desired_twist = {ahead.v_m_s, ahead.omega_rad_s};
   } else {
     in.desired_twist = {r.reference.v_m_s, r.reference.omega_rad_s};

@@ -22,7 +22,7 @@ double ControlCycle::command_scale(std::int64_t age_ns, const ControlCycleConfig
          static_cast<double>(zero_at - c.link.degraded_after_ns);
 }
 
-ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
+ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<SensorSample>& sensors,
                            rt::SpscQueue<hal::WheelCommand>& commands,
                            rt::SpscQueue<StateSample>& telemetry,
                            const ControlCycleConfig& config) noexcept
@@ -71,7 +71,8 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (info.index == 0) {
     first_cycle_ns_ = now;
   }
-  const bool fresh = sensors_.pop_latest(frame_) > 0;
+  const bool fresh = sensors_.pop_latest(sample_) > 0;
+  const hal::SensorFrame& frame = sample_.frame;
   have_frame_ = have_frame_ || fresh;
 
   if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
@@ -87,11 +88,11 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
       }
       return true;
     }
-    tracking_.start(config_.initial_pose, to_input(frame_));
+    tracking_.start(config_.initial_pose, to_input(frame));
     start_ns_ = now;
-    odometry_epoch_ = frame_.odometry_epoch;
+    odometry_epoch_ = frame.odometry_epoch;
     state_.store(RunState::kTracking, std::memory_order_release);
-  } else if (fresh && frame_.odometry_epoch != odometry_epoch_) {
+  } else if (fresh && frame.odometry_epoch != odometry_epoch_) {
     // The board's counts broke: the robot moved while nothing counted. Never steer from a
     // pose that is no longer known; stop and say so.
     estimate_lost_at_s_.store(t_s_.load(std::memory_order_relaxed), std::memory_order_relaxed);
@@ -102,7 +103,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     finish(RunState::kFault, Fault::kLinkRefused, now);
     return false;
   }
-  if (fresh && (frame_.status & hal::kStatusMotorFault) != 0) {
+  if (fresh && (frame.status & hal::kStatusMotorFault) != 0) {
     finish(RunState::kFault, Fault::kMotorFault, now);
     return false;
   }
@@ -116,7 +117,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     finish(RunState::kDone, Fault::kNone, now);
     return false;
   }
-  const hal::LinkHealth link = hal::classify_link(now - frame_.host_receive_ns, config_.link);
+  const hal::LinkHealth link = hal::link_health(now - frame.host_receive_ns, config_.link);
   if (state_.load(std::memory_order_relaxed) == RunState::kTracking &&
       link == hal::LinkHealth::kLost) {
     link_faults_.store(link_faults_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
@@ -150,9 +151,9 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   const double t = static_cast<double>(now - start_ns_ - paused_ns_) * 1e-9;
   const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
   t_s_.store(t, std::memory_order_relaxed);
-  const std::int64_t age_ns = now - frame_.host_receive_ns;
+  const std::int64_t age_ns = now - frame.host_receive_ns;
   const double age = static_cast<double>(age_ns) * 1e-9;
-  loop::TrackingResult r = tracking_.step(t, dt, to_input(frame_), nullptr, age);
+  loop::TrackingResult r = tracking_.step(t, dt, to_input(frame), nullptr, age);
   const double scale = command_scale(age_ns, config_);
   if (scale < 1.0) {
     r.wheel_command.left_rad_s *= scale;
@@ -164,13 +165,16 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
 
   StateSample sample;
   sample.cycle = info.index;
-  sample.record =
-      runlog::make_record(t, r, frame_.has_truth ? frame_.truth : r.estimate.pose,
-                       frame_.has_truth ? frame_.truth_wheels : r.estimate.wheel_speeds);
+  // The ground truth, when the backend has one for this very frame, goes to the log only;
+  // without it the log's "true" columns are the estimate (as `ddmr sim` has no other).
+  const hal::GroundTruth& truth = sample_.truth;
+  const bool has_truth = truth.valid && truth.sequence == frame.sequence;
+  sample.record = runlog::make_record(t, r, has_truth ? truth.pose : r.estimate.pose,
+                                      has_truth ? truth.wheels : r.estimate.wheel_speeds);
   sample.saturated = r.saturated;
-  sample.has_truth = frame_.has_truth;
+  sample.has_truth = has_truth;
   sample.link = link;
-  sample.sensor_sequence = frame_.sequence;
+  sample.sensor_sequence = frame.sequence;
   sample.run_state = static_cast<std::uint8_t>(RunState::kTracking);
   last_sample_ = sample;
   (void)telemetry_.try_push(sample);

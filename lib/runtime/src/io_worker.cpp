@@ -25,9 +25,13 @@ void IoWorker::publish_status(bool force) {
   if (status_ == nullptr) {
     return;
   }
-  const bool changed = s.state != last_status_.state || s.health != last_status_.health ||
+  // What says why a link is held or a run stopped goes out at once; counters can wait for
+  // the period.
+  const bool changed = s.state != last_status_.state || s.boot_id != last_status_.boot_id ||
+                       s.odometry_epoch != last_status_.odometry_epoch ||
                        std::strcmp(s.last_error, last_status_.last_error) != 0 ||
-                       std::strcmp(s.last_event, last_status_.last_event) != 0;
+                       std::strcmp(s.last_event, last_status_.last_event) != 0 ||
+                       std::strcmp(s.odometry_break, last_status_.odometry_break) != 0;
   if (force || changed || now >= next_status_ns_) {
     (void)status_->try_push(s);  // a full queue is counted in its drops
     last_status_ = s;
@@ -37,12 +41,17 @@ void IoWorker::publish_status(bool force) {
 
 void IoWorker::run(const std::atomic<bool>& stop) {
   constexpr std::int64_t kReadTimeoutNs = 500'000;  // keeps command latency under 0.5 ms
-  hal::SensorFrame frame;
+  SensorSample sample;
   publish_status(true);
   while (!stop.load(std::memory_order_acquire)) {
-    if (link_.read_sensor(frame, kReadTimeoutNs)) {
+    if (link_.read_sensor(sample.frame, kReadTimeoutNs)) {
+      sample.truth = {};
+      (void)link_.read_ground_truth(sample.truth);  // a real board leaves it invalid
+      // The status first: what this frame reveals (a break in the board's counts) is then
+      // on its way to telemetry before the control thread can act on it and end the run.
+      publish_status(false);
       frames_.fetch_add(1, std::memory_order_relaxed);
-      (void)sensors_.try_push(frame);  // a full queue is counted in its drops
+      (void)sensors_.try_push(sample);  // a full queue is counted in its drops
     }
     send_pending();
     publish_status(false);

@@ -6,48 +6,18 @@
 
 #include "ddmr/control/controller_factory.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
-#include "ddmr/hal/serial_link.hpp"
-#include "ddmr/hal/simulated_link.hpp"
 #include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/process_setup.hpp"
 #include "ddmr/rt/rt_thread.hpp"
+#include "ddmr/runtime/hal_backends.hpp"
 #include "ddmr/runtime/io_worker.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
 #include "ddmr/scenario/control_stack.hpp"
 #include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::runtime {
-namespace {
-
-std::unique_ptr<hal::RobotLink> make_link(const scenario::Scenario& s, const kinematics::Pose2& start) {
-  const hal::LinkHealthThresholds health{static_cast<std::int64_t>(s.run.link_degraded_s * 1e9),
-                                         static_cast<std::int64_t>(s.run.link_timeout_s * 1e9)};
-  if (s.hal.backend == scenario::HalConfig::Backend::kSerial) {
-    hal::SerialLinkConfig c;
-    c.device = s.hal.device;
-    c.baud = s.hal.baud;
-    c.hello_timeout_ns = static_cast<std::int64_t>(s.hal.hello_timeout_s * 1e9);
-    c.health = health;
-    // What the board's HELLO must say for this configuration.
-    c.session.expected_counts_per_rev =
-        static_cast<std::uint32_t>(std::llround(s.robot.encoder_counts_per_rev));
-    c.session.expected_report_rate_hz = static_cast<std::uint16_t>(s.hal.serial_report_rate_hz);
-    c.require_imu = s.estimator.yaw_fusion_time_constant_s >= 0.0;
-    return std::make_unique<hal::SerialLink>(c);
-  }
-  hal::SimulatedLinkConfig c;
-  c.robot = s.robot;
-  c.plant = s.realistic;
-  c.start_pose = start;
-  c.report_rate_hz = s.hal.report_rate_hz;
-  c.link_latency_ns = static_cast<std::int64_t>(s.hal.link_latency_s * 1e9);
-  c.health = health;
-  return std::make_unique<hal::SimulatedLink>(c);
-}
-
-}  // namespace
 
 RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
                        void (*on_warning)(const std::string&)) {
@@ -64,13 +34,14 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
 
-  rt::SpscQueue<hal::SensorFrame> sensor_queue(256);
+  rt::SpscQueue<SensorSample> sensor_queue(256);
   rt::SpscQueue<hal::WheelCommand> command_queue(256);
   rt::SpscQueue<StateSample> telemetry_queue(rc.telemetry_queue);
   rt::SpscQueue<hal::LinkStatus> status_queue(64);
   std::atomic<bool> link_refused{false};
 
   ControlCycleConfig cc;
+  // The run's one set of link thresholds: the control cycle alone judges the link by them.
   cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
              static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
   cc.start_timeout_ns = static_cast<std::int64_t>(rc.start_timeout_s * 1e9);
@@ -128,7 +99,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   tc.link_status = &status_queue;
   TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
 
-  link_holder = make_link(scenario, start);
+  link_holder = make_link({scenario, start});
   hal::RobotLink* link = link_holder.get();
   std::string link_error;
   if (!link->open(link_error)) {
@@ -193,8 +164,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
 
   // The main thread watches for a stop signal.
   while (!control_done.load(std::memory_order_acquire)) {
-    if ((options.stop_signal != nullptr &&
-         options.stop_signal->load(std::memory_order_relaxed)) ||
+    if ((options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) ||
         telemetry.status_output_failed()) {
       cycle.request_stop();
     }

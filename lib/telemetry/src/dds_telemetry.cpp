@@ -131,7 +131,8 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
   m.dropped_reports(r.link.dropped_reports);
   m.link_error(ls.last_error);
   m.link_event(ls.last_event);
-  (impl_->writer(TopicId::kLoopStats)->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+  (impl_->writer(TopicId::kLoopStats)->write(&m) ? written_ : dropped_)
+      .fetch_add(1, std::memory_order_relaxed);
 }
 
 void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
@@ -141,7 +142,8 @@ void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
   m.number(++impl_->event_number);
   m.kind(to_wire(kind));
   m.text(text);
-  (impl_->writer(TopicId::kEvents)->write(&m) ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
+  (impl_->writer(TopicId::kEvents)->write(&m) ? written_ : dropped_)
+      .fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace ddmr::telemetry

@@ -35,8 +35,8 @@ namespace {
 Topic* create_topic(DomainParticipant& p, const TopicSpec& spec) {
   TypeSupport support = type_support(spec.id);
   if (support.get_type_name() != spec.type_name) {
-    throw DdsError(std::string("topic ") + spec.name + ": the table names type " +
-                   spec.type_name + " but its IDL type is " + support.get_type_name());
+    throw DdsError(std::string("topic ") + spec.name + ": the table names type " + spec.type_name +
+                   " but its IDL type is " + support.get_type_name());
   }
   if (support.register_type(&p) != ReturnCode_t::RETCODE_OK) {
     throw DdsError(std::string("cannot register DDS type ") + spec.type_name);
@@ -52,7 +52,8 @@ Topic* create_topic(DomainParticipant& p, const TopicSpec& spec) {
 
 DataWriter* create_writer(DomainParticipant& participant, Publisher& publisher, TopicId id) {
   const TopicSpec& spec = topic(id);
-  DataWriter* w = publisher.create_datawriter(create_topic(participant, spec), writer_qos(spec.qos));
+  DataWriter* w =
+      publisher.create_datawriter(create_topic(participant, spec), writer_qos(spec.qos));
   if (w == nullptr) {
     throw DdsError(std::string("cannot create a DDS writer for ") + spec.name);
   }

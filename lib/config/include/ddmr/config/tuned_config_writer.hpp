@@ -9,7 +9,7 @@
 namespace ddmr::config {
 
 /// The YAML of `source_path` with controller.kind = `kind`, each (key, value) set under
-/// controller.<kind> (keys like "x.a1" or "kx_1_s"), plant.kind = `plant_kind` and
+/// controller.<kind> (dotted paths like "x.a1" or "kx_1_s", any depth), plant.kind = `plant_kind` and
 /// control_rate_hz = `rate_hz`, preceded by `header` as comment lines. Throws ConfigError.
 [[nodiscard]] std::string tuned_config_yaml(
     const std::string& source_path, const std::string& kind,

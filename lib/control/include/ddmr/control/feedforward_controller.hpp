@@ -3,6 +3,7 @@
 // The open-loop baseline: command the desired twist and ignore the error.
 
 #include "ddmr/control/controller.hpp"
+#include "ddmr/control/controller_descriptor.hpp"
 
 namespace ddmr::control {
 
@@ -17,5 +18,8 @@ class FeedforwardController final : public Controller {
   }
   [[nodiscard]] std::string_view name() const noexcept override { return "feedforward"; }
 };
+
+/// "feedforward": no parameters (and so no YAML section and nothing to tune).
+[[nodiscard]] ControllerDescriptor feedforward_descriptor();
 
 }  // namespace ddmr::control

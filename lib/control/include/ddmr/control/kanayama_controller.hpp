@@ -5,6 +5,7 @@
 // omega = omega_r + v_r (K_y e_y + K_theta sin e_theta). Lyapunov-stable for v_r > 0.
 
 #include "ddmr/control/controller.hpp"
+#include "ddmr/control/controller_descriptor.hpp"
 
 namespace ddmr::control {
 
@@ -24,5 +25,8 @@ class KanayamaController final : public Controller {
  private:
   KanayamaConfig config_;
 };
+
+/// "kanayama": controller.kanayama.{kx_1_s, ky_1_m2, ktheta_1_m}, all tuned.
+[[nodiscard]] ControllerDescriptor kanayama_descriptor();
 
 }  // namespace ddmr::control

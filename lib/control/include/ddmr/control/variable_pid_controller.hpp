@@ -3,6 +3,7 @@
 // The paper's variable-parameter PID (eq. 10 and 14) on the robot-frame error (eq. 4).
 
 #include "ddmr/control/controller.hpp"
+#include "ddmr/control/controller_descriptor.hpp"
 #include "ddmr/control/gain_schedule.hpp"
 #include "ddmr/control/pid_channel.hpp"
 
@@ -40,5 +41,12 @@ class VariablePidController final : public Controller {
   PidChannel y_;
   PidChannel theta_;
 };
+
+/// "variable_pid": controller.sign, controller.variable_pid.{x,y,theta}.{a1..c2} (tuned),
+/// the channel limits and omega_correction_limit_rad_s (pid_shared_parameters.hpp).
+[[nodiscard]] ControllerDescriptor variable_pid_descriptor();
+
+/// The typed config from the generic values (start-up only: allocates).
+[[nodiscard]] VariablePidConfig variable_pid_config(const ControllerConfig& config);
 
 }  // namespace ddmr::control

@@ -1,8 +1,10 @@
 #pragma once
 
-// A scripted RobotLink for tests: frames are handed in with push_frame(), commands are
-// recorded, and open() can be told to fail. Single-threaded use (the test and the I/O
-// worker take turns), except that written commands may be read after the worker stopped.
+// A scripted RobotLink for tests: frames (with a ground truth, as a simulated board's, when
+// given one) are handed in with push_frame(), commands are recorded, and open() can be told
+// to fail. Single-threaded use (the test and the I/O worker take turns), except that written
+// commands may be read after the worker stopped. Not real-time safe (it allocates): tests
+// only.
 
 #include <deque>
 #include <string>
@@ -15,7 +17,9 @@ namespace ddmr::hal {
 
 class FakeLink final : public RobotLink {
  public:
-  void push_frame(const SensorFrame& f) { frames_.push_back(f); }
+  void push_frame(const SensorFrame& f, const GroundTruth& truth = {}) {
+    frames_.push_back({f, truth});
+  }
   void fail_open(std::string why) { open_error_ = std::move(why); }
 
   bool open(std::string& error) override {
@@ -31,11 +35,18 @@ class FakeLink final : public RobotLink {
       rt::sleep_until_ns(rt::monotonic_ns() + timeout_ns);
       return false;
     }
-    frame = frames_.front();
+    frame = frames_.front().frame;
+    truth_ = frames_.front().truth;
     frames_.pop_front();
     frame.host_receive_ns = rt::monotonic_ns();
-    last_frame_ns_ = frame.host_receive_ns;
     ++counters_.frames_ok;
+    return true;
+  }
+  bool read_ground_truth(GroundTruth& truth) const noexcept override {
+    if (!truth_.valid) {
+      return false;
+    }
+    truth = truth_;
     return true;
   }
   bool write_command(const WheelCommand& command) override {
@@ -43,14 +54,10 @@ class FakeLink final : public RobotLink {
     ++counters_.commands_sent;
     return open_;
   }
-  [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override {
-    return health_from_last_frame(last_frame_ns_, now_ns, {});
-  }
   [[nodiscard]] LinkCounters counters() const noexcept override { return counters_; }
   [[nodiscard]] LinkStatus status(std::int64_t now_ns) const noexcept override {
     LinkStatus s;
     s.taken_ns = now_ns;
-    s.health = health(now_ns);
     s.state = open_ ? LinkState::kActive : LinkState::kConnecting;
     s.counters = counters_;
     return s;
@@ -62,11 +69,15 @@ class FakeLink final : public RobotLink {
   [[nodiscard]] bool is_open() const { return open_; }
 
  private:
-  std::deque<SensorFrame> frames_;
+  struct Scripted {
+    SensorFrame frame;
+    GroundTruth truth;
+  };
+  std::deque<Scripted> frames_;
+  GroundTruth truth_{};
   std::vector<WheelCommand> commands_;
   std::string open_error_;
   LinkCounters counters_;
-  std::int64_t last_frame_ns_ = 0;
   bool open_ = false;
 };
 

@@ -1,13 +1,14 @@
 #pragma once
 
-// One snapshot of a link's state, for the status line, the run's final report and DDS: why a
-// link is held is visible to the operator, not only that it is. Trivially copyable (it
+// One snapshot of a link's state (connection, counters, the board's identity), for the status
+// line, the run's final report and DDS: why a link is held is visible to the operator, not
+// only that it is. Trivially copyable (it
 // crosses an SPSC queue from the I/O thread to the telemetry thread); fixed-size text.
 
 #include <cstdint>
 #include <cstdio>
 
-#include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/link_counters.hpp"
 
 namespace ddmr::hal {
 
@@ -35,7 +36,8 @@ enum class LinkState : std::uint8_t {
 struct LinkStatus {
   static constexpr std::size_t kTextBytes = 160;
   std::int64_t taken_ns = 0;  ///< CLOCK_MONOTONIC of the snapshot
-  LinkHealth health = LinkHealth::kLost;
+  // No health here: the control thread judges it (link_health.hpp) and publishes it with
+  // each state sample.
   LinkState state = LinkState::kConnecting;
   LinkCounters counters;
   bool has_board = false;  ///< the board fields below are from an accepted HELLO

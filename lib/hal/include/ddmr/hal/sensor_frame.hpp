@@ -2,8 +2,6 @@
 
 #include <cstdint>
 
-#include "ddmr/kinematics/pose.hpp"
-
 namespace ddmr::hal {
 
 /// Status bits reported by the wheel board.
@@ -13,8 +11,9 @@ enum SensorStatus : std::uint16_t {
   kStatusMotorFault = 1u << 2,
 };
 
-/// One sensor report from the wheel board, decoded. Trivially copyable: it travels through
-/// an SPSC queue from the I/O thread to the control thread.
+/// One sensor report from the wheel board, decoded: what the controller may steer from.
+/// Trivially copyable: it travels through an SPSC queue from the I/O thread to the control
+/// thread.
 struct SensorFrame {
   std::uint32_t sequence = 0;
   std::uint64_t mcu_time_us = 0;  ///< the board's clock
@@ -30,11 +29,8 @@ struct SensorFrame {
   /// not measured, so an estimate that spans them is lost. Counts within an epoch are
   /// continuous across stalls, reconnects and resets at rest.
   std::uint32_t odometry_epoch = 0;
-
-  /// Simulated backends only: the ground truth, for the log. The controller never reads it.
-  bool has_truth = false;
-  kinematics::Pose2 truth;
-  kinematics::WheelSpeeds truth_wheels;
+  // What a real board measures, and nothing else: a simulated board's ground truth travels
+  // beside the frame (ground_truth.hpp), never in it.
 };
 
 }  // namespace ddmr::hal

@@ -31,7 +31,6 @@ struct SerialLinkConfig {
   /// 10 rad/s limit on the realistic plant). A reset while they still turn loses motion.
   std::int64_t reopen_after_report_ns = 700'000'000;
   std::int64_t write_timeout_ns = 5'000'000;
-  LinkHealthThresholds health;
   protocol::HostSessionConfig session;  ///< what the board's HELLO must say
   bool require_imu = false;             ///< adds the IMU to session.required_capabilities
 };
@@ -43,12 +42,17 @@ class SerialLink final : public RobotLink {
 
   /// Opens the port and waits for the board's HELLO. A refused board (another protocol
   /// version, counts per revolution, report rate, capabilities) is an error naming both
-  /// values: "firmware speaks protocol 1, this host speaks 2; ...".
+  /// values: "firmware speaks protocol 1, this host speaks 2; ...". Not real-time safe.
   bool open(std::string& error) override;
+  /// Polls the port up to timeout_ns; reconnects when the device went away. Not real-time
+  /// safe (blocks; a reconnect allocates): I/O thread only. No ground truth: a real board
+  /// (read_ground_truth is the interface's default, false).
   bool read_sensor(SensorFrame& frame, std::int64_t timeout_ns) override;
+  /// Writes one COMMAND frame, waiting at most write_timeout_ns. I/O thread only.
   bool write_command(const WheelCommand& command) override;
-  [[nodiscard]] LinkHealth health(std::int64_t now_ns) const noexcept override;
+  /// Any thread (atomics); real-time safe.
   [[nodiscard]] LinkCounters counters() const noexcept override;
+  /// I/O thread only; allocation-free.
   [[nodiscard]] LinkStatus status(std::int64_t now_ns) const noexcept override;
   void close() override;
   [[nodiscard]] std::string_view name() const noexcept override { return "serial"; }

@@ -11,12 +11,20 @@
 
 namespace ddmr::loop {
 
+/// What a scenario sets of the tracking step (scenario::Scenario::tracking); the robot
+/// description gives the rest of TrackingStepConfig. Not the controller's: it shapes the
+/// reference every controller is given.
+struct TrackingOptions {
+  /// Feed-forward lead: the desired twist is taken this far ahead, to make up for the wheel
+  /// motors' lag and the command latency. 0 = the paper's (no lead). YAML:
+  /// controller.feedforward_lead_s, 0..1 s.
+  double feedforward_lead_s = 0.0;
+};
+
 struct TrackingStepConfig {
   kinematics::DiffDriveGeometry geometry;
   double wheel_speed_max_rad_s = 10.0;
-  /// Feed-forward lead: the desired twist is taken this far ahead, to make up for the wheel
-  /// motors' lag and the command latency. 0 = the paper's (no lead).
-  double feedforward_lead_s = 0.0;
+  TrackingOptions options;
 };
 
 struct TrackingResult {

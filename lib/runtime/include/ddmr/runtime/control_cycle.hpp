@@ -1,25 +1,29 @@
 #pragma once
 
 // The body of the control thread, one call per period: take the newest sensor frame,
-// estimate, sample the reference, control, push a wheel command to the I/O thread and a
-// state sample to telemetry. After construction it never allocates, locks, logs or blocks
+// judge the link's health from its age (the one place it is judged), estimate, sample the
+// reference, control, push a wheel command to the I/O thread and a state sample to
+// telemetry. After construction it never allocates, locks, logs or blocks
 // (tests/runtime/control_cycle_rt_test.cpp counts).
 
 #include <atomic>
 #include <cstdint>
 
 #include "ddmr/hal/link_health.hpp"
-#include "ddmr/hal/sensor_frame.hpp"
 #include "ddmr/hal/wheel_command.hpp"
 #include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runtime/run_state.hpp"
+#include "ddmr/runtime/sensor_sample.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 
 namespace ddmr::runtime {
 
 struct ControlCycleConfig {
+  /// The run's one set of link thresholds (run_session builds it from run.link_degraded_s
+  /// and run.link_timeout_s): hal::link_health judges each period by them, and the ramp-down
+  /// (command_scale) follows them.
   hal::LinkHealthThresholds link;
   /// The wheel command reaches zero this long before link.lost_after_ns (a control period
   /// plus the command's way to the board), so that the board has the zero command within
@@ -38,7 +42,7 @@ struct ControlCycleConfig {
 
 class ControlCycle {
  public:
-  ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<hal::SensorFrame>& sensors,
+  ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<SensorSample>& sensors,
                rt::SpscQueue<hal::WheelCommand>& commands, rt::SpscQueue<StateSample>& telemetry,
                const ControlCycleConfig& config) noexcept;
 
@@ -85,12 +89,12 @@ class ControlCycle {
   void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
 
   loop::TrackingStep& tracking_;
-  rt::SpscQueue<hal::SensorFrame>& sensors_;
+  rt::SpscQueue<SensorSample>& sensors_;
   rt::SpscQueue<hal::WheelCommand>& commands_;
   rt::SpscQueue<StateSample>& telemetry_;
   ControlCycleConfig config_;
 
-  hal::SensorFrame frame_{};
+  SensorSample sample_{};  ///< the newest; the truth in it only reaches the log
   StateSample last_sample_{};
   bool have_frame_ = false;
   std::int64_t first_cycle_ns_ = 0;

@@ -1,16 +1,18 @@
 #pragma once
 
-// The sensor / I/O thread: it owns the HAL. It reads sensor frames and pushes them to the
-// control thread, sends the commands the control thread pushes back, and publishes the
-// link's status (health, counters, the board's identity, why it is held) to the telemetry
-// thread. Real-time priority below the control thread when permitted; it may block in the
-// link's read (with a short timeout).
+// The sensor / I/O thread: it owns the HAL. It reads sensor frames and pushes each to the
+// control thread with its ground truth beside it (when the backend has one), sends the
+// commands the control thread pushes back, and publishes the link's status (connection,
+// counters, the board's identity, why it is held) to the telemetry thread. It does not judge
+// the link's health: the control thread does, from the frames' receive times. Real-time priority
+// below the control thread when permitted; it may block in the link's read (with a short timeout).
 
 #include <atomic>
 #include <cstdint>
 
 #include "ddmr/hal/robot_link.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/sensor_sample.hpp"
 
 namespace ddmr::runtime {
 
@@ -23,7 +25,7 @@ struct IoWorkerConfig {
 class IoWorker {
  public:
   /// `status` and `refused` may be null (no status published; refusals not signalled).
-  IoWorker(hal::RobotLink& link, rt::SpscQueue<hal::SensorFrame>& sensors,
+  IoWorker(hal::RobotLink& link, rt::SpscQueue<SensorSample>& sensors,
            rt::SpscQueue<hal::WheelCommand>& commands,
            rt::SpscQueue<hal::LinkStatus>* status = nullptr, std::atomic<bool>* refused = nullptr,
            const IoWorkerConfig& config = {}) noexcept
@@ -35,6 +37,7 @@ class IoWorker {
         config_(config) {}
 
   /// Runs until `stop`; then sends the commands still queued, and a final zero command.
+  /// Not real-time safe (the link's reads block): the I/O thread's body.
   void run(const std::atomic<bool>& stop);
 
   [[nodiscard]] std::uint64_t frames() const noexcept {
@@ -49,7 +52,7 @@ class IoWorker {
   void publish_status(bool force);
 
   hal::RobotLink& link_;
-  rt::SpscQueue<hal::SensorFrame>& sensors_;
+  rt::SpscQueue<SensorSample>& sensors_;
   rt::SpscQueue<hal::WheelCommand>& commands_;
   rt::SpscQueue<hal::LinkStatus>* status_;
   std::atomic<bool>* refused_;

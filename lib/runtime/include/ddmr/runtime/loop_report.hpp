@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "ddmr/hal/link_health.hpp"
+#include "ddmr/hal/link_counters.hpp"
 #include "ddmr/hal/link_status.hpp"
 
 namespace ddmr::runtime {

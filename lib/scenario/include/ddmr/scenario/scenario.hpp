@@ -4,15 +4,18 @@
 // docs/config.md documents every field; ddmr::config::load_scenario fills it.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
-#include "ddmr/control/controller_factory.hpp"
+#include "ddmr/control/controller_config.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
 #include "ddmr/kinematics/robot_description.hpp"
+#include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/plant/realistic_plant.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/limited_profile.hpp"
@@ -71,8 +74,13 @@ struct RunConfig {
 
 /// The wheel board behind the HAL.
 struct HalConfig {
-  enum class Backend { kSimulated, kSerial };
-  Backend backend = Backend::kSimulated;
+  static constexpr std::string_view kSimulated = "simulated";
+  static constexpr std::string_view kSerial = "serial";
+  /// The names `hal.backend` accepts. The config layer cannot see the HAL, so the schema's
+  /// list is here; `ddmr run`'s backend registry (lib/runtime/src/hal_backends.cpp) has one
+  /// factory per name, and a static_assert there fails the build when the two disagree.
+  static constexpr std::array<std::string_view, 2> kBackends{kSimulated, kSerial};
+  std::string backend{kSimulated};  ///< one of kBackends
   std::string device;             ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
   int baud = 115200;              ///< serial
   double hello_timeout_s = 2.5;   ///< serial: wait this long for HELLO after opening
@@ -103,6 +111,7 @@ struct Scenario {
   TrajectoryConfig trajectory;
   ProfileConfig profile;
   control::ControllerConfig controller;
+  loop::TrackingOptions tracking;  ///< the feed-forward lead (YAML: controller.feedforward_lead_s)
   PlantKind plant = PlantKind::kIdeal;
   plant::RealisticPlantParams realistic;
   estimation::EstimatorConfig estimator;

@@ -37,8 +37,8 @@ enum class Durability : std::uint8_t { kVolatile, kTransientLocal };
 struct TopicQos {
   Reliability reliability = Reliability::kReliable;
   Durability durability = Durability::kVolatile;
-  int writer_depth = 1;      ///< samples kept per instance (robot) by the writer
-  int reader_depth = 1;      ///< by `ddmr monitor`'s reader: room for a 4 Hz refresh
+  int writer_depth = 1;          ///< samples kept per instance (robot) by the writer
+  int reader_depth = 1;          ///< by `ddmr monitor`'s reader: room for a 4 Hz refresh
   std::int64_t deadline_ms = 0;  ///< the promised/required period between samples; 0: none
 };
 
@@ -53,21 +53,44 @@ struct TopicSpec {
 };
 
 inline constexpr std::array<TopicSpec, 5> kTopics{{
-    {TopicId::kRobotState, TopicFamily::kDdmr, "ddmr/robot_state", "ddmr::telemetry::RobotState",
-     {Reliability::kBestEffort, Durability::kVolatile, 8, 64, 0}, 50.0,
+    {TopicId::kRobotState,
+     TopicFamily::kDdmr,
+     "ddmr/robot_state",
+     "ddmr::telemetry::RobotState",
+     {Reliability::kBestEffort, Durability::kVolatile, 8, 64, 0},
+     50.0,
      "`telemetry.state_rate_hz`, up to the loop rate"},
-    {TopicId::kLoopStats, TopicFamily::kDdmr, "ddmr/loop_stats", "ddmr::telemetry::LoopStats",
-     {Reliability::kReliable, Durability::kVolatile, 4, 8, 0}, 1.0, ""},
+    {TopicId::kLoopStats,
+     TopicFamily::kDdmr,
+     "ddmr/loop_stats",
+     "ddmr::telemetry::LoopStats",
+     {Reliability::kReliable, Durability::kVolatile, 4, 8, 0},
+     1.0,
+     ""},
     // Transient local: a monitor that joins late receives the last 32 events of each robot.
-    {TopicId::kEvents, TopicFamily::kDdmr, "ddmr/events", "ddmr::telemetry::Event",
-     {Reliability::kReliable, Durability::kTransientLocal, 32, 32, 0}, 0.0, ""},
+    {TopicId::kEvents,
+     TopicFamily::kDdmr,
+     "ddmr/events",
+     "ddmr::telemetry::Event",
+     {Reliability::kReliable, Durability::kTransientLocal, 32, 32, 0},
+     0.0,
+     ""},
     // Reliable with keep-last 1: both reliable (rviz2's default) and best-effort ROS 2
     // readers match, and a slow reader costs the writer nothing.
-    {TopicId::kRos2Odometry, TopicFamily::kRos2, "rt/ddmr/odom", "nav_msgs::msg::dds_::Odometry_",
-     {Reliability::kReliable, Durability::kVolatile, 1, 1, 0}, 50.0, "as `ddmr/robot_state`"},
-    {TopicId::kRos2ReferencePose, TopicFamily::kRos2, "rt/ddmr/reference_pose",
+    {TopicId::kRos2Odometry,
+     TopicFamily::kRos2,
+     "rt/ddmr/odom",
+     "nav_msgs::msg::dds_::Odometry_",
+     {Reliability::kReliable, Durability::kVolatile, 1, 1, 0},
+     50.0,
+     "as `ddmr/robot_state`"},
+    {TopicId::kRos2ReferencePose,
+     TopicFamily::kRos2,
+     "rt/ddmr/reference_pose",
      "geometry_msgs::msg::dds_::PoseStamped_",
-     {Reliability::kReliable, Durability::kVolatile, 1, 1, 0}, 50.0, "as `ddmr/robot_state`"},
+     {Reliability::kReliable, Durability::kVolatile, 1, 1, 0},
+     50.0,
+     "as `ddmr/robot_state`"},
 }};
 
 inline constexpr std::size_t kTopicCount = kTopics.size();

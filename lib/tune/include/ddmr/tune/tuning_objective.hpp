@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "ddmr/control/controller_factory.hpp"
+#include "ddmr/control/controller_config.hpp"
 #include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
@@ -39,7 +39,7 @@ struct CostWeights {
 [[nodiscard]] double cost_of(const runlog::RunSummary& s, const CostWeights& w = {});
 
 struct Evaluation {
-  double cost = 0.0;                  ///< mean over the set
+  double cost = 0.0;                     ///< mean over the set
   std::vector<runlog::RunSummary> runs;  ///< one per perturbation
 };
 

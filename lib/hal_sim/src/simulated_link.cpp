@@ -1,4 +1,4 @@
-#include "ddmr/hal/simulated_link.hpp"
+#include "ddmr/hal_sim/simulated_link.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "ddmr/rt/monotonic_clock.hpp"
 
-namespace ddmr::hal {
+namespace ddmr::hal_sim {
 
 SimulatedLink::SimulatedLink(const SimulatedLinkConfig& config) : config_(config) {
   if (!(config.report_rate_hz >= 1.0 && config.report_rate_hz <= 10000.0)) {
@@ -29,6 +29,7 @@ bool SimulatedLink::open(std::string& /*error*/) {
   pending_head_ = pending_tail_ = 0;
   applied_ = {};
   applied_at_ns_ = 0;
+  truth_ = {};
   open_ = true;
   return true;
 }
@@ -67,7 +68,7 @@ void SimulatedLink::advance_to(std::int64_t t_ns) noexcept {
   }
 }
 
-bool SimulatedLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
+bool SimulatedLink::read_sensor(hal::SensorFrame& frame, std::int64_t timeout_ns) {
   if (!open_) {
     return false;
   }
@@ -93,18 +94,26 @@ bool SimulatedLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
   frame.right_counts = r.right_counts;
   frame.imu_yaw_rad = r.imu_yaw_rad;
   frame.imu_yaw_rate_rad_s = r.imu_yaw_rate_rad_s;
-  frame.status = kStatusImuValid;
+  frame.status = hal::kStatusImuValid;
   frame.last_command_sequence = applied_sequence_;
   frame.host_receive_ns = rt::monotonic_ns();
-  frame.has_truth = true;
-  frame.truth = plant_->true_pose();
-  frame.truth_wheels = plant_->wheel_speeds();
-  last_frame_ns_.store(frame.host_receive_ns, std::memory_order_relaxed);
+  truth_.valid = true;
+  truth_.sequence = frame.sequence;
+  truth_.pose = plant_->true_pose();
+  truth_.wheels = plant_->wheel_speeds();
   frames_.store(frames_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   return true;
 }
 
-bool SimulatedLink::write_command(const WheelCommand& command) {
+bool SimulatedLink::read_ground_truth(hal::GroundTruth& truth) const noexcept {
+  if (!truth_.valid) {
+    return false;  // no frame read yet
+  }
+  truth = truth_;
+  return true;
+}
+
+bool SimulatedLink::write_command(const hal::WheelCommand& command) {
   if (!open_ || pending_tail_ - pending_head_ >= kPendingSlots) {
     return false;
   }
@@ -117,24 +126,18 @@ bool SimulatedLink::write_command(const WheelCommand& command) {
   return true;
 }
 
-LinkHealth SimulatedLink::health(std::int64_t now_ns) const noexcept {
-  return health_from_last_frame(last_frame_ns_.load(std::memory_order_relaxed), now_ns,
-                                config_.health);
-}
-
-LinkCounters SimulatedLink::counters() const noexcept {
-  LinkCounters c;
+hal::LinkCounters SimulatedLink::counters() const noexcept {
+  hal::LinkCounters c;
   c.frames_ok = frames_.load(std::memory_order_relaxed);
   c.commands_sent = commands_.load(std::memory_order_relaxed);
   c.commands_expired = commands_expired_.load(std::memory_order_relaxed);
   return c;
 }
 
-LinkStatus SimulatedLink::status(std::int64_t now_ns) const noexcept {
-  LinkStatus s;
+hal::LinkStatus SimulatedLink::status(std::int64_t now_ns) const noexcept {
+  hal::LinkStatus s;
   s.taken_ns = now_ns;
-  s.health = health(now_ns);
-  s.state = open_ ? LinkState::kActive : LinkState::kConnecting;
+  s.state = open_ ? hal::LinkState::kActive : hal::LinkState::kConnecting;
   s.counters = counters();
   s.has_board = open_;
   return s;
@@ -144,4 +147,4 @@ void SimulatedLink::close() {
   open_ = false;
 }
 
-}  // namespace ddmr::hal
+}  // namespace ddmr::hal_sim

@@ -1,10 +1,15 @@
-#include "ddmr/hal/simulated_link.hpp"
+#include "ddmr/hal_sim/simulated_link.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 #include "ddmr/rt/monotonic_clock.hpp"
@@ -17,14 +22,49 @@
 // commands were written. read_sensor blocks until each report is due: that is the
 // simulated board's own pace, not a wait on a condition.
 
-namespace ddmr::hal {
+namespace ddmr::hal_sim {
 namespace {
+
+using hal::GroundTruth;
+using hal::SensorFrame;
+using hal::WheelCommand;
 
 constexpr double kCommand = 5.0;              // rad/s on both wheels
 constexpr std::int64_t kMs = 1'000'000;       // ns
 constexpr std::int64_t kTimeout = 200 * kMs;  // the board's watchdog
 // A bound on each phase's wall time, far above its ~0.8 s of reports.
 constexpr auto kPhaseDeadline = std::chrono::seconds(20);
+
+/// Ends the test executable when a test outlives `limit`: a read_sensor that never
+/// returns would otherwise hang it (the loops' own deadlines cannot interrupt a call).
+class HangGuard {
+ public:
+  explicit HangGuard(std::chrono::seconds limit)
+      : thread_([this, limit] {
+          std::unique_lock lock(mutex_);
+          if (!done_cv_.wait_for(lock, limit, [this] { return done_; })) {
+            std::fprintf(stderr, "FAIL: the test is still running after %lld s: hung\n",
+                         static_cast<long long>(limit.count()));
+            std::_Exit(1);
+          }
+        }) {}
+  HangGuard(const HangGuard&) = delete;
+  HangGuard& operator=(const HangGuard&) = delete;
+  ~HangGuard() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    done_cv_.notify_one();
+    thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable done_cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: it starts once the members it waits on exist
+};
 
 SimulatedLinkConfig board_config() {
   SimulatedLinkConfig c;
@@ -67,9 +107,13 @@ std::vector<Sample> read_until(SimulatedLink& link, std::int64_t until_ns, Each 
     if (!link.read_sensor(f, 1'000 * kMs)) {
       continue;
     }
-    EXPECT_TRUE(f.has_truth);
-    samples.push_back({static_cast<std::int64_t>(f.mcu_time_us) * 1000, f.truth_wheels.left_rad_s,
-                       f.truth_wheels.right_rad_s});
+    // The truth travels beside the frame, matched to it by sequence.
+    GroundTruth truth;
+    EXPECT_TRUE(link.read_ground_truth(truth));
+    EXPECT_TRUE(truth.valid);
+    EXPECT_EQ(truth.sequence, f.sequence);
+    samples.push_back({static_cast<std::int64_t>(f.mcu_time_us) * 1000, truth.wheels.left_rad_s,
+                       truth.wheels.right_rad_s});
     each();
   }
   return samples;
@@ -86,6 +130,7 @@ double peak(const std::vector<Sample>& s, std::int64_t from_ns, std::int64_t to_
 }
 
 TEST(SimulatedLink, OneCommandSpinsTheWheelsThenTheWatchdogStopsThem) {
+  const HangGuard guard(std::chrono::seconds(60));
   SimulatedLink link(board_config());
   std::string error;
   const std::int64_t before_open = rt::monotonic_ns();
@@ -104,14 +149,17 @@ TEST(SimulatedLink, OneCommandSpinsTheWheelsThenTheWatchdogStopsThem) {
   // Braking after it: 40 rad/s^2 down to 2 rad/s (~70 ms), then the time constant. By
   // 200 ms after the expiry the wheels are below 0.5 rad/s, and back at rest at the end.
   EXPECT_LT(peak(s, arrives + kTimeout + 200 * kMs, arrives + 10'000 * kMs), 0.5);
-  EXPECT_LT(std::abs(s.back().left), 0.01) << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
-  EXPECT_LT(std::abs(s.back().right), 0.01) << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
+  EXPECT_LT(std::abs(s.back().left), 0.01)
+      << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
+  EXPECT_LT(std::abs(s.back().right), 0.01)
+      << "at " << static_cast<double>(s.back().t_ns) * 1e-9 << " s";
   EXPECT_EQ(link.counters().commands_expired, 1u);
   EXPECT_EQ(link.counters().commands_sent, 1u);
   link.close();
 }
 
 TEST(SimulatedLink, ACommandRepeatedEvery50MsKeepsTheWheelsTurning) {
+  const HangGuard guard(std::chrono::seconds(60));
   SimulatedLink link(board_config());
   std::string error;
   const std::int64_t before_open = rt::monotonic_ns();
@@ -154,4 +202,4 @@ TEST(SimulatedLink, ACommandRepeatedEvery50MsKeepsTheWheelsTurning) {
 }
 
 }  // namespace
-}  // namespace ddmr::hal
+}  // namespace ddmr::hal_sim

@@ -1,0 +1,13 @@
+#include "ddmr/control/feedforward_controller.hpp"
+
+#include <memory>
+
+namespace ddmr::control {
+
+ControllerDescriptor feedforward_descriptor() {
+  return {"feedforward", {}, [](const ControllerConfig&) -> std::unique_ptr<Controller> {
+            return std::make_unique<FeedforwardController>();
+          }};
+}
+
+}  // namespace ddmr::control

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <cstdint>
+
+namespace ddmr::hal {
+
+/// Counters every backend keeps (the serial backend fills all of them).
+struct LinkCounters {
+  std::uint64_t frames_ok = 0;
+  std::uint64_t crc_errors = 0;
+  std::uint64_t cobs_errors = 0;
+  std::uint64_t sequence_gaps = 0;
+  std::uint64_t oversize_frames = 0;
+  std::uint64_t reconnects = 0;
+  std::uint64_t commands_sent = 0;
+  std::uint64_t bad_length = 0;       ///< a frame whose length field disagrees with its size
+  std::uint64_t dropped_reports = 0;  ///< valid reports not trusted (unknown boot, refused)
+  std::uint64_t board_restarts = 0;   ///< the board started again during the run
+  std::uint64_t hello_requests = 0;
+  std::uint64_t commands_expired = 0;  ///< simulated board: its 200 ms command watchdog fired
+};
+
+}  // namespace ddmr::hal
