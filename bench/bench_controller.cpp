@@ -17,7 +17,8 @@
 namespace {
 
 struct Fixture {
-  ddmr::scenario::Scenario scenario = ddmr::config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
+  ddmr::scenario::Scenario scenario =
+      ddmr::config::load_scenario(DDMR_SOURCE_DIR "/config/sim.yaml");
   std::vector<std::string> warnings;
   ddmr::trajectory::NurbsCurve curve = ddmr::scenario::build_curve(scenario.trajectory, warnings);
   ddmr::trajectory::ReferenceTable reference =

@@ -153,8 +153,9 @@ int main(int argc, char** argv) {
   const double t_ddmr = tp(Ddmr{});
   const double t_boost = tp(Boost{});
   const double t_moody = tp(Moody{});
-  std::printf("\none-way latency, one item in flight (the run with the lowest p50 of three, the\n"
-              "queues interleaved so that they share the machine's moods)\n");
+  std::printf(
+      "\none-way latency, one item in flight (the run with the lowest p50 of three, the\n"
+      "queues interleaved so that they share the machine's moods)\n");
   ddmr::bench::print_header("ns");
   ddmr::bench::Stats best[3];
   for (int round = 0; round < 3; ++round) {
@@ -163,7 +164,8 @@ int main(int argc, char** argv) {
         ddmr::bench::stats_of(Boost::name(), one_way_ns<Boost>(samples)),
         ddmr::bench::stats_of(Moody::name(), one_way_ns<Moody>(samples))};
     for (int q = 0; q < 3; ++q) {
-      if (round == 0 || runs[q].p50 < best[q].p50) best[q] = runs[q];
+      if (round == 0 || runs[q].p50 < best[q].p50)
+        best[q] = runs[q];
     }
   }
   for (const auto& b : best) {

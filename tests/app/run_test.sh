@@ -60,10 +60,13 @@ rc=$?
 grep -q "SCHED_FIFO priority 80 refused" "$work/err3b" || fail "unclear error: $(cat "$work/err3b")"
 echo "ok: exit $rc, $(cat "$work/err3b")"
 
-# 4. SIGINT mid-run: a safe stop, exit 130.
-"$ddmr" run --config "$cfg" --quiet >"$work/out4" 2>"$work/err4" &
+# 4. SIGINT mid-run (once 100 periods are logged): a safe stop, exit 130.
+"$ddmr" run --config "$cfg" --quiet --csv "$work/run4.csv" >"$work/out4" 2>"$work/err4" &
 pid=$!
-sleep 1.5
+for _ in $(seq 600); do
+  [ -f "$work/run4.csv" ] && [ "$(wc -l <"$work/run4.csv")" -gt 100 ] && break
+  sleep 0.05
+done
 kill -INT $pid
 wait $pid
 rc=$?

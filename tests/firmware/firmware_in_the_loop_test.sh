@@ -38,7 +38,7 @@ abs() { awk -v a="$1" 'BEGIN { print (a < 0 ? -a : a) }'; }
 start_harness traj "$elf"
 "$ddmr" run --config "$work/short.yaml" --quiet --csv "$work/run.csv" >"$work/run1.log" 2>"$work/run1.err"
 rc=$?
-sleep 0.3  # let the firmware's last reports out
+sleep 0.3  # the experiment: the firmware's last reports go out before the harness stops
 stop_harness
 [ $rc -eq 0 ] || fail "the trajectory against the firmware: exit $rc"
 grep -q "result                completed" "$work/run1.log" || fail "not completed"
@@ -81,12 +81,13 @@ echo "ok: trajectory over the serial HAL to the firmware in simavr; $checks repo
 
 # 2. Killing `ddmr run` mid-trajectory: the firmware's command watchdog zeroes the PWM.
 start_harness kill "$elf"
-"$ddmr" run --config "$work/short.yaml" --quiet >"$work/run2.log" 2>"$work/run2.err" &
+"$ddmr" run --config "$work/short.yaml" --quiet --csv "$work/run2.csv" >"$work/run2.log" 2>"$work/run2.err" &
 run_pid=$!
-sleep 4.0
+# Kill it under way: once 2 s of tracking are logged (the robot is at speed by then).
+wait_until 60 rows_at_least "$work/run2.csv" 200 || fail "the run did not get under way"
 kill -KILL $run_pid
 wait $run_pid 2>/dev/null
-sleep 1.0
+sleep 1.0  # the experiment: the simulated MCU runs on 1 s past the kill (its watchdog acts at 0.2 s)
 stop_harness
 last=$(value kill last_command_s)
 zero=$(value kill pwm_zero_s)

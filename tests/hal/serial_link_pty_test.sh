@@ -59,7 +59,8 @@ start_emulator --disconnect-cycles 20 --disconnect-period-s 0.6 --disconnect-for
 sed 's/^run:$/run:\n  max_outage_s: 60/' "$work/paper.yaml" >"$work/cycles.yaml"
 "$ddmr" run --config "$work/cycles.yaml" --quiet >"$work/run3.log" 2>"$work/run3.err" &
 pid=$!
-sleep 1.0
+# Wait until the host is connected (the emulator saw the port opened), then count.
+wait_until 30 grep -q "host opened the port" "$work/emulator.log" || fail "the host never opened the port"
 # Descriptors other than the port itself (which is open or not depending on where in its
 # cycle the emulator is), and never more than one port descriptor.
 other_fds() { ls -l /proc/$pid/fd 2>/dev/null | grep -c -v /dev/pts; }
@@ -69,7 +70,9 @@ for _ in $(seq 400); do
   [ "$(grep -c replugged "$work/emulator.log")" -ge 20 ] && break
   sleep 0.1
 done
-sleep 1.5  # let the last reconnect and handshake finish
+# The last reconnect: the port opened after the 20th replug (21 opens in all).
+opened() { [ "$(grep -c "host opened the port" "$work/emulator.log")" -ge 21 ]; }
+wait_until 60 opened || fail "the host did not reopen the port after the last replug"
 fds_after=$(other_fds)
 ports_after=$(port_fds)
 kill -INT $pid

@@ -1,13 +1,13 @@
 #include "ddmr/protocol/host_session.hpp"
 
-#include "ddmr/protocol/cobs.hpp"
-#include "ddmr/protocol/crc32.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include "ddmr/protocol/cobs.hpp"
+#include "ddmr/protocol/crc32.hpp"
 
 namespace ddmr::protocol {
 namespace {
@@ -31,14 +31,14 @@ struct ScriptedBoard {
     return {wire, wire + len};
   }
   std::vector<std::uint8_t> hello() {
-    HelloMsg h{kProtocolVersion, 0, 2, counts_per_rev, caps, rate_hz, boot_id, count_epoch,
-               reset_cause, flags};
+    HelloMsg h{kProtocolVersion, 0,       2,           counts_per_rev, caps,
+               rate_hz,          boot_id, count_epoch, reset_cause,    flags};
     std::uint8_t p[kHelloBytes];
     return frame(kMsgHello, p, pack_hello(h, p));
   }
   std::vector<std::uint8_t> report(std::uint32_t t_us, std::int32_t left, std::int32_t right) {
-    SensorReportMsg r{t_us, left, right, 0, 0, kStatImuValid, 0,
-                      static_cast<std::uint16_t>(boot_id)};
+    SensorReportMsg r{t_us, left,          right, 0,
+                      0,    kStatImuValid, 0,     static_cast<std::uint16_t>(boot_id)};
     std::uint8_t p[kSensorReportBytes];
     return frame(kMsgSensorReport, p, pack_sensor_report(r, p));
   }
@@ -194,7 +194,9 @@ TEST(HostSession, ARestartAtRestWithCountsKeptContinuesTheSeries) {
   EXPECT_EQ(s.report().odometry_epoch, 0u);
   EXPECT_GT(s.report().mcu_time_us, 5'000'000u);  // the extended clock never runs back
   EXPECT_EQ(s.counters().board_restarts, 1u);
-  EXPECT_NE(std::string(s.last_event()).find("(external reset (DTR)) at rest: its counts were kept"), std::string::npos)
+  EXPECT_NE(
+      std::string(s.last_event()).find("(external reset (DTR)) at rest: its counts were kept"),
+      std::string::npos)
       << s.last_event();
 }
 

@@ -34,8 +34,16 @@ TEST(Messages, SensorReportLayoutIsLittleEndianAsDocumented) {
 }
 
 TEST(Messages, HelloV2LayoutAndALongerHelloOfTheSameVersion) {
-  HelloMsg h{kProtocolVersion, 0, 2, 28000, kCapImu, 100, 0xA1B2C3D4u, 0x01020304u,
-             kResetWatchdog, kHelloCountsKept | kHelloMovingAtReset};
+  HelloMsg h{kProtocolVersion,
+             0,
+             2,
+             28000,
+             kCapImu,
+             100,
+             0xA1B2C3D4u,
+             0x01020304u,
+             kResetWatchdog,
+             kHelloCountsKept | kHelloMovingAtReset};
   std::uint8_t p[32] = {};
   ASSERT_EQ(pack_hello(h, p), 21);
   const std::uint8_t expected[21] = {2,    0,    2,    0x60, 0x6D, 0,    0,    0x01, 0x00, 100, 0,

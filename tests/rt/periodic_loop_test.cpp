@@ -41,13 +41,24 @@ TEST(PeriodicLoop, InjectedStallOfThreePeriods) {
         return info.index < 20;
       },
       stop);
-  EXPECT_EQ(loop.overruns(), 3u);
+  // The stall skips exactly 3 periods; a loaded machine (stress-ng beside the suite, qemu)
+  // may preempt this normal-priority thread and skip more elsewhere, so those are allowed,
+  // but never a shorter skip at the stall and never a lost phase.
+  EXPECT_GE(loop.overruns(), 3u);
   ASSERT_EQ(planned.size(), 21u);
   for (std::size_t i = 1; i < planned.size(); ++i) {
     const std::int64_t step = planned[i] - planned[i - 1];
-    EXPECT_EQ(step, i == 11 ? 4 * kPeriod : kPeriod) << "cycle " << i;
+    if (i == 11) {
+      EXPECT_GE(step, 4 * kPeriod) << "the stall of cycle 10 did not skip 3 periods";
+    } else {
+      EXPECT_GE(step, kPeriod) << "cycle " << i;
+    }
+    EXPECT_EQ(step % kPeriod, 0) << "cycle " << i;
     EXPECT_EQ((planned[i] - planned[0]) % kPeriod, 0) << "phase lost at cycle " << i;
   }
+  // Every skipped period is one overrun: the count and the grid agree.
+  EXPECT_EQ(static_cast<std::int64_t>(loop.overruns()),
+            (planned.back() - planned.front()) / kPeriod - 20);
   EXPECT_EQ(loop.cycles(), 21u);
   EXPECT_EQ(loop.wake_latency().count(), 21u);
   EXPECT_GE(loop.exec_time().max_ns(), 3 * kPeriod);

@@ -66,6 +66,7 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
       }
       while (telemetry.try_pop(sample)) {
       }
+      // Pacing of this stand-in for the I/O thread (a report every ~0.1 ms), not a wait.
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
   });

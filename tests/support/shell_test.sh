@@ -22,3 +22,15 @@ fail() {
   exit 1
 }
 within() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a <= b) }'; }
+# wait_until SECONDS CMD...: polls CMD every 50 ms until it succeeds (0) or SECONDS pass (1).
+# Tests wait on a condition with a generous deadline, never on a fixed sleep.
+wait_until() {
+  local deadline=$((SECONDS + $1))
+  shift
+  until "$@"; do
+    [ $SECONDS -ge $deadline ] && return 1
+    sleep 0.05
+  done
+}
+# rows_at_least FILE N: FILE has at least N lines.
+rows_at_least() { [ -f "$1" ] && [ "$(wc -l <"$1")" -ge "$2" ]; }

@@ -36,7 +36,7 @@ echo "ok: 30 samples of alpha as sent; beta kept apart"
 # 3. Events are transient-local: a monitor that joins after they were sent still gets them
 #    (within the 2 s its 100 state samples take: the history arrives after discovery).
 "$probe" --domain $domain --robot gamma --events 3 --duration-s 20 >"$work/gamma.log" 2>&1 & bg_pids+=($!)
-sleep 2
+wait_until 30 grep -q "3 events sent" "$work/gamma.log" || fail "the probe sent no events"
 "$ddmr" monitor --domain $domain --robot gamma --count 100 --timeout 15 >"$work/mon_gamma.txt" 2>&1 ||
   fail "monitor gamma: $(cat "$work/mon_gamma.txt")"
 for n in 1 2 3; do
@@ -54,16 +54,19 @@ echo "ok: $(cat "$work/silent.txt")"
 # 5. A stalled subscriber (a monitor stopped with SIGSTOP) while ddmr run publishes every
 #    period at 1 kHz with the ROS 2 topics on: over >= 10^4 cycles, no cycle's own work
 #    exceeds the period. (Overruns from late wake-ups are reported, not asserted: this
-#    machine is a virtual machine.)
-"$ddmr" monitor --domain $domain --timeout 60 >/dev/null 2>&1 & stalled=$!; bg_pids+=($stalled)
-sleep 1
-kill -STOP $stalled
+#    machine is a virtual machine.) The monitor is stopped once it has matched and received.
 sed -e "s/^run:$/telemetry:\n  domain_id: $domain\n  state_rate_hz: 1000\n  ros2_compat: true\nrun:/" \
     -e 's/^control_rate_hz: 100$/control_rate_hz: 1000/' "$src/config/sim.yaml" >"$work/stall.yaml"
 grep -q '^control_rate_hz: 1000$' "$work/stall.yaml" && grep -q '^  state_rate_hz: 1000$' "$work/stall.yaml" ||
   fail "config/sim.yaml changed shape: cannot set 1 kHz control and telemetry in $work/stall.yaml"
-"$ddmr" run --config "$work/stall.yaml" --quiet >"$work/run.txt" 2>&1 & run=$!
-sleep 11
+"$ddmr" run --config "$work/stall.yaml" --quiet --csv "$work/stall.csv" >"$work/run.txt" 2>&1 & run=$!
+bg_pids+=($run)
+"$ddmr" monitor --domain $domain --timeout 60 >"$work/stalled.txt" 2>&1 & stalled=$!; bg_pids+=($stalled)
+wait_until 60 grep -q '^state ' "$work/stalled.txt" || fail "the monitor to stall never received"
+kill -STOP $stalled
+# Over 10^4 periods (10 s at 1 kHz) with the subscriber stalled.
+start_rows=$(wc -l <"$work/stall.csv")
+wait_until 120 rows_at_least "$work/stall.csv" $((start_rows + 10000)) || fail "the run did not reach 10^4 more periods"
 kill -INT $run
 wait $run
 line=$(grep "^control loop" "$work/run.txt")

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
     dds.on_event(i == 1 ? ddmr::runtime::EventKind::kStart : ddmr::runtime::EventKind::kLinkLost,
                  "probe event " + std::to_string(i));
   }
+  if (events > 0) {
+    std::printf("probe %s: %d events sent\n", config.robot_id.c_str(), events);
+    std::fflush(stdout);  // a test waits for this line before a late monitor joins
+  }
   const auto start = std::chrono::steady_clock::now();
   for (std::uint64_t k = 0; !g_stop; ++k) {
     if (std::chrono::steady_clock::now() - start > std::chrono::duration<double>(duration_s)) {

@@ -151,8 +151,8 @@ void read_trajectory(YamlMapReader r, scenario::TrajectoryConfig& t) {
 
 void read_profile(YamlMapReader r, scenario::ProfileConfig& p) {
   const std::string kind = r.choice("kind", "paper", {"paper", "limited"});
-  p.kind =
-      kind == "limited" ? scenario::ProfileConfig::Kind::kLimited : scenario::ProfileConfig::Kind::kPaper;
+  p.kind = kind == "limited" ? scenario::ProfileConfig::Kind::kLimited
+                             : scenario::ProfileConfig::Kind::kPaper;
   p.limits.v_max_m_s = r.number("v_max_m_s", 0.3, {0.0, 10.0, true});
   const std::string traction =
       "tyre friction carries at most about 1.5 g (15 m/s^2); check the units";
@@ -420,7 +420,8 @@ YAML::Node written(const YAML::Node& at, const std::vector<std::string>& path, s
 /// The rules between the link timing keys (docs/config.md, "Link timing"). Checked after
 /// every section is read; a broken rule is reported at the first of `blame` that the file
 /// wrote (the defaults obey every rule, so one of them was written).
-void check_link_timing(const YAML::Node& root, const scenario::Scenario& s, const std::string& file) {
+void check_link_timing(const YAML::Node& root, const scenario::Scenario& s,
+                       const std::string& file) {
   const auto fail = [&](const std::vector<std::vector<std::string>>& blame,
                         const std::string& why) {
     for (const auto& path : blame) {

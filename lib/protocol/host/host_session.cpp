@@ -61,8 +61,8 @@ std::size_t HostSession::encode_command(std::int32_t left_mrad_s, std::int32_t r
   return encode(kMsgWheelCommand, payload, n, out, cap);
 }
 
-std::size_t HostSession::encode(std::uint8_t type, const std::uint8_t* payload,
-                                std::uint8_t length, std::uint8_t* out, std::size_t cap) noexcept {
+std::size_t HostSession::encode(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length,
+                                std::uint8_t* out, std::size_t cap) noexcept {
   const std::size_t n = encode_frame(type, tx_sequence_, payload, length, out, cap);
   if (n > 0) {
     ++tx_sequence_;
@@ -167,16 +167,18 @@ SessionEvent HostSession::on_hello(const Frame& f, std::int64_t now_ns) noexcept
     return SessionEvent::kRefused;
   }
   if (config_.expected_report_rate_hz != 0 && h.report_rate_hz != config_.expected_report_rate_hz) {
-    refuse("the board reports at %llu Hz, the configuration expects %llu Hz "
-           "(hal.serial.report_rate_hz)",
-           h.report_rate_hz, config_.expected_report_rate_hz);
+    refuse(
+        "the board reports at %llu Hz, the configuration expects %llu Hz "
+        "(hal.serial.report_rate_hz)",
+        h.report_rate_hz, config_.expected_report_rate_hz);
     return SessionEvent::kRefused;
   }
   const unsigned missing = config_.required_capabilities & ~static_cast<unsigned>(h.capabilities);
   if ((missing & kCapImu) != 0) {
-    refuse("the board has no IMU (capabilities 0x%llx), the configuration needs one (0x%llx: "
-           "estimator.yaw_fusion_time_constant_s >= 0)",
-           h.capabilities, config_.required_capabilities);
+    refuse(
+        "the board has no IMU (capabilities 0x%llx), the configuration needs one (0x%llx: "
+        "estimator.yaw_fusion_time_constant_s >= 0)",
+        h.capabilities, config_.required_capabilities);
     return SessionEvent::kRefused;
   }
   if (missing != 0) {
@@ -195,10 +197,9 @@ SessionEvent HostSession::on_hello(const Frame& f, std::int64_t now_ns) noexcept
   } else if (h.boot_id != hello_.boot_id) {
     ++counters_.board_restarts;
     have_report_ = false;
-    const bool same_series = h.count_epoch == hello_.count_epoch &&
-                             (h.flags & kHelloCountsKept) != 0 &&
-                             (h.flags & kHelloMovingAtReset) == 0 &&
-                             (h.reset_cause & kCountsLostCauses) == 0;
+    const bool same_series =
+        h.count_epoch == hello_.count_epoch && (h.flags & kHelloCountsKept) != 0 &&
+        (h.flags & kHelloMovingAtReset) == 0 && (h.reset_cause & kCountsLostCauses) == 0;
     if (same_series) {
       std::snprintf(last_event_, sizeof last_event_,
                     "board restarted (%s) at rest: its counts were kept",

@@ -3,8 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <thread>
@@ -15,7 +15,8 @@
 namespace ddmr::runtime {
 
 TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::PeriodicLoop& loop,
-                                 const trajectory::NurbsCurve& curve, const TelemetryWorkerConfig& config)
+                                 const trajectory::NurbsCurve& curve,
+                                 const TelemetryWorkerConfig& config)
     : queue_(samples),
       loop_(loop),
       config_(config),

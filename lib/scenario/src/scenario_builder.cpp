@@ -18,7 +18,8 @@ trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
 }
 
 trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
-                                           const ProfileConfig& profile, const kinematics::RobotDescription& robot) {
+                                           const ProfileConfig& profile,
+                                           const kinematics::RobotDescription& robot) {
   if (profile.kind == ProfileConfig::Kind::kPaper) {
     return trajectory::make_paper_profile(curve, profile.limits.v_max_m_s, profile.table_period_s);
   }

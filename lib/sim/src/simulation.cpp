@@ -29,9 +29,10 @@ SimulationResult run_simulation(const scenario::Scenario& scenario,
   return result;
 }
 
-runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const trajectory::NurbsCurve& curve,
-                          const trajectory::ReferenceTable& reference,
-                          const std::function<void(const runlog::StepRecord&)>& on_step) {
+runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
+                                  const trajectory::NurbsCurve& curve,
+                                  const trajectory::ReferenceTable& reference,
+                                  const std::function<void(const runlog::StepRecord&)>& on_step) {
   if (!(scenario.control_rate_hz > 0.0) || !std::isfinite(scenario.control_rate_hz)) {
     throw std::invalid_argument("control_rate_hz must be > 0");
   }
@@ -51,7 +52,7 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario, const traj
   const auto steps = static_cast<long>(
       std::ceil((reference.duration_s() + std::max(0.0, scenario.sim.settle_s)) / dt - 1e-9));
   runlog::RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
-                     scenario.sim.contour_error);
+                             scenario.sim.contour_error);
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const kinematics::Pose2 true_pose = robot->true_pose();

@@ -45,8 +45,8 @@ class SpscQueue {
     if (capacity == 0) {
       throw std::invalid_argument("SpscQueue capacity must be > 0");
     }
-    storage_.reset(static_cast<T*>(
-        ::operator new(sizeof(T) * slots_, std::align_val_t{kCacheLineBytes})));
+    storage_.reset(
+        static_cast<T*>(::operator new (sizeof(T) * slots_, std::align_val_t{kCacheLineBytes})));
     std::uninitialized_value_construct_n(storage_.get(), slots_);  // touches every page now
   }
 
@@ -122,7 +122,7 @@ class SpscQueue {
 
   struct AlignedDelete {
     void operator()(T* p) const noexcept {
-      ::operator delete(p, std::align_val_t{kCacheLineBytes});
+      ::operator delete (p, std::align_val_t{kCacheLineBytes});
     }
   };
 

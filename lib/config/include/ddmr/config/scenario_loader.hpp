@@ -16,6 +16,6 @@ namespace ddmr::config {
 
 /// The same from text; `source_name` stands in for the file name in messages.
 [[nodiscard]] scenario::Scenario parse_scenario(const std::string& yaml_text,
-                                           const std::string& source_name);
+                                                const std::string& source_name);
 
 }  // namespace ddmr::config

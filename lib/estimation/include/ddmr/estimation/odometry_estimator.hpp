@@ -7,8 +7,8 @@
 #include <cstdint>
 
 #include "ddmr/kinematics/diff_drive.hpp"
-#include "ddmr/kinematics/robot_description.hpp"
 #include "ddmr/kinematics/pose.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 
 namespace ddmr::estimation {
 

@@ -23,7 +23,7 @@ namespace ddmr::plant {
 
 struct RealisticPlantParams {
   double motor_time_constant_s = 0.05;
-  int command_latency_steps = 1;  ///< 0..8 control periods
+  int command_latency_steps = 1;        ///< 0..8 control periods
   double imu_yaw_noise_rad = 0.002;     ///< white noise std on yaw
   double imu_yaw_drift_rad_s = 0.0002;  ///< yaw drift from an uncorrected gyro bias
   double imu_yaw_rate_noise_rad_s = 0.01;

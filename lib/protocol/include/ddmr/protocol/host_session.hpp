@@ -93,8 +93,8 @@ class HostSession {
 
   /// A WHEEL_COMMAND frame with the next host sequence number into `out`; returns its length
   /// (0 when the session is not active: no command goes to an unaccepted board).
-  std::size_t encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
-                             std::uint8_t* out, std::size_t cap) noexcept;
+  std::size_t encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s, std::uint8_t* out,
+                             std::size_t cap) noexcept;
 
   [[nodiscard]] SessionState state() const noexcept { return state_; }
   [[nodiscard]] const BoardReport& report() const noexcept { return report_; }
@@ -143,8 +143,8 @@ class HostSession {
   std::uint8_t board_fault_ = 0;
 
   // Continuity of counts and clock across wraps and restarts.
-  bool have_report_ = false;      ///< a report of the current boot was taken
-  bool counts_break_ = false;     ///< the next report starts a new odometry epoch
+  bool have_report_ = false;   ///< a report of the current boot was taken
+  bool counts_break_ = false;  ///< the next report starts a new odometry epoch
   std::uint32_t odometry_epoch_ = 0;
   std::uint32_t last_raw_time_us_ = 0;
   std::int32_t last_raw_left_ = 0;

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/runtime/loop_report.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
-#include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/scenario/scenario.hpp"
 
 namespace ddmr::runtime {
@@ -41,7 +41,7 @@ struct RunOutcome {
   LoopReport loop;
   /// Trajectory time at which the estimate was lost (Fault::kEstimateLost), else negative.
   double estimate_lost_at_s = -1.0;
-  hal::LinkStatus link_status;  ///< the link's last status (why it was held or refused)
+  hal::LinkStatus link_status;        ///< the link's last status (why it was held or refused)
   bool status_output_failed = false;  ///< the status stream closed: the run was stopped
 };
 

@@ -13,9 +13,9 @@
 #include "ddmr/hal/link_status.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
-#include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 
 namespace ddmr::runtime {

@@ -81,11 +81,11 @@ struct HalConfig {
   /// factory per name, and a static_assert there fails the build when the two disagree.
   static constexpr std::array<std::string_view, 2> kBackends{kSimulated, kSerial};
   std::string backend{kSimulated};  ///< one of kBackends
-  std::string device;             ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
-  int baud = 115200;              ///< serial
-  double hello_timeout_s = 2.5;   ///< serial: wait this long for HELLO after opening
-  double report_rate_hz = 200.0;  ///< simulated: sensor report rate of the board
-  double link_latency_s = 0.002;  ///< simulated: one-way latency of the serial link
+  std::string device;               ///< serial: the port, e.g. /dev/serial/by-id/usb-Arduino...
+  int baud = 115200;                ///< serial
+  double hello_timeout_s = 2.5;     ///< serial: wait this long for HELLO after opening
+  double report_rate_hz = 200.0;    ///< simulated: sensor report rate of the board
+  double link_latency_s = 0.002;    ///< simulated: one-way latency of the serial link
   /// serial (`hal.serial.report_rate_hz`): the SENSOR_REPORT rate the board is expected to
   /// announce in its HELLO, 1..1000 Hz (the firmware's period is whole milliseconds; the
   /// production firmware sends 100 Hz). The host compares the HELLO against it.
