@@ -84,6 +84,12 @@ int run(RunCliOptions opt) {
     }
     scenario.control_rate_hz = opt.scenario.rate_hz;
   }
+  if (scenario.control_rate_hz > 1000.0) {
+    std::cerr << "ddmr run: " << scenario.source
+              << ": control_rate_hz: " << scenario.control_rate_hz
+              << " Hz is above the 1000 Hz ddmr run supports\n";
+    return kExitConfig;
+  }
   // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
   // flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an
   // EPIPE on the next status line, not a SIGPIPE that would kill the run mid-command.

@@ -70,6 +70,7 @@ SerialLinkConfig config_for(const Board& b) {
   SerialLinkConfig c;
   c.device = b.path();
   c.hello_timeout_ns = 1'000'000'000;
+  c.session.open_quiet_ns = 0;  // a pty has no bootloader to keep quiet for
   return c;
 }
 
@@ -114,6 +115,12 @@ TEST(SerialLink, RefusesAnotherProtocolVersion) {
   t.join();
   EXPECT_NE(error.find("firmware speaks protocol 9, this host speaks 2"), std::string::npos)
       << error;
+  // The port is closed again, and the link says refused, not "connecting": a board refused on
+  // a reconnect during a run faults the run (the I/O thread reads this state).
+  const LinkStatus st = link.status(0);
+  EXPECT_EQ(st.state, LinkState::kRefused);
+  EXPECT_NE(std::string(st.last_error).find("firmware speaks protocol 9"), std::string::npos)
+      << st.last_error;
 }
 
 TEST(SerialLink, NoHelloTimesOutWithAClearError) {

@@ -93,27 +93,77 @@ HostSessionConfig expecting() {
   return c;
 }
 
-TEST(HostSession, RequestsHelloOnOpenAndTrustsNoReportBeforeIt) {
+TEST(HostSession, StaysQuietThroughTheBootloaderThenRequestsHelloAndTrustsNoReportBeforeIt) {
   HostSession s(expecting());
   ScriptedBoard b;
   s.on_port_opened(0);
   std::uint8_t out[kMaxWireFrame];
-  const std::size_t n = s.poll(0, out, sizeof out);
+  // Opening reset the Mega: a byte now would hold its bootloader in programming mode.
+  EXPECT_EQ(s.poll(0, out, sizeof out), 0u);
+  EXPECT_EQ(s.poll(1000 * kMs, out, sizeof out), 0u);
+  const std::size_t n = s.poll(1200 * kMs, out, sizeof out);
   const auto frames = host_frames(out, n);
   ASSERT_EQ(frames.size(), 1u);
   EXPECT_EQ(frames[0].type, kMsgHelloRequest);
   EXPECT_EQ(frames[0].sequence, 0u);
-  EXPECT_EQ(s.poll(100 * kMs, out, sizeof out), 0u);  // at most every 200 ms
-  EXPECT_GT(s.poll(200 * kMs, out, sizeof out), 0u);
+  EXPECT_EQ(s.poll(1300 * kMs, out, sizeof out), 0u);  // at most every 200 ms
+  EXPECT_GT(s.poll(1400 * kMs, out, sizeof out), 0u);
   EXPECT_EQ(s.encode_command(1, 1, out, sizeof out), 0u);  // nothing to an unknown board
-  EXPECT_EQ(feed(s, b.report(1000, 5, 5), 210 * kMs),
+  EXPECT_EQ(feed(s, b.report(1000, 5, 5), 1410 * kMs),
             std::vector<SessionEvent>{SessionEvent::kDropped});
-  EXPECT_EQ(feed(s, b.hello(), 220 * kMs), std::vector<SessionEvent>{SessionEvent::kHello});
+  EXPECT_EQ(feed(s, b.hello(), 1420 * kMs), std::vector<SessionEvent>{SessionEvent::kHello});
   EXPECT_EQ(s.state(), SessionState::kActive);
-  EXPECT_EQ(s.poll(1000 * kMs, out, sizeof out), 0u);  // no more requests
-  EXPECT_TRUE(reported(s, b.report(2000, 7, 8), 230 * kMs));
+  EXPECT_EQ(s.poll(5000 * kMs, out, sizeof out), 0u);  // no more requests
+  EXPECT_TRUE(reported(s, b.report(2000, 7, 8), 1430 * kMs));
   EXPECT_EQ(s.report().left_counts, 7);
   EXPECT_EQ(s.counters().dropped_reports, 1u);
+}
+
+TEST(HostSession, AValidFrameEndsTheBootloaderQuietAtOnce) {
+  // A board that does not reset on open (or whose firmware already runs) talks first.
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.report(1000, 0, 0), 50 * kMs);  // dropped: no HELLO yet
+  std::uint8_t out[kMaxWireFrame];
+  const std::size_t n = s.poll(50 * kMs, out, sizeof out);
+  ASSERT_EQ(host_frames(out, n).size(), 1u);
+  EXPECT_EQ(host_frames(out, n)[0].type, kMsgHelloRequest);
+}
+
+TEST(HostSession, ZeroCommandsStillReachAKnownBoardWhoseReportsAreNotTrusted) {
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  EXPECT_TRUE(reported(s, b.report(10'000, 0, 0), 10 * kMs));
+  (void)feed(s, b.report(5'000, 0, 0), 20 * kMs);  // its clock ran back: not trusted
+  ASSERT_EQ(s.state(), SessionState::kAwaitingHello);
+  std::uint8_t out[kMaxWireFrame];
+  const std::size_t n = s.encode_command(0, 0, out, sizeof out);
+  ASSERT_EQ(host_frames(out, n).size(), 1u);
+  EXPECT_EQ(host_frames(out, n)[0].type, kMsgWheelCommand);
+}
+
+TEST(HostSession, ABoardThatRestartedIsKnownByItsSequenceBeforeAnyReport) {
+  // A watchdog restart whose HELLO was lost: the STATUS the firmware sends right after its
+  // HELLO (sequence 1) runs backwards against the old boot's 5000. No 60 000 "gaps".
+  HostSession s({});
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  (void)feed(s, b.hello(), 0);
+  for (int i = 0; i < 5000; ++i) {
+    ASSERT_TRUE(reported(s, b.report(static_cast<std::uint32_t>(10'000 * (i + 1)), i, i),
+                         static_cast<std::int64_t>(i + 1) * 10 * kMs));
+  }
+  b.restart(kResetWatchdog, true, true);
+  b.seq = 1;
+  StatusMsg st{kFaultWatchdogReset, 0, 0};
+  std::uint8_t p[kStatusBytes];
+  EXPECT_EQ(feed(s, b.frame(kMsgStatus, p, pack_status(st, p)), 60'000 * kMs),
+            std::vector<SessionEvent>{SessionEvent::kDropped});
+  EXPECT_EQ(s.counters().sequence_gaps, 0u);
+  EXPECT_EQ(s.state(), SessionState::kAwaitingHello);
 }
 
 TEST(HostSession, OneSequenceCounterPerDirectionFromTheBoardsBootAndThePortsOpening) {
@@ -121,8 +171,8 @@ TEST(HostSession, OneSequenceCounterPerDirectionFromTheBoardsBootAndThePortsOpen
   ScriptedBoard b;
   s.on_port_opened(0);
   std::uint8_t out[kMaxWireFrame];
-  (void)s.poll(0, out, sizeof out);  // HELLO_REQUEST, sequence 0
-  (void)feed(s, b.hello(), kMs);     // the board's sequence 0
+  (void)s.poll(1200 * kMs, out, sizeof out);  // HELLO_REQUEST, sequence 0
+  (void)feed(s, b.hello(), 1201 * kMs);       // the board's sequence 0
   // Every host frame counts, whatever its type: the command after the request is 1.
   std::size_t n = s.encode_command(100, 200, out, sizeof out);
   EXPECT_EQ(host_frames(out, n).at(0).sequence, 1u);
@@ -146,7 +196,7 @@ TEST(HostSession, OneSequenceCounterPerDirectionFromTheBoardsBootAndThePortsOpen
   EXPECT_TRUE(reported(s, b.report(10'000, 0, 0), 8 * kMs));
   EXPECT_EQ(s.counters().sequence_gaps, 2u);
   s.on_port_opened(9 * kMs);  // the host's count starts again with the port
-  n = s.poll(9 * kMs, out, sizeof out);
+  n = s.poll(1209 * kMs, out, sizeof out);
   EXPECT_EQ(host_frames(out, n).at(0).sequence, 0u);
 }
 

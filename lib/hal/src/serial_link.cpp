@@ -60,7 +60,10 @@ bool SerialLink::connect(std::string& error) {
     for (ssize_t i = 0; i < n; ++i) {
       const protocol::SessionEvent e = session_.feed(buf[i], now);
       if (e == protocol::SessionEvent::kRefused) {
+        // Kept past the close: a board refused on a reconnect is still refused (the run
+        // faults), not merely "connecting".
         error = config_.device + ": " + session_.refusal();
+        refused_ = true;
         publish_counters();
         port_.close();
         return false;
@@ -70,6 +73,7 @@ bool SerialLink::connect(std::string& error) {
         std::copy(buf + i + 1, buf + n, rx_.begin());
         rx_len_ = static_cast<std::size_t>(n - i - 1);
         rx_pos_ = 0;
+        refused_ = false;
         if (ever_connected_) {
           reconnects_.fetch_add(1, std::memory_order_relaxed);
         }
@@ -111,6 +115,8 @@ void SerialLink::publish_counters() noexcept {
   set(dropped_, s.dropped_reports);
   set(restarts_, s.board_restarts);
   set(requests_, s.hello_requests);
+  set(foreign_, s.foreign_frames);
+  set(malformed_, s.malformed);
 }
 
 bool SerialLink::drain(SensorFrame& frame) {
@@ -211,6 +217,8 @@ LinkCounters SerialLink::counters() const noexcept {
   c.dropped_reports = dropped_.load(std::memory_order_relaxed);
   c.board_restarts = restarts_.load(std::memory_order_relaxed);
   c.hello_requests = requests_.load(std::memory_order_relaxed);
+  c.foreign_frames = foreign_.load(std::memory_order_relaxed);
+  c.malformed = malformed_.load(std::memory_order_relaxed);
   return c;
 }
 
@@ -219,7 +227,7 @@ LinkStatus SerialLink::status(std::int64_t now_ns) const noexcept {
   s.taken_ns = now_ns;
   s.counters = counters();
   if (!port_.is_open()) {
-    s.state = LinkState::kConnecting;
+    s.state = refused_ ? LinkState::kRefused : LinkState::kConnecting;
   } else {
     switch (session_.state()) {
       case protocol::SessionState::kAwaitingHello:

@@ -29,7 +29,8 @@ void HostSession::on_port_opened(std::int64_t now_ns) noexcept {
   decoder_.reset();
   state_ = SessionState::kAwaitingHello;
   refusal_[0] = '\0';
-  next_request_ns_ = now_ns;
+  next_request_ns_ = now_ns + config_.open_quiet_ns;
+  opened_quiet_ = true;
   last_frame_ns_ = 0;
   have_rx_sequence_ = false;
   tx_sequence_ = 0;
@@ -53,7 +54,9 @@ std::size_t HostSession::poll(std::int64_t now_ns, std::uint8_t* out, std::size_
 
 std::size_t HostSession::encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
                                         std::uint8_t* out, std::size_t cap) noexcept {
-  if (state_ != SessionState::kActive) {
+  const bool known_board_awaited =
+      state_ == SessionState::kAwaitingHello && has_board_ && !opened_quiet_;
+  if (state_ != SessionState::kActive && !known_board_awaited) {
     return 0;
   }
   std::uint8_t payload[kWheelCommandBytes];
@@ -76,6 +79,13 @@ void HostSession::refuse(const char* fmt, unsigned long long board,
   state_ = SessionState::kRefused;
 }
 
+void HostSession::refuse_version(std::uint8_t board_version) noexcept {
+  refuse(
+      "firmware speaks protocol %llu, this host speaks %llu; flash the firmware built from "
+      "this tree (make -C firmware flash)",
+      board_version, kProtocolVersion);
+}
+
 void HostSession::await_hello(std::int64_t now_ns) noexcept {
   if (state_ == SessionState::kActive) {
     state_ = SessionState::kAwaitingHello;
@@ -86,6 +96,13 @@ void HostSession::await_hello(std::int64_t now_ns) noexcept {
 SessionEvent HostSession::on_frame(const Frame& f, std::int64_t now_ns) noexcept {
   ++counters_.frames_ok;
   last_frame_ns_ = now_ns;
+  if (opened_quiet_) {
+    // The firmware is running (the bootloader sends no frames): it is safe to talk now.
+    opened_quiet_ = false;
+    if (state_ == SessionState::kAwaitingHello && next_request_ns_ > now_ns) {
+      next_request_ns_ = now_ns;
+    }
+  }
   if (f.version != kProtocolVersion) {
     ++counters_.foreign_frames;
     if (f.type != kMsgHello) {
@@ -93,10 +110,7 @@ SessionEvent HostSession::on_frame(const Frame& f, std::int64_t now_ns) noexcept
     }
     // Byte 0 of every version's HELLO is its protocol version.
     const std::uint8_t v = f.length > 0 ? hello_version(f.payload, f.length) : f.version;
-    refuse(
-        "firmware speaks protocol %llu, this host speaks %llu; flash the firmware built from "
-        "this tree (make -C firmware flash)",
-        v, kProtocolVersion);
+    refuse_version(v);
     return SessionEvent::kRefused;
   }
   switch (f.type) {
@@ -107,10 +121,18 @@ SessionEvent HostSession::on_frame(const Frame& f, std::int64_t now_ns) noexcept
     default:
       break;
   }
-  // Every frame of the board's session is numbered: a gap is a frame lost on the line.
+  // Every frame of the board's boot is numbered: a gap is a frame lost on the line. A number
+  // that runs backwards is a board that restarted (its count starts at 0 at boot) and whose
+  // HELLO was lost: no gap, nothing of it is taken, and a HELLO is requested.
   if (have_rx_sequence_) {
     const auto expected = static_cast<std::uint16_t>(rx_sequence_ + 1);
-    counters_.sequence_gaps += static_cast<std::uint16_t>(f.sequence - expected);
+    const auto ahead = static_cast<std::uint16_t>(f.sequence - expected);
+    if (ahead >= 0x8000u) {
+      rx_sequence_ = f.sequence;
+      await_hello(now_ns);
+      return SessionEvent::kDropped;
+    }
+    counters_.sequence_gaps += ahead;
   }
   have_rx_sequence_ = true;
   rx_sequence_ = f.sequence;
@@ -139,10 +161,7 @@ SessionEvent HostSession::on_hello(const Frame& f, std::int64_t now_ns) noexcept
   if (!unpack_hello(f.payload, f.length, &h)) {
     const std::uint8_t v = hello_version(f.payload, f.length);
     if (v != 0 && v != kProtocolVersion) {
-      refuse(
-          "firmware speaks protocol %llu, this host speaks %llu; flash the firmware built from "
-          "this tree (make -C firmware flash)",
-          v, kProtocolVersion);
+      refuse_version(v);
       return SessionEvent::kRefused;
     }
     ++counters_.malformed;

@@ -7,12 +7,16 @@
 namespace ddmr::runtime {
 
 void IoWorker::send_pending() {
+  // Only the newest: commands are absolute wheel speeds, so older ones are obsolete. After
+  // the I/O thread was held up (a reconnect blocks for seconds) this sends one frame instead
+  // of a queue's worth of stale zeros that would hold the line for hundreds of ms.
   hal::WheelCommand c;
-  while (commands_.try_pop(c)) {
-    last_sequence_ = c.sequence;
-    if (!link_.write_command(c)) {
-      write_failures_.fetch_add(1, std::memory_order_relaxed);
-    }
+  if (commands_.pop_latest(c) == 0) {
+    return;
+  }
+  last_sequence_ = c.sequence;
+  if (!link_.write_command(c)) {
+    write_failures_.fetch_add(1, std::memory_order_relaxed);
   }
 }
 
@@ -33,9 +37,11 @@ void IoWorker::publish_status(bool force) {
                        std::strcmp(s.last_event, last_status_.last_event) != 0 ||
                        std::strcmp(s.odometry_break, last_status_.odometry_break) != 0;
   if (force || changed || now >= next_status_ns_) {
-    (void)status_->try_push(s);  // a full queue is counted in its drops
-    last_status_ = s;
-    next_status_ns_ = now + config_.status_period_ns;
+    // A full queue is counted in its drops; the change is then tried again next time.
+    if (status_->try_push(s)) {
+      last_status_ = s;
+      next_status_ns_ = now + config_.status_period_ns;
+    }
   }
 }
 

@@ -6,7 +6,7 @@ namespace ddmr::hal {
 
 /// Counters every backend keeps (the serial backend fills all of them).
 struct LinkCounters {
-  std::uint64_t frames_ok = 0;
+  std::uint64_t frames_ok = 0;  ///< trusted sensor reports
   std::uint64_t crc_errors = 0;
   std::uint64_t cobs_errors = 0;
   std::uint64_t sequence_gaps = 0;
@@ -17,6 +17,8 @@ struct LinkCounters {
   std::uint64_t dropped_reports = 0;  ///< valid reports not trusted (unknown boot, refused)
   std::uint64_t board_restarts = 0;   ///< the board started again during the run
   std::uint64_t hello_requests = 0;
+  std::uint64_t foreign_frames = 0;    ///< valid frames of another protocol version
+  std::uint64_t malformed = 0;         ///< a known message type with the wrong payload length
   std::uint64_t commands_expired = 0;  ///< simulated board: its 200 ms command watchdog fired
 };
 

@@ -26,6 +26,11 @@ namespace ddmr::protocol {
 
 struct HostSessionConfig {
   std::int64_t hello_retry_ns = 200'000'000;  ///< HELLO_REQUEST at most this often
+  /// After the port is opened the host sends nothing for this long, unless a valid frame
+  /// arrives first: opening resets the Mega, and a byte reaching its stock stk500v2
+  /// bootloader (~1 s) holds it in programming mode, so the firmware would never start. The
+  /// firmware sends its HELLO unprompted when it starts.
+  std::int64_t open_quiet_ns = 1'200'000'000;
   std::uint32_t expected_counts_per_rev = 0;  ///< 0: not checked
   std::uint16_t expected_report_rate_hz = 0;  ///< 0: not checked
   std::uint16_t required_capabilities = 0;    ///< Capability bits the run needs
@@ -79,7 +84,7 @@ class HostSession {
   explicit HostSession(const HostSessionConfig& config) noexcept : config_(config) {}
 
   /// The port was (re)opened: a partial frame is forgotten, the host's frame counter starts
-  /// at 0 again, a HELLO is requested at once,
+  /// at 0 again, a HELLO is requested once the bootloader's quiet time has passed,
   /// and reports are not trusted until one arrives. A refusal is forgotten too (the board
   /// may have been replaced); what is known of the board's counts is kept.
   void on_port_opened(std::int64_t now_ns) noexcept;
@@ -91,8 +96,11 @@ class HostSession {
   /// least); returns their count, 0 for none.
   std::size_t poll(std::int64_t now_ns, std::uint8_t* out, std::size_t cap) noexcept;
 
-  /// A WHEEL_COMMAND frame with the next host sequence number into `out`; returns its length
-  /// (0 when the session is not active: no command goes to an unaccepted board).
+  /// A WHEEL_COMMAND frame with the next host sequence number into `out`; returns its length.
+  /// 0 when no command may go out: to a refused or never accepted board, or while the board
+  /// may be in its bootloader after the port opened. A known board that the session merely
+  /// waits for a HELLO of (its reports stopped being trusted) still gets commands, so that
+  /// zero commands reach it.
   std::size_t encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s, std::uint8_t* out,
                              std::size_t cap) noexcept;
 
@@ -123,6 +131,7 @@ class HostSession {
   SessionEvent on_hello(const Frame& f, std::int64_t now_ns) noexcept;
   SessionEvent on_report(const Frame& f, std::int64_t now_ns) noexcept;
   void refuse(const char* fmt, unsigned long long board, unsigned long long host) noexcept;
+  void refuse_version(std::uint8_t board_version) noexcept;
   void await_hello(std::int64_t now_ns) noexcept;
   std::size_t encode(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length,
                      std::uint8_t* out, std::size_t cap) noexcept;
@@ -144,6 +153,7 @@ class HostSession {
 
   // Continuity of counts and clock across wraps and restarts.
   bool have_report_ = false;   ///< a report of the current boot was taken
+  bool opened_quiet_ = false;  ///< since the port opened, nothing valid has arrived yet
   bool counts_break_ = false;  ///< the next report starts a new odometry epoch
   std::uint32_t odometry_epoch_ = 0;
   std::uint32_t last_raw_time_us_ = 0;
