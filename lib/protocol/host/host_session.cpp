@@ -31,7 +31,6 @@ void HostSession::on_port_opened(std::int64_t now_ns) noexcept {
   refusal_[0] = '\0';
   next_request_ns_ = now_ns + config_.open_quiet_ns;
   opened_quiet_ = true;
-  last_frame_ns_ = 0;
   have_rx_sequence_ = false;
   tx_sequence_ = 0;
 }
@@ -95,7 +94,6 @@ void HostSession::await_hello(std::int64_t now_ns) noexcept {
 
 SessionEvent HostSession::on_frame(const Frame& f, std::int64_t now_ns) noexcept {
   ++counters_.frames_ok;
-  last_frame_ns_ = now_ns;
   if (opened_quiet_) {
     // The firmware is running (the bootloader sends no frames): it is safe to talk now.
     opened_quiet_ = false;

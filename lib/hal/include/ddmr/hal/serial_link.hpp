@@ -57,14 +57,6 @@ class SerialLink final : public RobotLink {
   void close() override;
   [[nodiscard]] std::string_view name() const noexcept override { return "serial"; }
 
-  /// The last error (open failure, refusal, hang-up), for the status line.
-  [[nodiscard]] const std::string& last_error() const noexcept { return last_error_; }
-  [[nodiscard]] bool connected() const noexcept {
-    return port_.is_open() && session_.state() == protocol::SessionState::kActive;
-  }
-  [[nodiscard]] std::uint16_t board_status() const noexcept { return session_.board_status(); }
-  [[nodiscard]] const protocol::HostSession& session() const noexcept { return session_; }
-
  private:
   bool connect(std::string& error);
   void disconnect(const std::string& why);

@@ -116,8 +116,6 @@ class HostSession {
   [[nodiscard]] std::uint16_t board_status() const noexcept { return board_status_; }
   [[nodiscard]] std::uint8_t board_fault() const noexcept { return board_fault_; }
   [[nodiscard]] std::uint32_t odometry_epoch() const noexcept { return odometry_epoch_; }
-  /// Host time of the newest valid frame of any type (0: none since the port opened).
-  [[nodiscard]] std::int64_t last_frame_ns() const noexcept { return last_frame_ns_; }
   /// Why the board was refused (empty unless state() is kRefused).
   [[nodiscard]] const char* refusal() const noexcept { return refusal_; }
   /// The last notable thing the board did ("board restarted (watchdog reset): counts
@@ -144,7 +142,6 @@ class HostSession {
   HelloMsg hello_{};
   bool has_board_ = false;
   std::int64_t next_request_ns_ = 0;
-  std::int64_t last_frame_ns_ = 0;
   std::uint16_t tx_sequence_ = 0;
   bool have_rx_sequence_ = false;
   std::uint16_t rx_sequence_ = 0;
