@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # The directories of the core and rt layers: their tests also run on the arm64 build.
-set(DDMR_CORE_TEST_DIRS trajectory kinematics control plant estimation sim config rt runtime
+set(DDMR_CORE_TEST_DIRS trajectory kinematics control plant estimation loop sim config rt runtime
                         protocol firmware)
 
 # ddmr_add_test(DIR NAME LIBS...): tests/DIR/NAME.cpp, one executable per concept.
@@ -35,6 +35,7 @@ ddmr_add_test(control kanayama_controller_test ddmr_control)
 ddmr_add_test(control controller_registry_test ddmr_control ddmr_config ddmr_sim ddmr_tune)
 ddmr_add_test(plant realistic_plant_test ddmr_plant)
 ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
+ddmr_add_test(loop state_predictor_test ddmr_loop)
 ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
 ddmr_add_test(config scenario_loader_test ddmr_config)
 target_compile_definitions(simulation_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -185,6 +185,26 @@ TEST(ScenarioLoader, WheelSpeedMaxIsWithinWhatFullPwmGives) {
             "the board could not follow faster commands");
 }
 
+TEST(ScenarioLoader, PredictionIsReadAndExclusiveWithTheFeedForwardLead) {
+  const scenario::Scenario s =
+      parse_scenario(kMinimal +
+                         "controller:\n  prediction:\n    latency_s: 0.02\n"
+                         "    motor_time_constant_s: 0.05\n",
+                     "test.yaml");
+  EXPECT_DOUBLE_EQ(s.tracking.prediction.latency_s, 0.02);
+  EXPECT_DOUBLE_EQ(s.tracking.prediction.motor_time_constant_s, 0.05);
+  EXPECT_FALSE(parse_scenario(kMinimal, "test.yaml").tracking.prediction.enabled());
+  EXPECT_EQ(error_of(kMinimal + "controller:\n  prediction:\n    latency_s: 0.6\n"),
+            "test.yaml:8:16: controller.prediction.latency_s: value 0.6 is out of range [0, 0.5]");
+  EXPECT_EQ(error_of(kMinimal + "controller:\n  prediction:\n    lag_s: 0.05\n"),
+            "test.yaml:8:5: controller.prediction.lag_s: unknown key");
+  EXPECT_EQ(error_of(kMinimal + "controller:\n  feedforward_lead_s: 0.05\n  prediction:\n"
+                                "    latency_s: 0.01\n"),
+            "test.yaml:9:5: controller.prediction: set either controller.feedforward_lead_s or "
+            "controller.prediction, not both: each makes up for the same lag (docs/control.md, "
+            "\"Latency compensation\")");
+}
+
 TEST(ScenarioLoader, LinkDegradedIsBelowLinkTimeout) {
   EXPECT_EQ(error_of(kMinimal + "run:\n  link_timeout_s: 0.25\n  link_degraded_s: 0.3\n"),
             "test.yaml:8:20: run.link_degraded_s: run.link_degraded_s (0.3 s) must be below "

@@ -228,6 +228,18 @@ void read_parameters(YamlMapReader r, const ParameterNode& node, control::Contro
 void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::TrackingOptions& t) {
   c.kind = r.choice("kind", "variable_pid", control::controller_kinds());
   t.feedforward_lead_s = r.number("feedforward_lead_s", t.feedforward_lead_s, {0.0, 1.0});
+  if (r.has("prediction")) {
+    YamlMapReader p = r.map("prediction", true);
+    t.prediction.latency_s = p.number("latency_s", t.prediction.latency_s, {0.0, 0.5});
+    t.prediction.motor_time_constant_s =
+        p.number("motor_time_constant_s", t.prediction.motor_time_constant_s, {0.0, 1.0});
+    if (t.prediction.enabled() && t.feedforward_lead_s > 0.0) {
+      p.fail_here(
+          "set either controller.feedforward_lead_s or controller.prediction, not both: each "
+          "makes up for the same lag (docs/control.md, \"Latency compensation\")");
+    }
+    p.finish();
+  }
   read_parameters(std::move(r), controller_parameter_tree(), c);
 }
 

@@ -7,6 +7,7 @@
 #include "ddmr/control/controller.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
+#include "ddmr/loop/state_predictor.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
 
 namespace ddmr::loop {
@@ -19,6 +20,10 @@ struct TrackingOptions {
   /// motors' lag and the command latency. 0 = the paper's (no lead). YAML:
   /// controller.feedforward_lead_s, 0..1 s.
   double feedforward_lead_s = 0.0;
+  /// Latency compensation (YAML: controller.prediction): the controller acts on the pose
+  /// predicted prediction.horizon_s() ahead, against the reference at that instant.
+  /// Exclusive with feedforward_lead_s (the loader refuses both).
+  PredictionConfig prediction;
 };
 
 struct TrackingStepConfig {
@@ -41,7 +46,11 @@ class TrackingStep {
   /// References are kept: all three must outlive this object.
   TrackingStep(const trajectory::ReferenceTable& reference, control::Controller& controller,
                estimation::OdometryEstimator& estimator, const TrackingStepConfig& config) noexcept
-      : reference_(reference), controller_(controller), estimator_(estimator), config_(config) {}
+      : reference_(reference),
+        controller_(controller),
+        estimator_(estimator),
+        config_(config),
+        predictor_(config.geometry, config.options.prediction) {}
 
   /// Reset the controller and align the estimator to `initial`. Real-time safe.
   void start(const kinematics::Pose2& initial, const estimation::EstimatorInput& first) noexcept;
@@ -67,6 +76,7 @@ class TrackingStep {
   control::Controller& controller_;
   estimation::OdometryEstimator& estimator_;
   TrackingStepConfig config_;
+  StatePredictor predictor_;
 };
 
 }  // namespace ddmr::loop
