@@ -26,6 +26,7 @@ struct TuneCliOptions {
   std::uint64_t search_seed = 1;
   std::uint64_t train_seed = 1;
   std::uint64_t validation_seed = 101;
+  std::string set = "robust";
 };
 
 double mean(const tune::Evaluation& e, double runlog::RunSummary::*field) {
@@ -50,14 +51,20 @@ int run_tune(TuneCliOptions opt) {
   const tune::ParameterSpace space(kind, scenario.controller);
   const int threads =
       opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  const tune::TuningObjective train(scenario, tune::perturbation_set(opt.train_seed), threads);
-  const tune::TuningObjective validate(scenario, tune::perturbation_set(opt.validation_seed),
-                                       threads);
+  const bool robust = opt.set == "robust";
+  const auto cases = [&](std::uint64_t seed) {
+    return robust ? tune::robust_case_set(scenario, seed) : tune::nominal_case_set(scenario, seed);
+  };
+  const tune::Aggregate aggregate =
+      robust ? tune::Aggregate::kWorstQuarter : tune::Aggregate::kMean;
+  const tune::TuningObjective train(scenario, cases(opt.train_seed), threads, aggregate);
+  const tune::TuningObjective validate(scenario, cases(opt.validation_seed), threads, aggregate);
   std::printf(
-      "tuning %s: %zu coefficients, budget %d evaluations x %zu plants, %d threads, "
-      "%s plant at %.0f Hz\n",
-      kind.c_str(), space.size(), opt.budget, train.perturbations().size(), threads,
-      opt.scenario.plant.c_str(), scenario.control_rate_hz);
+      "tuning %s: %zu coefficients, budget %d evaluations x %zu simulated robots (%s set, "
+      "cost: %s), %d threads, %s plant at %.0f Hz nominal\n",
+      kind.c_str(), space.size(), opt.budget, train.cases().size(), opt.set.c_str(),
+      robust ? "mean of the worst quarter" : "mean", threads, opt.scenario.plant.c_str(),
+      scenario.control_rate_hz);
   std::fflush(stdout);
   tune::TuneOptions to;
   to.budget = opt.budget;
@@ -83,19 +90,36 @@ int run_tune(TuneCliOptions opt) {
                   r.start_values[i], r.best_values[i]);
     table << line;
   }
-  table << "\n| | cost | worst e_max (mm) | mean e_rms (mm) | worst heading (deg) |\n"
-           "|---|---:|---:|---:|---:|\n";
+  table << "\n| | cost | worst case | worst e_max (mm) | mean e_rms (mm) | worst heading (deg) "
+           "|\n|---|---:|---:|---:|---:|---:|\n";
   auto row = [&](const char* name, const tune::Evaluation& e) {
-    std::snprintf(line, sizeof line, "| %s | %.4f | %.3f | %.3f | %.3f |\n", name, e.cost,
-                  worst(e, &runlog::RunSummary::e_max_m) * 1e3,
+    std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.3f | %.3f | %.3f |\n", name, e.cost,
+                  e.worst_cost, worst(e, &runlog::RunSummary::e_max_m) * 1e3,
                   mean(e, &runlog::RunSummary::e_rms_m) * 1e3,
                   worst(e, &runlog::RunSummary::heading_err_max_rad) * 180.0 / std::numbers::pi);
     table << line;
   };
-  row("start, training plants", train_before);
-  row("tuned, training plants", train_after);
-  row("start, held-out plants", val_before);
-  row("tuned, held-out plants", val_after);
+  row("start, training set", train_before);
+  row("tuned, training set", train_after);
+  row("start, held-out seeds", val_before);
+  row("tuned, held-out seeds", val_after);
+  // Every case, tuned, on the held-out seeds: errors against the simulated ground truth; a
+  // case that starts off the path is given from 5 s on (after the correction).
+  table << "\nTuned, each held-out case (errors against the simulated robot's ground truth; "
+           "\"after 5 s\" for the cases that start off the path):\n\n"
+           "| case | cost | e_max (mm) | e_max after 5 s (mm) | e_rms (mm) | heading max (deg) | "
+           "saturated periods (%) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t i = 0; i < validate.cases().size(); ++i) {
+    const runlog::RunSummary& run = val_after.runs[i];
+    std::snprintf(line, sizeof line, "| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+                  validate.cases()[i].name.c_str(), val_after.costs[i], run.e_max_m * 1e3,
+                  run.e_max_settled_m * 1e3, run.e_rms_m * 1e3,
+                  run.heading_err_max_rad * 180.0 / std::numbers::pi,
+                  run.steps > 0 ? 100.0 * static_cast<double>(run.saturated_steps) /
+                                      static_cast<double>(run.steps)
+                                : 0.0);
+    table << line;
+  }
   std::printf("\n%s", table.str().c_str());
   std::printf("%d evaluations; cost %.4f -> %.4f\n", r.evaluations, r.start_cost, r.best_cost);
 
@@ -107,9 +131,10 @@ int run_tune(TuneCliOptions opt) {
     std::ostringstream header;
     header << "Written by: ddmr tune --config " << opt.scenario.config_path << " --controller "
            << kind << " --plant " << opt.scenario.plant << " --budget " << opt.budget
-           << " --starts " << opt.starts << " --seed " << opt.search_seed << "\n"
-           << "Cost " << r.start_cost << " -> " << r.best_cost << " over "
-           << train.perturbations().size() << " perturbed plants (docs/tuning.md).\n\n"
+           << " --starts " << opt.starts << " --search-seed " << opt.search_seed << " --set "
+           << opt.set << "\n"
+           << "Cost " << r.start_cost << " -> " << r.best_cost << " over " << train.cases().size()
+           << " simulated robots (docs/tuning.md).\n\n"
            << table.str();
     std::ofstream out(opt.out_path);
     out << config::tuned_config_yaml(opt.scenario.config_path, kind, values, opt.scenario.plant,
@@ -140,6 +165,10 @@ void add_tune_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--train-seed", opt->train_seed, "First plant seed of the training set");
   cmd->add_option("--validation-seed", opt->validation_seed,
                   "First plant seed of the held-out set");
+  cmd->add_option("--set", opt->set,
+                  "robust: 16 robots spanning lag, latency, rate, start offset, radius, slip "
+                  "(worst-quarter cost); nominal: the 6 perturbed plants of earlier releases")
+      ->check(CLI::IsMember({"robust", "nominal"}));
   cmd->callback(
       [opt, &exit_code] { exit_code = guarded("ddmr tune", [&] { return run_tune(*opt); }); });
 }

@@ -45,6 +45,11 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   s_.e_max_m = std::max(s_.e_max_m, r.position_error_m);
   sum_e2_ += r.position_error_m * r.position_error_m;
   s_.heading_err_max_rad = std::max(s_.heading_err_max_rad, std::abs(r.heading_error_rad));
+  if (r.t_s >= RunSummary::kSettledFrom_s) {
+    s_.e_max_settled_m = std::max(s_.e_max_settled_m, r.position_error_m);
+    s_.heading_err_max_settled_rad =
+        std::max(s_.heading_err_max_settled_rad, std::abs(r.heading_error_rad));
+  }
   if (!contour_) {
     return;
   }
@@ -76,14 +81,17 @@ void print_summary(std::ostream& out, const RunSummary& s) {
                 "rms position error    %.4f mm\n"
                 "max heading error     %.4f deg\n"
                 "max contour error     %.4f mm\n"
+                "max error after %.0f s   %.4f mm, %.4f deg\n"
                 "final position error  %.4f mm\n"
                 "peak wheel speed      %.3f rad/s\n"
                 "path length           %.3f m travelled, %.3f m desired\n"
                 "duration              %.2f s (%ld steps, %ld wheel-saturated)\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m * 1e3, s.e_rms_m * 1e3,
                 s.heading_err_max_rad * 180.0 / std::numbers::pi, s.contour_err_max_m * 1e3,
-                s.final_error_m * 1e3, s.wheel_speed_max_rad_s, s.path_length_m,
-                s.reference_length_m, s.duration_s, s.steps, s.saturated_steps);
+                RunSummary::kSettledFrom_s, s.e_max_settled_m * 1e3,
+                s.heading_err_max_settled_rad * 180.0 / std::numbers::pi, s.final_error_m * 1e3,
+                s.wheel_speed_max_rad_s, s.path_length_m, s.reference_length_m, s.duration_s,
+                s.steps, s.saturated_steps);
   out << buf;
 }
 
@@ -94,12 +102,13 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
                 "  \"e_max_m\": %.17g,\n  \"e_rms_m\": %.17g,\n  \"heading_err_max_rad\": %.17g,\n"
                 "  \"contour_err_max_m\": %.17g,\n  \"wheel_speed_max_rad_s\": %.17g,\n"
                 "  \"path_length_m\": %.17g,\n  \"reference_length_m\": %.17g,\n"
-                "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n  \"steps\": %ld,\n"
-                "  \"saturated_steps\": %ld\n}\n",
+                "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n"
+                "  \"e_max_settled_m\": %.17g,\n  \"heading_err_max_settled_rad\": %.17g,\n"
+                "  \"steps\": %ld,\n  \"saturated_steps\": %ld\n}\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m, s.e_rms_m,
                 s.heading_err_max_rad, s.contour_err_max_m, s.wheel_speed_max_rad_s,
-                s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m, s.steps,
-                s.saturated_steps);
+                s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m,
+                s.e_max_settled_m, s.heading_err_max_settled_rad, s.steps, s.saturated_steps);
   out << buf;
 }
 

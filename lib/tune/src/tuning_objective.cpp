@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <thread>
 
 #include "ddmr/scenario/scenario_builder.hpp"
@@ -18,28 +19,24 @@ trajectory::NurbsCurve curve_of(const scenario::Scenario& s) {
 
 }  // namespace
 
-std::vector<Perturbation> perturbation_set(std::uint64_t first_seed) {
-  return {{first_seed, 1.0, 1.0, 1.0},       {first_seed + 1, 1.3, 1.0, 1.0},
-          {first_seed + 2, 0.7, 1.0, 1.0},   {first_seed + 3, 1.0, 1.02, 3.0},
-          {first_seed + 4, 1.0, 0.98, -1.0}, {first_seed + 5, 1.3, 0.98, -3.0}};
-}
-
-double cost_of(const runlog::RunSummary& s, const CostWeights& w) {
+double cost_of(const runlog::RunSummary& s, bool starts_off_path, const CostWeights& w) {
   const double saturated =
       s.steps > 0 ? static_cast<double>(s.saturated_steps) / static_cast<double>(s.steps) : 0.0;
-  const double c = w.e_max_per_m * s.e_max_m + w.e_rms_per_m * s.e_rms_m +
-                   w.heading_per_rad * s.heading_err_max_rad + w.saturation * saturated +
-                   w.effort_per_rad_s2 * s.command_rate_rms_rad_s2;
+  const double e_max = starts_off_path ? s.e_max_settled_m : s.e_max_m;
+  const double heading = starts_off_path ? s.heading_err_max_settled_rad : s.heading_err_max_rad;
+  const double c = w.e_max_per_m * e_max + w.e_rms_per_m * s.e_rms_m + w.heading_per_rad * heading +
+                   w.saturation * saturated + w.effort_per_rad_s2 * s.command_rate_rms_rad_s2;
   return std::isfinite(c) ? c : 1e9;  // a run that blew up is the worst there is
 }
 
-TuningObjective::TuningObjective(const scenario::Scenario& base, std::vector<Perturbation> set,
-                                 int threads)
+TuningObjective::TuningObjective(const scenario::Scenario& base, std::vector<TuningCase> set,
+                                 int threads, Aggregate aggregate)
     : base_(base),
       curve_(curve_of(base)),
       reference_(scenario::build_reference(curve_, base.profile, base.robot)),
       set_(std::move(set)),
-      threads_(std::max(1, threads)) {
+      threads_(std::max(1, threads)),
+      aggregate_(aggregate) {
   base_.sim.contour_error = false;  // not in the cost; saves a projection per step
 }
 
@@ -49,14 +46,8 @@ Evaluation TuningObjective::evaluate(const control::ControllerConfig& controller
   std::atomic<std::size_t> next{0};
   auto worker = [&] {
     for (std::size_t i = next++; i < set_.size(); i = next++) {
-      scenario::Scenario s = base_;
+      scenario::Scenario s = apply_case(base_, set_[i]);
       s.controller = controller;
-      const Perturbation& p = set_[i];
-      s.realistic.seed = p.seed;
-      s.realistic.motor_time_constant_s *= p.motor_time_constant_scale;
-      s.realistic.wheel_radius_scale_left *= p.wheel_radius_scale;
-      s.realistic.wheel_radius_scale_right *= p.wheel_radius_scale;
-      s.realistic.imu_yaw_drift_rad_s *= p.imu_drift_scale;
       out.runs[i] = sim::run_simulation(s, curve_, reference_);
     }
   };
@@ -68,11 +59,21 @@ Evaluation TuningObjective::evaluate(const control::ControllerConfig& controller
   for (auto& t : pool) {
     t.join();
   }
-  double sum = 0.0;
-  for (const auto& r : out.runs) {
-    sum += cost_of(r);
+  out.costs.resize(set_.size());
+  for (std::size_t i = 0; i < set_.size(); ++i) {
+    out.costs[i] = cost_of(out.runs[i], set_[i].starts_off_path());
   }
-  out.cost = sum / static_cast<double>(out.runs.size());
+  std::vector<double> sorted = out.costs;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  out.worst_cost = sorted.empty() ? 0.0 : sorted.front();
+  const std::size_t n = aggregate_ == Aggregate::kWorstQuarter
+                            ? std::max<std::size_t>(1, (sorted.size() + 3) / 4)
+                            : sorted.size();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n && i < sorted.size(); ++i) {
+    sum += sorted[i];  // largest first: the same order, so the same sum, every time
+  }
+  out.cost = n > 0 ? sum / static_cast<double>(n) : 0.0;
   return out;
 }
 

@@ -24,6 +24,11 @@ struct RunSummary {
   double reference_length_m = 0.0;  ///< arc length of the desired path
   double duration_s = 0.0;          ///< of the reference motion
   double final_error_m = 0.0;       ///< position error at the last step
+  /// The maxima over the motion from kSettledFrom_s on: what is left once a start offset
+  /// (or any start-up transient) has been corrected.
+  double e_max_settled_m = 0.0;
+  double heading_err_max_settled_rad = 0.0;
+  static constexpr double kSettledFrom_s = 5.0;
   long steps = 0;
   long saturated_steps = 0;
   /// RMS of the wheel-command rate of change over the motion: the control effort.

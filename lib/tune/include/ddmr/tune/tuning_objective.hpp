@@ -1,10 +1,11 @@
 #pragma once
 
-// The cost `ddmr tune` minimises: a weighted sum of the maximum and RMS position error,
-// the maximum heading error, the share of wheel-saturated periods and the control effort,
-// averaged over a set of perturbed plants (seed, motor time constant, wheel radius, IMU
-// drift), so that the coefficients are robust rather than fitted to one run. Evaluations of
-// the set run in parallel, and the sum is taken in a fixed order: deterministic.
+// The cost `ddmr tune` minimises: per run a weighted sum of the maximum and RMS position
+// error, the maximum heading error, the share of wheel-saturated periods and the control
+// effort; over a set of simulated robots (tuning_case.hpp) either the mean or, for the
+// robust set, the mean of the worst quarter (a high quantile: the worst cases decide, and
+// the average of several keeps the search smooth). Evaluations of the set run in parallel,
+// and the sum is taken in a fixed order: deterministic.
 
 #include <vector>
 
@@ -13,19 +14,9 @@
 #include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
 #include "ddmr/trajectory/reference_table.hpp"
+#include "ddmr/tune/tuning_case.hpp"
 
 namespace ddmr::tune {
-
-struct Perturbation {
-  std::uint64_t seed = 1;
-  double motor_time_constant_scale = 1.0;
-  double wheel_radius_scale = 1.0;
-  double imu_drift_scale = 1.0;
-};
-
-/// Six plants: nominal, motor time constant +-30 %, wheel radius +-2 %, IMU drift x3 and
-/// reversed, on seeds first_seed .. first_seed + 5.
-[[nodiscard]] std::vector<Perturbation> perturbation_set(std::uint64_t first_seed);
 
 /// Cost weights, each term normalised by a scale a good controller reaches.
 struct CostWeights {
@@ -36,28 +27,40 @@ struct CostWeights {
   double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
 };
 
-[[nodiscard]] double cost_of(const runlog::RunSummary& s, const CostWeights& w = {});
+/// A case that starts off the path is costed on its errors from kSettledFrom_s on.
+[[nodiscard]] double cost_of(const runlog::RunSummary& s, bool starts_off_path = false,
+                             const CostWeights& w = {});
+
+enum class Aggregate {
+  kMean,          ///< the mean over the set
+  kWorstQuarter,  ///< the mean of the worst ceil(n / 4) costs
+};
 
 struct Evaluation {
-  double cost = 0.0;                     ///< mean over the set
-  std::vector<runlog::RunSummary> runs;  ///< one per perturbation
+  double cost = 0.0;                     ///< the aggregate over the set
+  double worst_cost = 0.0;               ///< the largest single cost
+  std::vector<double> costs;             ///< one per case
+  std::vector<runlog::RunSummary> runs;  ///< one per case
 };
 
 class TuningObjective {
  public:
   /// `base` gives the robot, trajectory, profile, plant and rate; its curve and reference
   /// are built once. `threads` >= 1 evaluations run at once.
-  TuningObjective(const scenario::Scenario& base, std::vector<Perturbation> set, int threads);
+  TuningObjective(const scenario::Scenario& base, std::vector<TuningCase> set, int threads,
+                  Aggregate aggregate = Aggregate::kMean);
 
   [[nodiscard]] Evaluation evaluate(const control::ControllerConfig& controller) const;
-  [[nodiscard]] const std::vector<Perturbation>& perturbations() const noexcept { return set_; }
+  [[nodiscard]] const std::vector<TuningCase>& cases() const noexcept { return set_; }
+  [[nodiscard]] Aggregate aggregate() const noexcept { return aggregate_; }
 
  private:
   scenario::Scenario base_;
   trajectory::NurbsCurve curve_;
   trajectory::ReferenceTable reference_;
-  std::vector<Perturbation> set_;
+  std::vector<TuningCase> set_;
   int threads_;
+  Aggregate aggregate_;
 };
 
 }  // namespace ddmr::tune
