@@ -90,7 +90,8 @@ int run_tune(TuneCliOptions opt) {
                   r.start_values[i], r.best_values[i]);
     table << line;
   }
-  table << "\n| | cost | worst case | worst e_max (mm) | mean e_rms (mm) | worst heading (deg) "
+  table << "\n| | cost | worst case | worst truth e_max (mm) | mean truth e_rms (mm) | worst truth "
+           "heading (deg) "
            "|\n|---|---:|---:|---:|---:|---:|\n";
   auto row = [&](const char* name, const tune::Evaluation& e) {
     std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.3f | %.3f | %.3f |\n", name, e.cost,
@@ -105,19 +106,23 @@ int run_tune(TuneCliOptions opt) {
   row("tuned, held-out seeds", val_after);
   // Every case, tuned, on the held-out seeds: errors against the simulated ground truth; a
   // case that starts off the path is given from 5 s on (after the correction).
-  table << "\nTuned, each held-out case (errors against the simulated robot's ground truth; "
-           "\"after 5 s\" for the cases that start off the path):\n\n"
-           "| case | cost | e_max (mm) | e_max after 5 s (mm) | e_rms (mm) | heading max (deg) | "
-           "saturated periods (%) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  table << "\nTuned, each held-out case. Costed: the errors of the estimate (reference - "
+           "estimate, what the controller answers for); beside them the errors against the "
+           "simulated robot's ground truth, which add the estimator's own (a wrong radius, "
+           "slip). A case that starts off the path is costed from 5 s on.\n\n"
+           "| case | cost | estimate e_max (mm) | estimate e_max after 5 s (mm) | truth e_max (mm) "
+           "| truth e_max after 5 s (mm) | truth e_rms (mm) | truth heading max (deg) | "
+           "saturated periods (%) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t i = 0; i < validate.cases().size(); ++i) {
     const runlog::RunSummary& run = val_after.runs[i];
-    std::snprintf(line, sizeof line, "| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
-                  validate.cases()[i].name.c_str(), val_after.costs[i], run.e_max_m * 1e3,
-                  run.e_max_settled_m * 1e3, run.e_rms_m * 1e3,
-                  run.heading_err_max_rad * 180.0 / std::numbers::pi,
-                  run.steps > 0 ? 100.0 * static_cast<double>(run.saturated_steps) /
-                                      static_cast<double>(run.steps)
-                                : 0.0);
+    std::snprintf(
+        line, sizeof line, "| %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+        validate.cases()[i].name.c_str(), val_after.costs[i], run.e_max_estimate_m * 1e3,
+        run.e_max_estimate_settled_m * 1e3, run.e_max_m * 1e3, run.e_max_settled_m * 1e3,
+        run.e_rms_m * 1e3, run.heading_err_max_rad * 180.0 / std::numbers::pi,
+        run.steps > 0
+            ? 100.0 * static_cast<double>(run.saturated_steps) / static_cast<double>(run.steps)
+            : 0.0);
     table << line;
   }
   std::printf("\n%s", table.str().c_str());

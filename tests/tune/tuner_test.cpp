@@ -104,18 +104,20 @@ TEST(Tuner, FeedforwardHasNothingToTune) {
 
 TEST(TuningObjective, CostAddsTheNormalisedTerms) {
   runlog::RunSummary r;
-  r.e_max_m = 0.005;             // 1
-  r.e_rms_m = 0.002;             // 1
-  r.heading_err_max_rad = 0.05;  // 1
+  r.e_max_estimate_m = 0.005;             // 1
+  r.e_rms_estimate_m = 0.002;             // 1
+  r.heading_err_max_estimate_rad = 0.05;  // 1
+  r.e_max_m = 1.0;                        // the ground truth's: not costed
+  r.heading_err_max_rad = 1.0;
   r.steps = 100;
   r.saturated_steps = 50;           // 2 * 0.5 = 1
   r.command_rate_rms_rad_s2 = 200;  // 1
   EXPECT_NEAR(cost_of(r), 5.0, 1e-12);
   // Off the path at the start: the errors after the correction count, not the offset.
-  r.e_max_settled_m = 0.0025;             // 0.5
-  r.heading_err_max_settled_rad = 0.025;  // 0.5
+  r.e_max_estimate_settled_m = 0.0025;             // 0.5
+  r.heading_err_max_estimate_settled_rad = 0.025;  // 0.5
   EXPECT_NEAR(cost_of(r, true), 4.0, 1e-12);
-  r.e_max_m = std::numeric_limits<double>::quiet_NaN();
+  r.e_max_estimate_m = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(cost_of(r), 1e9);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "ddmr/kinematics/angle.hpp"
 #include "ddmr/trajectory/closest_point.hpp"
 
 namespace ddmr::runlog {
@@ -45,10 +46,20 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   s_.e_max_m = std::max(s_.e_max_m, r.position_error_m);
   sum_e2_ += r.position_error_m * r.position_error_m;
   s_.heading_err_max_rad = std::max(s_.heading_err_max_rad, std::abs(r.heading_error_rad));
+  const double estimate_e =
+      std::hypot(r.reference.x_m - r.estimate.x_m, r.reference.y_m - r.estimate.y_m);
+  const double estimate_heading =
+      std::abs(kinematics::wrap_angle(r.reference.theta_rad - r.estimate.theta_rad));
+  s_.e_max_estimate_m = std::max(s_.e_max_estimate_m, estimate_e);
+  sum_estimate_e2_ += estimate_e * estimate_e;
+  s_.heading_err_max_estimate_rad = std::max(s_.heading_err_max_estimate_rad, estimate_heading);
   if (r.t_s >= RunSummary::kSettledFrom_s) {
     s_.e_max_settled_m = std::max(s_.e_max_settled_m, r.position_error_m);
     s_.heading_err_max_settled_rad =
         std::max(s_.heading_err_max_settled_rad, std::abs(r.heading_error_rad));
+    s_.e_max_estimate_settled_m = std::max(s_.e_max_estimate_settled_m, estimate_e);
+    s_.heading_err_max_estimate_settled_rad =
+        std::max(s_.heading_err_max_estimate_settled_rad, estimate_heading);
   }
   if (!contour_) {
     return;
@@ -64,6 +75,8 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
 RunSummary RunMetrics::summary() const {
   RunSummary out = s_;
   out.e_rms_m = in_motion_ > 0 ? std::sqrt(sum_e2_ / static_cast<double>(in_motion_)) : 0.0;
+  out.e_rms_estimate_m =
+      in_motion_ > 0 ? std::sqrt(sum_estimate_e2_ / static_cast<double>(in_motion_)) : 0.0;
   out.command_rate_rms_rad_s2 =
       in_motion_ > 1 ? std::sqrt(sum_rate2_ / static_cast<double>(in_motion_ - 1)) : 0.0;
   return out;

@@ -22,10 +22,12 @@ trajectory::NurbsCurve curve_of(const scenario::Scenario& s) {
 double cost_of(const runlog::RunSummary& s, bool starts_off_path, const CostWeights& w) {
   const double saturated =
       s.steps > 0 ? static_cast<double>(s.saturated_steps) / static_cast<double>(s.steps) : 0.0;
-  const double e_max = starts_off_path ? s.e_max_settled_m : s.e_max_m;
-  const double heading = starts_off_path ? s.heading_err_max_settled_rad : s.heading_err_max_rad;
-  const double c = w.e_max_per_m * e_max + w.e_rms_per_m * s.e_rms_m + w.heading_per_rad * heading +
-                   w.saturation * saturated + w.effort_per_rad_s2 * s.command_rate_rms_rad_s2;
+  const double e_max = starts_off_path ? s.e_max_estimate_settled_m : s.e_max_estimate_m;
+  const double heading =
+      starts_off_path ? s.heading_err_max_estimate_settled_rad : s.heading_err_max_estimate_rad;
+  const double c = w.e_max_per_m * e_max + w.e_rms_per_m * s.e_rms_estimate_m +
+                   w.heading_per_rad * heading + w.saturation * saturated +
+                   w.effort_per_rad_s2 * s.command_rate_rms_rad_s2;
   return std::isfinite(c) ? c : 1e9;  // a run that blew up is the worst there is
 }
 

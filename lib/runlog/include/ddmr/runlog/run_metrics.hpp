@@ -29,6 +29,14 @@ struct RunSummary {
   double e_max_settled_m = 0.0;
   double heading_err_max_settled_rad = 0.0;
   static constexpr double kSettledFrom_s = 5.0;
+  /// The same errors of the estimate (reference - estimate): what the controller sees and
+  /// answers for. They differ from the above by the estimator's own error (a wrong wheel
+  /// radius, slip, IMU drift), which no gain corrects; `ddmr tune` costs these.
+  double e_max_estimate_m = 0.0;
+  double e_rms_estimate_m = 0.0;
+  double heading_err_max_estimate_rad = 0.0;
+  double e_max_estimate_settled_m = 0.0;
+  double heading_err_max_estimate_settled_rad = 0.0;
   long steps = 0;
   long saturated_steps = 0;
   /// RMS of the wheel-command rate of change over the motion: the control effort.
@@ -51,6 +59,7 @@ class RunMetrics {
   const trajectory::NurbsCurve& curve_;
   RunSummary s_;
   double sum_e2_ = 0.0;
+  double sum_estimate_e2_ = 0.0;
   long in_motion_ = 0;
   bool have_last_ = false;
   bool contour_ = true;

@@ -27,7 +27,10 @@ struct CostWeights {
   double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
 };
 
-/// A case that starts off the path is costed on its errors from kSettledFrom_s on.
+/// The errors costed are the estimate's (reference - estimate: what the controller answers
+/// for; the estimator's own error, e.g. from a wrong wheel radius, is calibration's to fix,
+/// and no gain changes it). A case that starts off the path is costed on its errors from
+/// kSettledFrom_s on.
 [[nodiscard]] double cost_of(const runlog::RunSummary& s, bool starts_off_path = false,
                              const CostWeights& w = {});
 
