@@ -63,8 +63,8 @@ int run_tune(TuneCliOptions opt) {
       "tuning %s: %zu coefficients, budget %d evaluations x %zu simulated robots (%s set, "
       "cost: %s), %d threads, %s plant at %.0f Hz nominal\n",
       kind.c_str(), space.size(), opt.budget, train.cases().size(), opt.set.c_str(),
-      robust ? "mean of the worst quarter" : "mean", threads, opt.scenario.plant.c_str(),
-      scenario.control_rate_hz);
+      robust ? "half the mean, half the mean of the worst quarter" : "mean", threads,
+      opt.scenario.plant.c_str(), scenario.control_rate_hz);
   std::fflush(stdout);
   tune::TuneOptions to;
   to.budget = opt.budget;

@@ -33,6 +33,11 @@ profile:
 
 controller:
   kind: variable_pid
+  # Latency compensation (docs/control.md): the simulated robot's command latency (one
+  # period, plant.command_latency_steps) and motor time constant (plant.motor_time_constant_s).
+  prediction:
+    latency_s: 0.01
+    motor_time_constant_s: 0.05
 
 # The control rate, for `ddmr sim` and `ddmr run` alike (Hz).
 control_rate_hz: 100

@@ -83,6 +83,28 @@ TEST(RealisticPlant, SameSeedSameRunOtherSeedOtherNoise) {
   EXPECT_NE(a.true_pose().x_m, c.true_pose().x_m);
 }
 
+TEST(RealisticPlant, APushMovesTheRobotSidewaysUnseenByTheEncoders) {
+  RealisticPlantParams p = quiet();
+  p.push_at_s = 0.05;
+  p.push_lateral_m = 0.1;
+  p.push_turn_rad = 0.2;
+  RealisticPlant plant(robot(), p);
+  plant.reset({1.0, 2.0, std::numbers::pi / 2});  // facing +y: its left is -x
+  for (int k = 0; k < 4; ++k) {
+    plant.step({0.0, 0.0}, 0.01);
+  }
+  EXPECT_DOUBLE_EQ(plant.true_pose().x_m, 1.0);  // not yet
+  plant.step({0.0, 0.0}, 0.01);
+  EXPECT_NEAR(plant.true_pose().x_m, 0.9, 1e-12);
+  EXPECT_NEAR(plant.true_pose().y_m, 2.0, 1e-12);
+  EXPECT_NEAR(plant.true_pose().theta_rad, std::numbers::pi / 2 + 0.2, 1e-12);
+  EXPECT_EQ(plant.read_sensors().left_counts, 0);
+  EXPECT_EQ(plant.read_sensors().right_counts, 0);
+  EXPECT_NEAR(plant.read_sensors().imu_yaw_rad, std::numbers::pi / 2 + 0.2, 1e-9);
+  plant.step({0.0, 0.0}, 0.01);  // once only
+  EXPECT_NEAR(plant.true_pose().x_m, 0.9, 1e-12);
+}
+
 TEST(RealisticPlant, RejectsBadParameters) {
   RealisticPlantParams p;
   p.command_latency_steps = 9;

@@ -110,7 +110,7 @@ TEST(TuningObjective, CostAddsTheNormalisedTerms) {
   r.e_max_m = 1.0;                        // the ground truth's: not costed
   r.heading_err_max_rad = 1.0;
   r.steps = 100;
-  r.saturated_steps = 50;           // 2 * 0.5 = 1
+  r.saturated_steps = 5;            // 20 * 0.05 = 1
   r.command_rate_rms_rad_s2 = 200;  // 1
   EXPECT_NEAR(cost_of(r), 5.0, 1e-12);
   // Off the path at the start: the errors after the correction count, not the offset.
@@ -168,7 +168,7 @@ TEST(TuningCase, TheRobustSetSpansWhatTheIssueAsksFor) {
   EXPECT_EQ(b.plant, scenario::PlantKind::kRealistic);
 }
 
-TEST(TuningObjective, TheRobustCostIsTheMeanOfTheWorstQuarter) {
+TEST(TuningObjective, TheRobustCostWeighsTheMeanAndTheWorstQuarter) {
   // Eight cases of one short run: the worst quarter is the two largest costs.
   const scenario::Scenario s = short_scenario("kanayama");
   std::vector<TuningCase> set = nominal_case_set(s, 1);
@@ -186,7 +186,7 @@ TEST(TuningObjective, TheRobustCostIsTheMeanOfTheWorstQuarter) {
     sum += x;
   }
   EXPECT_NEAR(m.cost, sum / 8.0, 1e-12 * sum);
-  EXPECT_NEAR(q.cost, 0.5 * (c[7] + c[6]), 1e-12 * c[7]);
+  EXPECT_NEAR(q.cost, 0.5 * sum / 8.0 + 0.5 * 0.5 * (c[7] + c[6]), 1e-12 * c[7]);
   EXPECT_EQ(q.worst_cost, c[7]);
 }
 

@@ -258,6 +258,9 @@ void read_plant(YamlMapReader r, scenario::Scenario& s) {
   p.wheel_radius_scale_left = r.number("wheel_radius_scale_left", 1.0, {0.5, 1.5});
   p.wheel_radius_scale_right = r.number("wheel_radius_scale_right", 1.0, {0.5, 1.5});
   p.integration_step_s = r.number("integration_step_s", p.integration_step_s, {0.0, 0.01, true});
+  p.push_at_s = r.number("push_at_s", p.push_at_s, {-1.0, 1e6});
+  p.push_lateral_m = r.number("push_lateral_m", p.push_lateral_m, {-1.0, 1.0});
+  p.push_turn_rad = r.number("push_turn_rad", p.push_turn_rad, {-3.2, 3.2});
   r.finish();
 }
 

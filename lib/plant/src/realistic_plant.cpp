@@ -62,6 +62,7 @@ void RealisticPlant::reset(const kinematics::Pose2& pose) {
   wheels_ = {};
   left_angle_rad_ = right_angle_rad_ = 0.0;
   t_s_ = 0.0;
+  pushed_ = false;
   sample_sensors();
 }
 
@@ -103,6 +104,12 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
         (ground_right - ground_left) / geometry_.wheel_separation_m);
   }
   t_s_ += dt_s;
+  if (!pushed_ && params_.push_at_s >= 0.0 && t_s_ >= params_.push_at_s) {
+    pushed_ = true;
+    pose_.x_m -= params_.push_lateral_m * std::sin(pose_.theta_rad);
+    pose_.y_m += params_.push_lateral_m * std::cos(pose_.theta_rad);
+    pose_.theta_rad = kinematics::wrap_angle(pose_.theta_rad + params_.push_turn_rad);
+  }
   sample_sensors();
 }
 

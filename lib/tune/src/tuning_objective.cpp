@@ -68,14 +68,19 @@ Evaluation TuningObjective::evaluate(const control::ControllerConfig& controller
   std::vector<double> sorted = out.costs;
   std::sort(sorted.begin(), sorted.end(), std::greater<>());
   out.worst_cost = sorted.empty() ? 0.0 : sorted.front();
-  const std::size_t n = aggregate_ == Aggregate::kWorstQuarter
-                            ? std::max<std::size_t>(1, (sorted.size() + 3) / 4)
-                            : sorted.size();
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n && i < sorted.size(); ++i) {
-    sum += sorted[i];  // largest first: the same order, so the same sum, every time
-  }
-  out.cost = n > 0 ? sum / static_cast<double>(n) : 0.0;
+  // Largest first: the same order, so the same sums, every time.
+  const auto mean_of_largest = [&sorted](std::size_t n) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sum += sorted[i];
+    }
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
+  };
+  const double mean = mean_of_largest(sorted.size());
+  out.cost = aggregate_ == Aggregate::kWorstQuarter
+                 ? 0.5 * mean + 0.5 * mean_of_largest(std::max<std::size_t>(
+                                          1, std::min(sorted.size(), (sorted.size() + 3) / 4)))
+                 : mean;
   return out;
 }
 

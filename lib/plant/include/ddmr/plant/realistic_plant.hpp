@@ -31,6 +31,12 @@ struct RealisticPlantParams {
   double wheel_radius_scale_left = 1.0;  ///< true radius / nominal radius
   double wheel_radius_scale_right = 1.0;
   double integration_step_s = 0.0005;  ///< internal substep of the motor and pose
+  /// A push: at push_at_s (< 0: never) the robot is shoved push_lateral_m sideways (to its
+  /// left; negative: right) and turned by push_turn_rad. The wheels slide, so the encoders
+  /// do not see it (the IMU sees the turn): only an outside position fix does.
+  double push_at_s = -1.0;
+  double push_lateral_m = 0.0;
+  double push_turn_rad = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -64,6 +70,7 @@ class RealisticPlant final : public Plant {
   double left_angle_rad_ = 0.0;
   double right_angle_rad_ = 0.0;
   double t_s_ = 0.0;
+  bool pushed_ = false;
   SensorReading reading_;
 };
 

@@ -3,8 +3,9 @@
 // The cost `ddmr tune` minimises: per run a weighted sum of the maximum and RMS position
 // error, the maximum heading error, the share of wheel-saturated periods and the control
 // effort; over a set of simulated robots (tuning_case.hpp) either the mean or, for the
-// robust set, the mean of the worst quarter (a high quantile: the worst cases decide, and
-// the average of several keeps the search smooth). Evaluations of the set run in parallel,
+// robust set, half the mean plus half the mean of the worst quarter (a high quantile: the
+// worst cases weigh most, the average of several keeps the search smooth, and the mean keeps
+// the typical robot from being given up for the tail). Evaluations of the set run in parallel,
 // and the sum is taken in a fixed order: deterministic.
 
 #include <vector>
@@ -20,10 +21,12 @@ namespace ddmr::tune {
 
 /// Cost weights, each term normalised by a scale a good controller reaches.
 struct CostWeights {
-  double e_max_per_m = 1.0 / 0.005;        ///< 5 mm max error costs 1
-  double e_rms_per_m = 1.0 / 0.002;        ///< 2 mm RMS costs 1
-  double heading_per_rad = 1.0 / 0.05;     ///< 2.9 deg costs 1
-  double saturation = 2.0;                 ///< all periods saturated costs 2
+  double e_max_per_m = 1.0 / 0.005;     ///< 5 mm max error costs 1
+  double e_rms_per_m = 1.0 / 0.002;     ///< 2 mm RMS costs 1
+  double heading_per_rad = 1.0 / 0.05;  ///< 2.9 deg costs 1
+  /// All periods saturated costs 20 (5 % of them cost 1): a saturated wheel bends the path
+  /// (both wheels are scaled down together) and leaves no margin for the feedback.
+  double saturation = 20.0;
   double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
 };
 
@@ -35,8 +38,10 @@ struct CostWeights {
                              const CostWeights& w = {});
 
 enum class Aggregate {
-  kMean,          ///< the mean over the set
-  kWorstQuarter,  ///< the mean of the worst ceil(n / 4) costs
+  kMean,  ///< the mean over the set
+  /// Half the mean, half the mean of the worst ceil(n / 4) costs: the worst cases weigh
+  /// most, and the typical robot is not given up for them.
+  kWorstQuarter,
 };
 
 struct Evaluation {
