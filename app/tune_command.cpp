@@ -51,8 +51,11 @@ int run_tune(TuneCliOptions opt) {
   const tune::ParameterSpace space(kind, scenario.controller);
   const int threads =
       opt.threads > 0 ? opt.threads : std::max(1u, std::thread::hardware_concurrency());
-  const bool robust = opt.set == "robust";
+  const bool robust = opt.set != "nominal";
   const auto cases = [&](std::uint64_t seed) {
+    if (opt.set == "disturbed") {
+      return tune::disturbed_case_set(scenario, seed);
+    }
     return robust ? tune::robust_case_set(scenario, seed) : tune::nominal_case_set(scenario, seed);
   };
   const tune::Aggregate aggregate =
@@ -125,6 +128,15 @@ int run_tune(TuneCliOptions opt) {
             : 0.0);
     table << line;
   }
+  const auto& st = train_after.stability;
+  if (st.known) {
+    std::snprintf(line, sizeof line,
+                  "\nStability bound (docs/tuning.md): smallest delay margin %.1f ms at the %s "
+                  "(bound %.0f ms): %s\n",
+                  st.delay_margin_s * 1e3, st.where.c_str(), control::kRequiredDelay_s * 1e3,
+                  st.within_bound() ? "kept" : "NOT kept");
+    table << line;
+  }
   std::printf("\n%s", table.str().c_str());
   std::printf("%d evaluations; cost %.4f -> %.4f\n", r.evaluations, r.start_cost, r.best_cost);
 
@@ -172,8 +184,9 @@ void add_tune_command(CLI::App& app, int& exit_code) {
                   "First plant seed of the held-out set");
   cmd->add_option("--set", opt->set,
                   "robust: 16 robots spanning lag, latency, rate, start offset, radius, slip "
-                  "(worst-quarter cost); nominal: the 6 perturbed plants of earlier releases")
-      ->check(CLI::IsMember({"robust", "nominal"}));
+                  "(worst-quarter cost); disturbed: 8 large-error runs (starts off the path, "
+                  "pushes) on the true state; nominal: the 6 perturbed plants of earlier releases")
+      ->check(CLI::IsMember({"robust", "disturbed", "nominal"}));
   cmd->callback(
       [opt, &exit_code] { exit_code = guarded("ddmr tune", [&] { return run_tune(*opt); }); });
 }

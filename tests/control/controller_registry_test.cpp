@@ -57,9 +57,12 @@ ControllerDescriptor proportional_descriptor() {
         kPositive);  // not tuned
     return t;
   }();
-  return {"proportional", table.parameters(), [](const ControllerConfig& config) {
+  return {"proportional",
+          table.parameters(),
+          [](const ControllerConfig& config) {
             return std::make_unique<ProportionalController>(table.build(config));
-          }};
+          },
+          {}};  // no linearisation: the tuner checks no stability bound for it
 }
 
 /// The one registration line, run once before the tests that need it.
@@ -118,13 +121,13 @@ TEST(ControllerRegistry, BothPidsShareTheSignAndTheLimits) {
 }
 
 TEST(ControllerRegistry, RefusesAControllerThatWouldBreakAnother) {
-  EXPECT_THROW(register_controller({"kanayama", {}, nullptr}), std::invalid_argument);
+  EXPECT_THROW(register_controller({"kanayama", {}, nullptr, {}}), std::invalid_argument);
   ControllerParameter sign = *find_parameter("sign");
   sign.default_value = 1.0;  // the same key with another default
-  EXPECT_THROW(register_controller({"bad_sign", {sign}, nullptr}), std::invalid_argument);
+  EXPECT_THROW(register_controller({"bad_sign", {sign}, nullptr, {}}), std::invalid_argument);
   // A tuned key outside the controller's own section could not be written back.
   EXPECT_THROW(
-      register_controller({"outside", {{"elsewhere.k", 1.0, {}, {0.1, 10.0}, {}}}, nullptr}),
+      register_controller({"outside", {{"elsewhere.k", 1.0, {}, {0.1, 10.0}, {}}}, nullptr, {}}),
       std::invalid_argument);
   EXPECT_EQ(find_controller("bad_sign"), nullptr);
   EXPECT_EQ(find_controller("outside"), nullptr);

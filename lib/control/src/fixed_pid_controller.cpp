@@ -36,9 +36,13 @@ ControllerDescriptor fixed_pid_descriptor() {
     }
     return t;
   }();
-  return {"fixed_pid", table.parameters(), [](const ControllerConfig& config) {
+  return {"fixed_pid", table.parameters(),
+          [](const ControllerConfig& config) {
             return std::make_unique<VariablePidController>(table.build(config).resolved(),
                                                            "fixed_pid");
+          },
+          [](const ControllerConfig& config, double error_m, double) {
+            return variable_pid_loops(table.build(config).resolved(), error_m);
           }};
 }
 

@@ -29,8 +29,18 @@ ControllerDescriptor kanayama_descriptor() {
              kNonNegative, {0.1, 500.0});
     return t;
   }();
-  return {"kanayama", table.parameters(), [](const ControllerConfig& config) {
+  return {"kanayama", table.parameters(),
+          [](const ControllerConfig& config) {
             return std::make_unique<KanayamaController>(table.build(config));
+          },
+          // v = v_r cos e_theta + K_x e_x, omega = omega_r + v_r (K_y e_y + K_theta sin e_theta):
+          // proportional channels, the lateral ones scaled by v_r.
+          [](const ControllerConfig& config, double, double v_r_m_s) {
+            const KanayamaConfig k = table.build(config);
+            return LinearisedLoops{{k.kx_1_s, 0.0, 0.0},
+                                   {v_r_m_s * k.ky_1_m2, 0.0, 0.0},
+                                   {v_r_m_s * k.ktheta_1_m, 0.0, 0.0},
+                                   0.0};
           }};
 }
 

@@ -84,9 +84,18 @@ VariablePidConfig variable_pid_config(const ControllerConfig& config) {
   return parameter_table().build(config);
 }
 
+LinearisedLoops variable_pid_loops(const VariablePidConfig& c, double error_m) {
+  return {c.x.at(error_m), c.y.at(error_m), c.theta.at(error_m),
+          c.x_limits.derivative_filter_tau_s};
+}
+
 ControllerDescriptor variable_pid_descriptor() {
-  return {"variable_pid", parameter_table().parameters(), [](const ControllerConfig& config) {
+  return {"variable_pid", parameter_table().parameters(),
+          [](const ControllerConfig& config) {
             return std::make_unique<VariablePidController>(variable_pid_config(config));
+          },
+          [](const ControllerConfig& config, double error_m, double) {
+            return variable_pid_loops(variable_pid_config(config), error_m);
           }};
 }
 

@@ -35,6 +35,12 @@ scenario::Scenario apply_case(const scenario::Scenario& base, const TuningCase& 
   s.control_rate_hz = c.rate_hz;
   s.tracking.prediction.latency_s *= base.control_rate_hz / c.rate_hz;
   s.sim.initial_offset = c.start_offset;
+  s.realistic.push_at_s = c.push_at_s;
+  s.realistic.push_lateral_m = c.push_lateral_m;
+  s.realistic.push_turn_rad = c.push_turn_rad;
+  if (c.true_state) {
+    s.sim.state_source = scenario::StateSource::kGroundTruth;
+  }
   return s;
 }
 
@@ -75,6 +81,45 @@ std::vector<TuningCase> robust_case_set(const scenario::Scenario& base, std::uin
     c.command_latency_steps = 0;
     c.rate_hz = 200.0;
     c.start_offset = {0.05, -0.05, 5 * kDeg};
+  });
+  return set;
+}
+
+std::vector<TuningCase> disturbed_case_set(const scenario::Scenario& base,
+                                           std::uint64_t first_seed) {
+  std::vector<TuningCase> set;
+  std::uint64_t seed = first_seed;
+  auto add = [&](std::string name, auto&& change) {
+    TuningCase c = nominal_of(base, std::move(name), seed++);
+    c.true_state = true;
+    change(c);
+    set.push_back(c);
+  };
+  add("undisturbed", [](TuningCase&) {});
+  add("start 0.1 m left, +10 deg", [](TuningCase& c) { c.start_offset = {0.0, 0.1, 10 * kDeg}; });
+  add("start 0.2 m right, -20 deg", [](TuningCase& c) {
+    c.start_offset = {0.0, -0.2, -20 * kDeg};
+  });
+  add("start 0.3 m back and left, +30 deg", [](TuningCase& c) {
+    c.start_offset = {-0.21, 0.21, 30 * kDeg};
+  });
+  add("push 0.1 m left at 8 s", [](TuningCase& c) {
+    c.push_at_s = 8.0;
+    c.push_lateral_m = 0.1;
+  });
+  add("push 0.2 m right at 14 s", [](TuningCase& c) {
+    c.push_at_s = 14.0;
+    c.push_lateral_m = -0.2;
+  });
+  add("push 0.1 m left and 20 deg at 20 s", [](TuningCase& c) {
+    c.push_at_s = 20.0;
+    c.push_lateral_m = 0.1;
+    c.push_turn_rad = 20 * kDeg;
+  });
+  add("start 0.1 m off, push 0.1 m at 14 s", [](TuningCase& c) {
+    c.start_offset = {0.0, -0.1, 0.0};
+    c.push_at_s = 14.0;
+    c.push_lateral_m = 0.1;
   });
   return set;
 }

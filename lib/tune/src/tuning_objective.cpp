@@ -81,6 +81,17 @@ Evaluation TuningObjective::evaluate(const control::ControllerConfig& controller
                  ? 0.5 * mean + 0.5 * mean_of_largest(std::max<std::size_t>(
                                           1, std::min(sorted.size(), (sorted.size() + 3) / 4)))
                  : mean;
+  // Nominal motor and speed: the bound is the tuned robot's own.
+  out.stability = control::check_stability(controller, base_.profile.limits.v_max_m_s,
+                                           base_.realistic.motor_time_constant_s);
+  const CostWeights w;
+  if (out.stability.known && !out.stability.stable) {
+    out.stability_penalty = w.stability;
+  } else if (!out.stability.within_bound()) {
+    out.stability_penalty =
+        w.stability * (1.0 - out.stability.delay_margin_s / control::kRequiredDelay_s);
+  }
+  out.cost += out.stability_penalty;
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "ddmr/control/controller.hpp"
 #include "ddmr/control/controller_config.hpp"
 #include "ddmr/control/controller_parameter.hpp"
+#include "ddmr/control/linearised_loops.hpp"
 
 namespace ddmr::control {
 
@@ -24,6 +25,10 @@ struct ControllerDescriptor {
   std::vector<ControllerParameter> parameters;
   /// Builds the controller from the values in the config (start-up: allocates).
   std::function<std::unique_ptr<Controller>(const ControllerConfig&)> make;
+  /// The controller linearised at tracking error e (m) and reference speed v_r (m/s), for
+  /// the stability bound (stability_bound.hpp); empty when it has no such linearisation
+  /// (feedforward has no feedback), and then no bound is checked.
+  std::function<LinearisedLoops(const ControllerConfig&, double, double)> linearise;
 };
 
 }  // namespace ddmr::control

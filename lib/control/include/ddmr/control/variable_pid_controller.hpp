@@ -5,6 +5,7 @@
 #include "ddmr/control/controller.hpp"
 #include "ddmr/control/controller_descriptor.hpp"
 #include "ddmr/control/gain_schedule.hpp"
+#include "ddmr/control/linearised_loops.hpp"
 #include "ddmr/control/pid_channel.hpp"
 
 namespace ddmr::control {
@@ -48,5 +49,9 @@ class VariablePidController final : public Controller {
 
 /// The typed config from the generic values (start-up only: allocates).
 [[nodiscard]] VariablePidConfig variable_pid_config(const ControllerConfig& config);
+
+/// Linearised (eq. 10 about a straight reference): e_v from the x channel, e_theta from the
+/// y and theta channels, at the gains the schedule gives at `error_m`.
+[[nodiscard]] LinearisedLoops variable_pid_loops(const VariablePidConfig& config, double error_m);
 
 }  // namespace ddmr::control

@@ -25,6 +25,12 @@ struct TuningCase {
   double wheel_radius_scale_right = 1.0;
   double slip_std = 0.0;
   double imu_drift_scale = 1.0;
+  double push_at_s = -1.0;  ///< a push (plant.push_*): < 0 none
+  double push_lateral_m = 0.0;
+  double push_turn_rad = 0.0;
+  /// The controller is given the true pose (an outside position fix): a push slides the
+  /// wheels, so odometry cannot see it.
+  bool true_state = false;
   /// The case starts off the path: its position cost counts from
   /// runlog::RunSummary::kSettledFrom_s on (no controller removes 0.1 m at once).
   [[nodiscard]] bool starts_off_path() const noexcept {
@@ -44,6 +50,12 @@ struct TuningCase {
 /// combinations of the extremes. The nominal robot is the base scenario's plant.
 [[nodiscard]] std::vector<TuningCase> robust_case_set(const scenario::Scenario& base,
                                                       std::uint64_t first_seed);
+
+/// Large errors, for the question of docs/results.md "Where the gain schedule matters":
+/// starts 0.1-0.3 m and 10-30 deg off the path, pushes of 0.1-0.2 m (and 20 deg) mid-run, and
+/// one undisturbed run, all with the true state (so a push is seen).
+[[nodiscard]] std::vector<TuningCase> disturbed_case_set(const scenario::Scenario& base,
+                                                         std::uint64_t first_seed);
 
 /// The six-plant set of earlier releases (seed, motor lag +-30 %, radius +-2 %, IMU drift),
 /// nominal rate and latency, on the path: `ddmr tune --set nominal`.

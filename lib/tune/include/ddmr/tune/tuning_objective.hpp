@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ddmr/control/controller_config.hpp"
+#include "ddmr/control/stability_bound.hpp"
 #include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/scenario/scenario.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
@@ -28,6 +29,10 @@ struct CostWeights {
   /// (both wheels are scaled down together) and leaves no margin for the feedback.
   double saturation = 20.0;
   double effort_per_rad_s2 = 1.0 / 200.0;  ///< 200 rad/s^2 RMS command rate costs 1
+  /// Outside the stability bound (control/stability_bound.hpp): 20 x the share of the
+  /// required delay margin missing, 20 when unstable without delay. Large, so that tuned
+  /// coefficients stay inside it; continuous, so that the search can walk back in.
+  double stability = 20.0;
 };
 
 /// The errors costed are the estimate's (reference - estimate: what the controller answers
@@ -47,6 +52,8 @@ enum class Aggregate {
 struct Evaluation {
   double cost = 0.0;                     ///< the aggregate over the set
   double worst_cost = 0.0;               ///< the largest single cost
+  double stability_penalty = 0.0;        ///< included in cost
+  control::StabilityCheck stability;     ///< of the coefficients evaluated
   std::vector<double> costs;             ///< one per case
   std::vector<runlog::RunSummary> runs;  ///< one per case
 };
