@@ -185,6 +185,39 @@ TEST(ScenarioLoader, WheelSpeedMaxIsWithinWhatFullPwmGives) {
             "the board could not follow faster commands");
 }
 
+TEST(ScenarioLoader, CalibratedGeometryOverridesTheBuiltOneForControlOnly) {
+  const scenario::Scenario plain = parse_scenario(kMinimal, "t.yaml");
+  EXPECT_FALSE(plain.robot.calibrated.has_value());
+  const scenario::Scenario s = parse_scenario(
+      robot_with("calibrated:\n    wheel_radius_left_m: 0.0489\n    wheel_separation_m: 0.294"),
+      "t.yaml");
+  ASSERT_TRUE(s.robot.calibrated.has_value());
+  EXPECT_DOUBLE_EQ(s.robot.control_geometry().left_radius_m(), 0.0489);
+  EXPECT_DOUBLE_EQ(s.robot.control_geometry().right_radius_m(), 0.0475);  // as built
+  EXPECT_DOUBLE_EQ(s.robot.control_geometry().wheel_separation_m, 0.294);
+  EXPECT_DOUBLE_EQ(s.robot.geometry.left_radius_m(), 0.0475);
+  EXPECT_DOUBLE_EQ(s.robot.geometry.wheel_separation_m, 0.3);
+  EXPECT_EQ(error_of(robot_with("calibrated:\n    wheel_radius_left_m: 0.475")),
+            "test.yaml:5:26: robot.calibrated.wheel_radius_left_m: value 0.475 is outside "
+            "0.0316667 .. 0.07125 (robot.wheel_radius_m / 1.5 .. x 1.5): not a calibration of "
+            "this robot; check the units and the as-built value");
+  EXPECT_EQ(error_of(robot_with("calibrated:\n    wheel_separation_m: 0.1")),
+            "test.yaml:5:25: robot.calibrated.wheel_separation_m: value 0.1 is outside 0.2 .. 0.45 "
+            "(robot.wheel_separation_m / 1.5 .. x 1.5): not a calibration of this robot; check "
+            "the units and the as-built value");
+  EXPECT_EQ(error_of(robot_with("calibrated:\n    wheel_radius_m: 0.05")),
+            "test.yaml:5:5: robot.calibrated.wheel_radius_m: unknown key");
+}
+
+TEST(ScenarioLoader, PlantSeparationScaleIsWithinHalfAndOneAndAHalf) {
+  EXPECT_DOUBLE_EQ(parse_scenario(kMinimal + "plant:\n  wheel_separation_scale: 0.98\n", "t.yaml")
+                       .realistic.wheel_separation_scale,
+                   0.98);
+  EXPECT_DOUBLE_EQ(parse_scenario(kMinimal, "t.yaml").realistic.wheel_separation_scale, 1.0);
+  const std::string e = error_of(kMinimal + "plant:\n  wheel_separation_scale: 2\n");
+  EXPECT_EQ(e.rfind("test.yaml:7:27: plant.wheel_separation_scale: ", 0), 0u) << e;
+}
+
 TEST(ScenarioLoader, LinkDegradedIsBelowLinkTimeout) {
   EXPECT_EQ(error_of(kMinimal + "run:\n  link_timeout_s: 0.25\n  link_degraded_s: 0.3\n"),
             "test.yaml:8:20: run.link_degraded_s: run.link_degraded_s (0.3 s) must be below "

@@ -37,6 +37,29 @@ TEST(OdometryEstimator, TurnInPlace) {
   EXPECT_NEAR(std::hypot(s.pose.x_m, s.pose.y_m), 0.0, 1e-12);
 }
 
+TEST(OdometryEstimator, EachWheelItsOwnRadius) {
+  // The calibrated geometry, not the one as built: r_L = 0.05, r_R = 0.045, 2l = 0.32.
+  kinematics::RobotDescription robot = kRobot;
+  kinematics::DiffDriveGeometry measured{0.0475, 0.32};
+  measured.wheel_radius_left_m = 0.05;
+  measured.wheel_radius_right_m = 0.045;
+  robot.calibrated = measured;
+  OdometryEstimator est(robot, {-1.0});
+  est.reset({}, counts(0.0, 0, 0));
+  // One revolution of each wheel: the wheels roll 2 pi r_L and 2 pi r_R, so the centre
+  // moves pi (r_L + r_R) along an arc that turns 2 pi (r_R - r_L) / 2l.
+  const EstimatedState& s = est.update(counts(1.0, 1.0, 1.0));
+  const double arc = std::numbers::pi * (0.05 + 0.045);
+  const double turn = 2.0 * std::numbers::pi * (0.045 - 0.05) / 0.32;
+  EXPECT_NEAR(s.twist.v_m_s, arc, 1e-12);
+  EXPECT_NEAR(s.twist.omega_rad_s, turn, 1e-12);
+  EXPECT_NEAR(s.pose.theta_rad, turn, 1e-12);
+  // The chord of that arc: length arc sinc(turn / 2), along turn / 2.
+  const double chord = arc * std::sin(0.5 * turn) / (0.5 * turn);
+  EXPECT_NEAR(s.pose.x_m, chord * std::cos(0.5 * turn), 1e-12);
+  EXPECT_NEAR(s.pose.y_m, chord * std::sin(0.5 * turn), 1e-12);
+}
+
 TEST(OdometryEstimator, MatchesAnIdealPlantOnAnArc) {
   plant::IdealPlant robot(kRobot);
   robot.reset({});

@@ -67,6 +67,35 @@ double limited_number(YamlMapReader& r, const std::string& key, double fallback,
   return value;
 }
 
+/// A calibrated value differs from the as-built one by the wheel's manufacturing tolerance,
+/// tyre wear and load, a few per cent; half or one and a half times it is not this robot
+/// (the same range as the plant's scales).
+constexpr double kMaxCalibratedRatio = 1.5;
+
+/// robot.calibrated: what `ddmr calibrate` measured; each key defaults to the as-built value.
+kinematics::DiffDriveGeometry read_calibrated(YamlMapReader r,
+                                              const kinematics::DiffDriveGeometry& built) {
+  const auto near_built = [&](const std::string& key, double built_value, const char* built_key) {
+    const double value = r.number(key, built_value, {0.0, 5.0, true});
+    if (value > built_value * kMaxCalibratedRatio || value < built_value / kMaxCalibratedRatio) {
+      r.fail(r.node(key, true), r.key_path(key),
+             "value " + str(value) + " is outside " + str(built_value / kMaxCalibratedRatio) +
+                 " .. " + str(built_value * kMaxCalibratedRatio) + " (robot." + built_key +
+                 " / 1.5 .. x 1.5): not a calibration of this robot; check the units and the "
+                 "as-built value");
+    }
+    return value;
+  };
+  kinematics::DiffDriveGeometry g = built;
+  g.wheel_radius_left_m = near_built("wheel_radius_left_m", built.wheel_radius_m, "wheel_radius_m");
+  g.wheel_radius_right_m =
+      near_built("wheel_radius_right_m", built.wheel_radius_m, "wheel_radius_m");
+  g.wheel_separation_m =
+      near_built("wheel_separation_m", built.wheel_separation_m, "wheel_separation_m");
+  r.finish();
+  return g;
+}
+
 void read_robot(YamlMapReader r, kinematics::RobotDescription& robot) {
   robot.geometry.wheel_radius_m = r.number("wheel_radius_m", std::nullopt, {0.0, 1.0, true});
   robot.geometry.wheel_separation_m =
@@ -93,6 +122,9 @@ void read_robot(YamlMapReader r, kinematics::RobotDescription& robot) {
                str(kMaxEncoderCountsPerRev) +
                ": no wheel encoder resolves that finely (a 20-bit encoder behind a 10:1 gearbox "
                "gives about 1e7); check the units");
+  }
+  if (r.has("calibrated")) {
+    robot.calibrated = read_calibrated(r.map("calibrated", false), robot.geometry);
   }
   r.finish();
 }
@@ -245,6 +277,7 @@ void read_plant(YamlMapReader r, scenario::Scenario& s) {
   p.slip_std = r.number("slip_std", p.slip_std, {0.0, 0.5});
   p.wheel_radius_scale_left = r.number("wheel_radius_scale_left", 1.0, {0.5, 1.5});
   p.wheel_radius_scale_right = r.number("wheel_radius_scale_right", 1.0, {0.5, 1.5});
+  p.wheel_separation_scale = r.number("wheel_separation_scale", 1.0, {0.5, 1.5});
   p.integration_step_s = r.number("integration_step_s", p.integration_step_s, {0.0, 0.01, true});
   r.finish();
 }

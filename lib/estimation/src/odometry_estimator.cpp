@@ -27,9 +27,11 @@ const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexce
   const double rad_per_count = 2.0 * std::numbers::pi / counts_per_rev_;
   const double d_left = static_cast<double>(in.left_counts - last_.left_counts) * rad_per_count;
   const double d_right = static_cast<double>(in.right_counts - last_.right_counts) * rad_per_count;
-  const double r = geometry_.wheel_radius_m;
-  const double distance = 0.5 * r * (d_left + d_right);
-  const double turn = r * (d_right - d_left) / geometry_.wheel_separation_m;
+  // Eq. 1 on the wheel angles turned (each wheel its own radius): the same products as
+  // 0.5 r (dL + dR) and r (dR - dL) / 2l when the radii are equal.
+  const kinematics::Twist moved = kinematics::forward_kinematics(geometry_, {d_left, d_right});
+  const double distance = moved.v_m_s;
+  const double turn = moved.omega_rad_s;
   state_.pose = kinematics::integrate_displacement(state_.pose, distance, turn);
 
   const double dt = in.t_s - last_.t_s;

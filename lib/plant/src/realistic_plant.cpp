@@ -47,8 +47,9 @@ RealisticPlant::RealisticPlant(const kinematics::RobotDescription& robot,
   require(params.imu_yaw_noise_rad >= 0.0 && params.imu_yaw_rate_noise_rad_s >= 0.0 &&
               params.slip_std >= 0.0,
           "noise levels must be >= 0");
-  require(params.wheel_radius_scale_left > 0.0 && params.wheel_radius_scale_right > 0.0,
-          "wheel radius scales must be > 0");
+  require(params.wheel_radius_scale_left > 0.0 && params.wheel_radius_scale_right > 0.0 &&
+              params.wheel_separation_scale > 0.0,
+          "wheel radius and separation scales must be > 0");
   require(params.integration_step_s > 0.0, "integration_step_s must be > 0");
   reset({});
 }
@@ -95,12 +96,14 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
         advance_wheel(wheels_.right_rad_s, applied.right_rad_s, alpha, tau, h, max_step);
     left_angle_rad_ += d_left;
     right_angle_rad_ += d_right;
-    const double r = geometry_.wheel_radius_m;
-    const double ground_left = d_left * r * params_.wheel_radius_scale_left * slip_left;
-    const double ground_right = d_right * r * params_.wheel_radius_scale_right * slip_right;
+    const double ground_left =
+        d_left * geometry_.left_radius_m() * params_.wheel_radius_scale_left * slip_left;
+    const double ground_right =
+        d_right * geometry_.right_radius_m() * params_.wheel_radius_scale_right * slip_right;
     pose_ = kinematics::integrate_displacement(
         pose_, 0.5 * (ground_left + ground_right),
-        (ground_right - ground_left) / geometry_.wheel_separation_m);
+        (ground_right - ground_left) /
+            (geometry_.wheel_separation_m * params_.wheel_separation_scale));
   }
   t_s_ += dt_s;
   sample_sensors();
@@ -114,10 +117,10 @@ void RealisticPlant::sample_sensors() noexcept {
   reading_.imu_yaw_rad =
       kinematics::wrap_angle(pose_.theta_rad + params_.imu_yaw_drift_rad_s * t_s_ +
                              params_.imu_yaw_noise_rad * normal_(rng_));
-  const double r = geometry_.wheel_radius_m;
-  const double yaw_rate = (wheels_.right_rad_s * r * params_.wheel_radius_scale_right -
-                           wheels_.left_rad_s * r * params_.wheel_radius_scale_left) /
-                          geometry_.wheel_separation_m;
+  const double yaw_rate =
+      (wheels_.right_rad_s * geometry_.right_radius_m() * params_.wheel_radius_scale_right -
+       wheels_.left_rad_s * geometry_.left_radius_m() * params_.wheel_radius_scale_left) /
+      (geometry_.wheel_separation_m * params_.wheel_separation_scale);
   reading_.imu_yaw_rate_rad_s =
       yaw_rate + params_.imu_yaw_drift_rad_s + params_.imu_yaw_rate_noise_rad_s * normal_(rng_);
 }

@@ -1,5 +1,7 @@
 #include "ddmr/scenario/scenario_builder.hpp"
 
+#include <algorithm>
+
 #include "ddmr/plant/ideal_plant.hpp"
 #include "ddmr/plant/realistic_plant.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
@@ -25,8 +27,10 @@ trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,
   }
   trajectory::SpeedLimits limits = profile.limits;
   limits.wheel_speed_max_rad_s = robot.wheel_speed_max_rad_s * profile.wheel_speed_fraction;
-  limits.wheel_radius_m = robot.geometry.wheel_radius_m;
-  limits.half_track_m = robot.geometry.half_track_m();
+  // The wheel that turns fastest for a ground speed is the smaller one (calibrated radii).
+  const kinematics::DiffDriveGeometry& g = robot.control_geometry();
+  limits.wheel_radius_m = std::min(g.left_radius_m(), g.right_radius_m());
+  limits.half_track_m = g.half_track_m();
   return trajectory::make_limited_profile(curve, limits, profile.table_period_s);
 }
 

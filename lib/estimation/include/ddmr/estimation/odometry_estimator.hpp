@@ -1,8 +1,9 @@
 #pragma once
 
 // The robot's state from what it really measures: odometry from encoder-count deltas
-// (exact arc integration), with the heading pulled towards the IMU yaw by a
-// complementary filter. Real-time safe after construction.
+// (exact arc integration, each wheel its own radius: RobotDescription::control_geometry()), with
+// the heading pulled towards the IMU yaw by a complementary filter. Real-time safe after
+// construction.
 
 #include <cstdint>
 
@@ -36,7 +37,9 @@ class OdometryEstimator {
  public:
   OdometryEstimator(const kinematics::RobotDescription& robot,
                     const EstimatorConfig& config) noexcept
-      : geometry_(robot.geometry), counts_per_rev_(robot.encoder_counts_per_rev), config_(config) {}
+      : geometry_(robot.control_geometry()),
+        counts_per_rev_(robot.encoder_counts_per_rev),
+        config_(config) {}
 
   /// Start at a known pose. The first reading's counts and IMU yaw become the zero
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.

@@ -7,7 +7,8 @@
 //   and ground truth disagree;
 // - quadrature encoders with the robot's encoder_counts_per_rev counts;
 // - a SEN0386-style IMU yaw with white noise and a slow drift (gyro bias integrated).
-// The true geometry may differ from the controller's nominal one (wheel_radius_scale).
+// The true geometry is the robot as built (RobotDescription::geometry, never the calibrated
+// one) times wheel_radius_scale_* and wheel_separation_scale.
 // The robot's facts (geometry, wheel limits, counts) come from kinematics::RobotDescription;
 // these parameters are the plant's own imperfections.
 
@@ -30,7 +31,8 @@ struct RealisticPlantParams {
   double slip_std = 0.0;                 ///< relative ground-speed noise per wheel
   double wheel_radius_scale_left = 1.0;  ///< true radius / nominal radius
   double wheel_radius_scale_right = 1.0;
-  double integration_step_s = 0.0005;  ///< internal substep of the motor and pose
+  double wheel_separation_scale = 1.0;  ///< true separation / nominal separation
+  double integration_step_s = 0.0005;   ///< internal substep of the motor and pose
   std::uint64_t seed = 1;
 };
 
@@ -39,7 +41,7 @@ class RealisticPlant final : public Plant {
   static constexpr int kMaxLatencySteps = 8;
 
   /// Throws std::invalid_argument when a parameter is out of range.
-  /// `robot` is the nominal robot (the true one differs by wheel_radius_scale).
+  /// `robot` is the nominal robot (the true one differs by the scales).
   RealisticPlant(const kinematics::RobotDescription& robot, const RealisticPlantParams& params);
   void reset(const kinematics::Pose2& pose) override;
   void step(const kinematics::WheelSpeeds& command, double dt_s) noexcept override;
