@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "calibrate_command.hpp"
 #include "exit_codes.hpp"
 #include "monitor_command.hpp"
 #include "path_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_monitor_command(app, exit_code);
   ddmr::app::add_tune_command(app, exit_code);
   ddmr::app::add_report_command(app, exit_code);
+  ddmr::app::add_calibrate_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,6 +12,9 @@ ddmr_add_library(ddmr_scenario scenario ddmr_loop ddmr_plant)
 ddmr_add_library(ddmr_runlog runlog ddmr_loop)
 # The offline simulator.
 ddmr_add_library(ddmr_sim sim ddmr_scenario ddmr_runlog ddmr_loop ddmr_plant)
+# `ddmr calibrate`: the calibration run, its driver and the least-squares fit.
+ddmr_add_library(ddmr_calibration calibration ddmr_scenario ddmr_plant ddmr_estimation
+                 Eigen3::Eigen)
 # Edge: the YAML schema.
 ddmr_add_library(ddmr_config config ddmr_scenario yaml-cpp)
 # The wire protocol, shared with the firmware (C-compatible C++11, no dependencies).

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # The directories of the core and rt layers: their tests also run on the arm64 build.
 set(DDMR_CORE_TEST_DIRS trajectory kinematics control plant estimation sim config rt runtime
-                        protocol firmware)
+                        protocol firmware calibration)
 
 # ddmr_add_test(DIR NAME LIBS...): tests/DIR/NAME.cpp, one executable per concept.
 function(ddmr_add_test dir name)
@@ -39,6 +39,14 @@ ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
 ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
 ddmr_add_test(config scenario_loader_test ddmr_config)
 ddmr_add_test(config edited_config_test ddmr_config)
+# ddmr calibrate: the plan, the driver (real-time safe), the fit, and end to end on the plant.
+ddmr_add_test(calibration procedure_test ddmr_calibration)
+ddmr_add_test(calibration procedure_driver_test ddmr_calibration ${CMAKE_DL_LIBS})
+target_sources(procedure_driver_test PRIVATE support/rt_probe.cpp)
+ddmr_add_test(calibration geometry_fit_test ddmr_calibration)
+ddmr_add_test(calibration true_geometry_test ddmr_calibration)
+ddmr_add_test(calibration simulated_calibration_test ddmr_calibration ddmr_sim ddmr_config)
+target_compile_definitions(simulated_calibration_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(simulation_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(scenario_loader_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -128,6 +136,9 @@ set_tests_properties(telemetry.topics_doc PROPERTIES LABELS telemetry)
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)
 target_compile_definitions(tuner_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME app.calibrate
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/calibrate_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.calibrate PROPERTIES TIMEOUT 120 LABELS app)
 add_test(NAME app.report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/report_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)
 
