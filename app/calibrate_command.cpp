@@ -44,19 +44,6 @@ std::string command_line(const CalibrateOptions& opt) {
   return c.str();
 }
 
-/// r_R / r_L and its standard error (first order, with the correlation of the two radii:
-/// the legs' lengths scale both together, so their ratio is known far better than either).
-std::pair<double, double> radius_ratio(const calibration::GeometryEstimate& e) {
-  using P = calibration::GeometryEstimate;
-  const double rl = e.value[P::kLeftRadius];
-  const double rr = e.value[P::kRightRadius];
-  const double ratio = rr / rl;
-  const double rel_var = e.covariance(P::kRightRadius, P::kRightRadius) / (rr * rr) +
-                         e.covariance(P::kLeftRadius, P::kLeftRadius) / (rl * rl) -
-                         2.0 * e.covariance(P::kLeftRadius, P::kRightRadius) / (rl * rr);
-  return {ratio, ratio * std::sqrt(std::max(0.0, rel_var))};
-}
-
 std::string result_table(const scenario::Scenario& s, const calibration::GeometryEstimate& e,
                          const kinematics::DiffDriveGeometry& truth, double true_drift_rad_s) {
   using P = calibration::GeometryEstimate;
@@ -65,25 +52,24 @@ std::string result_table(const scenario::Scenario& s, const calibration::Geometr
        "| in sigmas |\n|---|---:|---:|---:|---:|---:|---:|\n";
   char line[256];
   const auto row = [&](const char* name, double built, double value, double sigma, double true_v,
-                       double unit, const char* fmt) {
-    const std::string f = std::string("| %s | ") + fmt + " | " + fmt + " | " + fmt + " | " + fmt +
-                          " | %+" + (fmt + 1) + " | %+.1f |\n";
-    std::snprintf(line, sizeof line, f.c_str(), name, built * unit, value * unit, sigma * unit,
-                  true_v * unit, (value - true_v) * unit, (value - true_v) / sigma);
+                       double unit, int decimals) {
+    std::snprintf(line, sizeof line, "| %s | %.*f | %.*f | %.*f | %.*f | %+.*f | %+.1f |\n", name,
+                  decimals, built * unit, decimals, value * unit, decimals, sigma * unit, decimals,
+                  true_v * unit, decimals, (value - true_v) * unit, (value - true_v) / sigma);
     t << line;
   };
   const kinematics::DiffDriveGeometry& built = s.robot.geometry;
   row("r_L (mm)", built.left_radius_m(), e.value[P::kLeftRadius], e.std_error(P::kLeftRadius),
-      *truth.wheel_radius_left_m, 1e3, "%.4f");
+      *truth.wheel_radius_left_m, 1e3, 4);
   row("r_R (mm)", built.right_radius_m(), e.value[P::kRightRadius], e.std_error(P::kRightRadius),
-      *truth.wheel_radius_right_m, 1e3, "%.4f");
+      *truth.wheel_radius_right_m, 1e3, 4);
   row("b (mm)", built.wheel_separation_m, e.value[P::kSeparation], e.std_error(P::kSeparation),
-      truth.wheel_separation_m, 1e3, "%.3f");
-  const auto [ratio, ratio_sigma] = radius_ratio(e);
+      truth.wheel_separation_m, 1e3, 3);
+  const auto [ratio, ratio_sigma] = e.radius_ratio();
   row("r_R / r_L", built.right_radius_m() / built.left_radius_m(), ratio, ratio_sigma,
-      *truth.wheel_radius_right_m / *truth.wheel_radius_left_m, 1.0, "%.6f");
+      *truth.wheel_radius_right_m / *truth.wheel_radius_left_m, 1.0, 6);
   row("IMU yaw drift (mrad/s)", 0.0, e.value[P::kYawDrift], e.std_error(P::kYawDrift),
-      true_drift_rad_s, 1e3, "%.4f");
+      true_drift_rad_s, 1e3, 4);
   return t.str();
 }
 
@@ -99,7 +85,7 @@ int run_calibrate(const CalibrateOptions& opt) {
   const calibration::SimulatedCalibration run =
       calibration::run_simulated_calibration(s, opt.procedure, opt.tape);
   calibration::FitOptions fo;
-  fo.length_sigma_m = opt.tape.sigma_m > 0.0 ? opt.tape.sigma_m : opt.tape.resolution_m;
+  fo.length_sigma_m = opt.tape.reading_sigma_m();
   fo.initial = s.robot.geometry;
   const calibration::GeometryEstimate e =
       calibration::fit_geometry(run.record, run.measured_leg_lengths_m, fo);

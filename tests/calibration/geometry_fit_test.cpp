@@ -129,9 +129,10 @@ TEST(GeometryFit, RecoversTheClosedFormGeometryExactly) {
 
 /// Monte Carlo: the standard errors the fit states are the scatter its estimates have.
 struct Coverage {
-  std::array<double, 4> error_rms{};
-  std::array<double, 4> stated_sigma_mean{};
-  std::array<double, 4> within_2_sigma{};
+  // r_L, r_R, b, drift, and r_R / r_L.
+  std::array<double, 5> error_rms{};
+  std::array<double, 5> stated_sigma_mean{};
+  std::array<double, 5> within_2_sigma{};
 };
 
 Coverage monte_carlo(const Truth& truth, int trials, double turn_noise_rad,
@@ -150,13 +151,17 @@ Coverage monte_carlo(const Truth& truth, int trials, double turn_noise_rad,
       l += 0.002 * normal(rng);
     }
     const GeometryEstimate e = fit_geometry(s.record, s.lengths_m, options());
-    const double t[4] = {truth.r_left_m, truth.r_right_m, truth.separation_m, truth.drift_rad_s};
-    for (int i = 0; i < 4; ++i) {
-      const auto p = static_cast<P::Parameter>(i);
-      const double err = e.value[i] - t[i];
+    const auto [ratio, ratio_sigma] = e.radius_ratio();
+    const double value[5] = {e.value[0], e.value[1], e.value[2], e.value[3], ratio};
+    const double sigma[5] = {e.std_error(P::kLeftRadius), e.std_error(P::kRightRadius),
+                             e.std_error(P::kSeparation), e.std_error(P::kYawDrift), ratio_sigma};
+    const double t[5] = {truth.r_left_m, truth.r_right_m, truth.separation_m, truth.drift_rad_s,
+                         truth.r_right_m / truth.r_left_m};
+    for (int i = 0; i < 5; ++i) {
+      const double err = value[i] - t[i];
       c.error_rms[i] += err * err / trials;
-      c.stated_sigma_mean[i] += e.std_error(p) / trials;
-      c.within_2_sigma[i] += (std::abs(err) < 2.0 * e.std_error(p) ? 1.0 : 0.0) / trials;
+      c.stated_sigma_mean[i] += sigma[i] / trials;
+      c.within_2_sigma[i] += (std::abs(err) < 2.0 * sigma[i] ? 1.0 : 0.0) / trials;
     }
     if (mean_noise_scale != nullptr) {
       for (std::size_t g = 0; g < 3; ++g) {
@@ -173,15 +178,17 @@ Coverage monte_carlo(const Truth& truth, int trials, double turn_noise_rad,
 TEST(GeometryFit, StatedStandardErrorsAreTheScatterOfTheEstimates) {
   // The IMU's noise at the stops and 2 mm on each measured leg, nothing else.
   const Coverage c = monte_carlo(Truth{}, 400, 0.0);
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 5; ++i) {
     // The stated sigma is at least the a-priori one (the groups are never weighted up), so
     // it may sit a little above the true scatter, not below.
     EXPECT_GT(c.stated_sigma_mean[i], 0.85 * c.error_rms[i]) << i;
     EXPECT_LT(c.stated_sigma_mean[i], 1.4 * c.error_rms[i]) << i;
     EXPECT_GT(c.within_2_sigma[i], 0.9) << i;
   }
-  // 2 m legs measured to 2 mm: the radii to about a millimetre in a metre.
+  // 2 m legs measured to 2 mm: the radii to about a millimetre in a metre, their ratio
+  // (from the IMU's turns) twenty times better.
   EXPECT_LT(c.error_rms[P::kLeftRadius] / 0.0489, 1e-3);
+  EXPECT_LT(c.error_rms[4], 5e-5);
 }
 
 TEST(GeometryFit, SlipBetweenTheStopsIsWeightedDownAndStated) {
@@ -192,7 +199,7 @@ TEST(GeometryFit, SlipBetweenTheStopsIsWeightedDownAndStated) {
   const Coverage c = monte_carlo(Truth{}, 400, 2e-3, &noise);
   EXPECT_GT(noise[static_cast<int>(Residual::Kind::kLegYaw)], 4.0);
   EXPECT_LT(noise[static_cast<int>(Residual::Kind::kStopYaw)], 1.3);
-  for (int i = 0; i < 3; ++i) {
+  for (const int i : {0, 1, 2, 4}) {
     EXPECT_GT(c.within_2_sigma[i], 0.85) << i;
     EXPECT_GT(c.stated_sigma_mean[i], 0.7 * c.error_rms[i]) << i;
   }

@@ -41,9 +41,11 @@ struct Calibrated {
 
 Calibrated calibrate(const scenario::Scenario& s) {
   Calibrated c;
-  c.run = run_simulated_calibration(s, {}, {});
+  const TapeMeasureConfig tape;  // 2 mm, read to 1 mm
+  c.run = run_simulated_calibration(s, {}, tape);
   FitOptions o;
   o.initial = s.robot.geometry;
+  o.length_sigma_m = tape.reading_sigma_m();
   c.estimate = fit_geometry(c.run.record, c.run.measured_leg_lengths_m, o);
   c.scenario = s;
   c.scenario.robot.calibrated = c.estimate.geometry();

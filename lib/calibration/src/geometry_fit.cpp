@@ -147,6 +147,16 @@ double GeometryEstimate::std_error(Parameter p) const {
   return std::sqrt(covariance(p, p));
 }
 
+std::pair<double, double> GeometryEstimate::radius_ratio() const {
+  const double rl = value[kLeftRadius];
+  const double rr = value[kRightRadius];
+  const double ratio = rr / rl;
+  const double relative_variance = covariance(kRightRadius, kRightRadius) / (rr * rr) +
+                                   covariance(kLeftRadius, kLeftRadius) / (rl * rl) -
+                                   2.0 * covariance(kLeftRadius, kRightRadius) / (rl * rr);
+  return {ratio, ratio * std::sqrt(std::max(0.0, relative_variance))};
+}
+
 kinematics::DiffDriveGeometry GeometryEstimate::geometry() const {
   kinematics::DiffDriveGeometry g;
   g.wheel_radius_m = 0.5 * (value[kLeftRadius] + value[kRightRadius]);

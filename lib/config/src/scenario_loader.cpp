@@ -68,8 +68,8 @@ double limited_number(YamlMapReader& r, const std::string& key, double fallback,
 }
 
 /// A calibrated value differs from the as-built one by the wheel's manufacturing tolerance,
-/// tyre wear and load, a few per cent; half or one and a half times it is not this robot
-/// (the same range as the plant's scales).
+/// tyre wear and load, a few per cent; two thirds or one and a half times it is not this
+/// robot (most likely a unit slip).
 constexpr double kMaxCalibratedRatio = 1.5;
 
 /// robot.calibrated: what `ddmr calibrate` measured; each key defaults to the as-built value.

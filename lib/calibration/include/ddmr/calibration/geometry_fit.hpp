@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "ddmr/calibration/calibration_record.hpp"
@@ -60,6 +61,10 @@ struct GeometryEstimate {
   std::vector<Residual> residuals;
 
   [[nodiscard]] double std_error(Parameter p) const;
+  /// r_R / r_L and its standard error, to first order with the radii's correlation: the legs'
+  /// lengths scale both radii together, so their ratio (what makes a robot curve) is known
+  /// far better than either.
+  [[nodiscard]] std::pair<double, double> radius_ratio() const;
   /// The radii and separation as a calibrated geometry (both radii set).
   [[nodiscard]] kinematics::DiffDriveGeometry geometry() const;
 };

@@ -5,6 +5,7 @@
 // exact truth. The marks on the floor and the reading of the tape together are off by a
 // normal error of sigma_m; the tape is read to the nearest resolution_m. Seeded: runs repeat.
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -13,6 +14,12 @@ namespace ddmr::calibration {
 struct TapeMeasureConfig {
   double sigma_m = 0.002;       ///< marking the floor at the robot and reading the tape
   double resolution_m = 0.001;  ///< the tape's scale: millimetres
+
+  /// The standard deviation of one reading: the person's error and the rounding to the
+  /// scale (uniform over one division: resolution / sqrt 12).
+  [[nodiscard]] double reading_sigma_m() const noexcept {
+    return std::hypot(sigma_m, resolution_m / std::sqrt(12.0));
+  }
 };
 
 class TapeMeasure {
