@@ -66,7 +66,8 @@ TEST(Procedure, TrapezoidCoversTheAmountInItsClosedFormTime) {
 TEST(Procedure, ShortLegIsATriangle) {
   ProcedureConfig c;
   c.straight_m = 0.1;  // below v^2 / a = 0.16 m: the peak is sqrt(a D) = 0.158 m/s
-  const Segment& s = make_plan(c)[1];
+  const std::vector<Segment> plan = make_plan(c);
+  const Segment& s = plan[1];
   EXPECT_NEAR(s.peak, std::sqrt(0.25 * 0.1), 1e-15);
   EXPECT_NEAR(s.duration_s, 2.0 * std::sqrt(0.1 / 0.25), 1e-12);
   EXPECT_NEAR(integral(s), 0.1, 1e-7);
