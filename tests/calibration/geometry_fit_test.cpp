@@ -197,8 +197,8 @@ TEST(GeometryFit, SlipBetweenTheStopsIsWeightedDownAndStated) {
   // sigmas grow with them.
   std::array<double, 3> noise{};
   const Coverage c = monte_carlo(Truth{}, 400, 2e-3, &noise);
-  EXPECT_GT(noise[static_cast<int>(Residual::Kind::kLegYaw)], 4.0);
-  EXPECT_LT(noise[static_cast<int>(Residual::Kind::kStopYaw)], 1.3);
+  EXPECT_GT(noise[static_cast<int>(EquationGroup::kLegYaw)], 4.0);
+  EXPECT_LT(noise[static_cast<int>(EquationGroup::kStopYaw)], 1.3);
   for (const int i : {0, 1, 2, 4}) {
     EXPECT_GT(c.within_2_sigma[i], 0.85) << i;
     EXPECT_GT(c.stated_sigma_mean[i], 0.7 * c.error_rms[i]) << i;

@@ -109,7 +109,7 @@ TEST(SimulatedCalibration, WithWheelSlipTheStatedUncertaintyCoversTheTruth) {
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const scenario::Scenario s = paper_path(1.03, 1.0, 1.0, 0.005, seed);
     const Calibrated c = calibrate(s);
-    EXPECT_GT(c.estimate.noise_scale[static_cast<int>(Residual::Kind::kLegYaw)], 2.0) << seed;
+    EXPECT_GT(c.estimate.noise_scale[static_cast<int>(EquationGroup::kLegYaw)], 2.0) << seed;
     for (const double off : sigmas_off(c, s)) {
       EXPECT_LT(std::abs(off), 3.0) << seed;
       within_2_sigma += std::abs(off) < 2.0 ? 1 : 0;

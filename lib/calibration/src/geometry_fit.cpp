@@ -9,14 +9,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "ddmr/kinematics/unicycle.hpp"
+
 namespace ddmr::calibration {
 namespace {
 
 /// One equation: the wheel angles turned and the time between its two yaw windows, what was
 /// measured, and its weight.
 struct Equation {
-  Residual::Kind kind = Residual::Kind::kStopYaw;
-  int index = 0;
+  EquationGroup group = EquationGroup::kStopYaw;
   double phi_left_rad = 0.0;
   double phi_right_rad = 0.0;
   double dt_s = 0.0;
@@ -24,10 +25,7 @@ struct Equation {
   double sigma = 0.0;
 };
 
-double sinc(double x) {
-  return std::abs(x) < 1e-4 ? 1.0 - x * x / 6.0 : std::sin(x) / x;
-}
-/// d sinc / dx.
+/// d sinc / dx (kinematics::sinc's slope).
 double sinc_slope(double x) {
   return std::abs(x) < 1e-4 ? -x / 3.0 : (x * std::cos(x) - std::sin(x)) / (x * x);
 }
@@ -43,7 +41,7 @@ double model(const Equation& e, const Eigen::Vector4d& p, Eigen::Vector4d& grad)
   const double b = p[GeometryEstimate::kSeparation];
   const double turn = (rr * e.phi_right_rad - rl * e.phi_left_rad) / b;
   const Eigen::Vector4d dturn(-e.phi_left_rad / b, e.phi_right_rad / b, -turn / b, 0.0);
-  if (e.kind != Residual::Kind::kLegLength) {
+  if (e.group != EquationGroup::kLegLength) {
     grad = dturn;
     grad[GeometryEstimate::kYawDrift] = e.dt_s;
     return turn + p[GeometryEstimate::kYawDrift] * e.dt_s;
@@ -51,7 +49,7 @@ double model(const Equation& e, const Eigen::Vector4d& p, Eigen::Vector4d& grad)
   const double arc = 0.5 * (rl * e.phi_left_rad + rr * e.phi_right_rad);
   const Eigen::Vector4d darc(0.5 * e.phi_left_rad, 0.5 * e.phi_right_rad, 0.0, 0.0);
   const double sign = arc < 0.0 ? -1.0 : 1.0;
-  const double s = sinc(0.5 * turn);
+  const double s = kinematics::sinc(0.5 * turn);
   grad = sign * (darc * s + arc * sinc_slope(0.5 * turn) * 0.5 * dturn);
   return sign * arc * s;
 }
@@ -81,8 +79,7 @@ std::vector<Equation> equations_of(const CalibrationRecord& record,
   for (std::size_t i = 0; i < rests.size(); ++i) {
     const RestRecord& r = rests[i];
     Equation e;
-    e.kind = Residual::Kind::kStopYaw;
-    e.index = static_cast<int>(i);
+    e.group = EquationGroup::kStopYaw;
     e.dt_s = r.second.t_mean_s - r.first.t_mean_s;
     e.measured = r.second.yaw_mean_rad - r.first.yaw_mean_rad;
     e.sigma = std::hypot(mean_sigma(r.first, o.yaw_sigma_floor_rad),
@@ -95,8 +92,7 @@ std::vector<Equation> equations_of(const CalibrationRecord& record,
     const RestRecord& a = rests[i];
     const RestRecord& b = rests[i + 1];
     Equation e;
-    e.kind = Residual::Kind::kLegYaw;
-    e.index = static_cast<int>(i);
+    e.group = EquationGroup::kLegYaw;
     e.phi_left_rad = static_cast<double>(b.left_counts - a.left_counts) * rad_per_count;
     e.phi_right_rad = static_cast<double>(b.right_counts - a.right_counts) * rad_per_count;
     e.dt_s = b.first.t_mean_s - a.second.t_mean_s;
@@ -109,7 +105,7 @@ std::vector<Equation> equations_of(const CalibrationRecord& record,
         break;  // reported below with the counts
       }
       Equation l = e;
-      l.kind = Residual::Kind::kLegLength;
+      l.group = EquationGroup::kLegLength;
       l.measured = lengths[straights];
       l.sigma = o.length_sigma_m;
       if (!(l.measured > 0.0) || !std::isfinite(l.measured)) {
@@ -181,7 +177,7 @@ GeometryEstimate fit_geometry(const CalibrationRecord& record,
   // Parameter scales: the normal equations are solved, and convergence judged, in these.
   const Eigen::Vector4d scale(p[0], p[1], p[2], 1e-3);
   const auto group = [&](Eigen::Index i) {
-    return static_cast<std::size_t>(eqs[static_cast<std::size_t>(i)].kind);
+    return static_cast<std::size_t>(eqs[static_cast<std::size_t>(i)].group);
   };
   std::array<double, 3>& noise = est.noise_scale;
   noise = {1.0, 1.0, 1.0};
@@ -257,11 +253,6 @@ GeometryEstimate fit_geometry(const CalibrationRecord& record,
   est.value = p;
   est.residual_scale = std::sqrt(residual.squaredNorm() / est.degrees_of_freedom);
   est.covariance = scale.asDiagonal() * inverse_information * scale.asDiagonal();
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Equation& e = eqs[static_cast<std::size_t>(i)];
-    const double sigma = e.sigma * noise[group(i)];
-    est.residuals.push_back({e.kind, e.index, residual[i] * sigma, sigma});
-  }
   return est;
 }
 

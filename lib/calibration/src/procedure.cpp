@@ -22,7 +22,6 @@ Segment motion(Segment::Kind kind, double sign, double amount, double peak, doub
   Segment s;
   s.kind = kind;
   s.sign = sign;
-  s.amount = amount;
   s.accel = accel;
   s.peak = std::min(peak, std::sqrt(accel * amount));
   s.duration_s = amount / s.peak + s.peak / accel;

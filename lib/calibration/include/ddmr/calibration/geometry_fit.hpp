@@ -36,13 +36,8 @@ struct FitOptions {
   int max_iterations = 50;
 };
 
-struct Residual {
-  enum class Kind { kStopYaw, kLegYaw, kLegLength };
-  Kind kind = Kind::kStopYaw;
-  int index = 0;       ///< the stop (kStopYaw) or the leg (the others), from 0
-  double value = 0.0;  ///< model - measurement, rad or m
-  double sigma = 0.0;  ///< its standard deviation as weighted, rad or m
-};
+/// The equations come in three groups, each with a noise of its own.
+enum class EquationGroup { kStopYaw = 0, kLegYaw = 1, kLegLength = 2 };
 
 struct GeometryEstimate {
   enum Parameter { kLeftRadius = 0, kRightRadius = 1, kSeparation = 2, kYawDrift = 3 };
@@ -50,15 +45,14 @@ struct GeometryEstimate {
   /// Of `value`: (J^T W J)^-1 with each group's weight as the residuals showed it
   /// (noise_scale): the standard errors from the residuals.
   Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
-  /// Per group (indexed by Residual::Kind: stops' yaw, legs' yaw, legs' lengths): how much
+  /// Per group (indexed by EquationGroup: stops' yaw, legs' yaw, legs' lengths): how much
   /// more its residuals scattered than its stated noise (the IMU's measured scatter, the
   /// tape's sigma), at least 1; the group was weighted with its noise times this.
   std::array<double, 3> noise_scale{1.0, 1.0, 1.0};
   double residual_scale = 0.0;  ///< sqrt(weighted sum of squares / degrees of freedom), final
   int equations = 0;
   int degrees_of_freedom = 0;
-  int iterations = 0;
-  std::vector<Residual> residuals;
+  int iterations = 0;  ///< Gauss-Newton steps in all, over the reweightings
 
   [[nodiscard]] double std_error(Parameter p) const;
   /// r_R / r_L and its standard error, to first order with the radii's correlation: the legs'

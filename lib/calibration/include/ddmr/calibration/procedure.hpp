@@ -22,16 +22,15 @@ struct ProcedureConfig {
   int repeats = 2;  ///< of (straight +, straight -, spin +, spin -), each followed by a stop
 };
 
-/// One piece of the plan. A straight's `amount` is metres, a spin's radians; `sign` is +1
-/// (forward, counter-clockwise) or -1. Its speed follows a trapezoid: up at `accel` to
-/// `peak`, then down, covering `amount` in `duration_s` (a triangle when too short).
+/// One piece of the plan. `sign` is +1 (forward, counter-clockwise) or -1. A leg's speed
+/// (m/s for a straight, rad/s for a spin) follows a trapezoid: up at `accel` to `peak`, then
+/// down, covering the leg's length or angle in `duration_s` (a triangle when too short).
 struct Segment {
   enum class Kind { kRest, kStraight, kSpin };
   Kind kind = Kind::kRest;
   double start_s = 0.0;
   double duration_s = 0.0;
   double sign = 1.0;
-  double amount = 0.0;
   double peak = 0.0;
   double accel = 0.0;
 

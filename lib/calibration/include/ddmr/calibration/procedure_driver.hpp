@@ -37,7 +37,6 @@ class ProcedureDriver {
   [[nodiscard]] Output step(const estimation::EstimatorInput& reading) noexcept;
 
   [[nodiscard]] const CalibrationRecord& record() const noexcept { return record_; }
-  [[nodiscard]] const std::vector<Segment>& plan() const noexcept { return plan_; }
   [[nodiscard]] double duration_s() const noexcept { return duration_s_; }
 
  private:
