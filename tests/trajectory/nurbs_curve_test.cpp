@@ -108,5 +108,16 @@ TEST(NurbsCurve, HeadingAtRepeatedEndPointFollowsTheTravelDirection) {
   EXPECT_NEAR(c.heading_rate(1.0), c.heading_rate(1.0 - 1e-6), 1e-3);
 }
 
+// The same at a repeated start point: just after it the curve leaves along +C'' (the
+// approaching rule's -C'' would point backwards).
+TEST(NurbsCurve, HeadingJustAfterARepeatedStartPointFollowsTheTravelDirection) {
+  const NurbsCurve c = curve_from_control_points({{0, 0}, {0, 0}, {1, 0}, {1, 1}}, 2);
+  ASSERT_LT(c.derivatives(0.0, 1)[1].norm(), c.vanishing_speed());
+  EXPECT_NEAR(c.heading(0.0), 0.0, 1e-9);
+  for (double u : {1e-12, 1e-10, 1e-6}) {
+    EXPECT_NEAR(c.heading(u), 0.0, 1e-4) << "u=" << u;  // +x, towards P2
+  }
+}
+
 }  // namespace
 }  // namespace ddmr::trajectory

@@ -162,12 +162,12 @@ double NurbsCurve::heading(double u) const noexcept {
   u = clamp_u(u);
   const CurveDerivatives d = derivatives(u, 3);
   // Near a point where C' vanishes, C'(u) ~ C^(k)(u0) (u - u0)^(k-1) / (k-1)!: approaching
-  // from the left (u < u0) the travel direction is (-1)^(k-1) C^(k). At the domain start
-  // the curve is only left from the right, so the sign is +.
-  const bool at_start = u <= u_min();
+  // it (u < u0) the travel direction is (-1)^(k-1) C^(k), leaving it (u > u0) +C^(k). At the
+  // domain start the curve only leaves; elsewhere |C'| grows (C'.C'' > 0) past u0.
+  const bool leaving = u <= u_min() || (u < u_max() && d[1].dot(d[2]) > 0.0);
   for (int k = 1; k <= kMaxDerivative; ++k) {
     if (d[k].norm() >= vanishing_speed_) {
-      const double sign = (at_start || k % 2 == 1) ? 1.0 : -1.0;
+      const double sign = (leaving || k % 2 == 1) ? 1.0 : -1.0;
       return std::atan2(sign * d[k].y(), sign * d[k].x());
     }
   }
