@@ -2,13 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "curve_pose.hpp"
 #include "ddmr/trajectory/arc_length.hpp"
+#include "ddmr/trajectory/curve_bounds.hpp"
 #include "ddmr/trajectory/curve_error.hpp"
+#include "ddmr/trajectory/tangent_break.hpp"
+#include "ddmr/trajectory/turn_in_place.hpp"
+#include "motion_segment.hpp"
 
 namespace ddmr::trajectory {
 namespace {
@@ -18,6 +23,30 @@ void require_positive(double value, const char* name) {
     throw CurveError(std::string("speed limit ") + name + " must be positive and finite");
   }
 }
+
+/// A point where the profile is at rest: the domain's ends and every tangent break.
+struct Stop {
+  double u = 0.0;
+  double s_m = 0.0;
+  bool stalls_before = false;  ///< C' vanishes approaching it: keep the clearance
+  bool stalls_after = false;
+  bool is_break = false;
+  double turn_rad = 0.0;
+};
+
+/// One phase of the motion: along a segment, or a turn in place at a stop.
+struct Phase {
+  double t0_s = 0.0;
+  std::unique_ptr<MotionSegment> motion;
+  std::optional<TurnInPlace> turn;
+  Eigen::Vector2d point_m = Eigen::Vector2d::Zero();  ///< where the turn happens
+  double heading_start_rad = 0.0;                     ///< the heading it turns from
+  double s_m = 0.0;
+  double u = 0.0;
+  [[nodiscard]] double duration_s() const {
+    return motion ? motion->duration_s() : turn->duration_s();
+  }
+};
 
 }  // namespace
 
@@ -34,68 +63,147 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
   require_positive(period_s, "period");
 
   const ArcLength arc(curve);
+  const CurveBounds bounds(curve);
   const double length = arc.total_m();
-  const auto n = static_cast<std::size_t>(std::max(2.0, std::ceil(length / limits.ds_m)));
-  const double ds = length / static_cast<double>(n);
 
-  // Curvature caps at every grid point.
-  std::vector<double> u(n + 1);
-  std::vector<double> v(n + 1);
-  for (std::size_t i = 0; i <= n; ++i) {
-    u[i] = arc.parameter_at(ds * static_cast<double>(i));
-    const double kappa = std::abs(curve.curvature(u[i]));
-    double cap = limits.v_max_m_s;
-    if (kappa > 0.0) {
-      cap = std::min(cap, std::sqrt(limits.a_lat_max_m_s2 / kappa));
-      cap = std::min(cap, limits.omega_max_rad_s / kappa);
+  MotionLimits ml;
+  ml.v_max_m_s = limits.v_max_m_s;
+  ml.a_max_m_s2 = limits.a_max_m_s2;
+  // Between two samples v and omega are interpolated linearly; their product exceeds the
+  // larger end value by at most |dv| |domega| / 4 <= (a_max period)(2 omega_max) / 4.
+  const double lerp_margin = 0.5 * limits.a_max_m_s2 * limits.omega_max_rad_s * period_s;
+  ml.a_lat_max_m_s2 = std::max(limits.a_lat_max_m_s2 - lerp_margin, 0.5 * limits.a_lat_max_m_s2);
+  ml.omega_max_rad_s = limits.omega_max_rad_s;
+  ml.wheel_speed_max_rad_s = limits.wheel_speed_max_rad_s;
+  ml.wheel_radius_m = limits.wheel_radius_m;
+  ml.half_track_m = limits.half_track_m;
+  ml.ds_m = limits.ds_m;
+  const double turn_rate =
+      std::min(limits.omega_max_rad_s,
+               limits.wheel_speed_max_rad_s * limits.wheel_radius_m / limits.half_track_m);
+  const double turn_accel = limits.a_max_m_s2 / limits.half_track_m;
+
+  std::vector<Stop> stops;
+  stops.push_back({curve.u_min(), 0.0, false, stalls_at_start(bounds.spans()), false, 0.0});
+  for (const TangentBreak& b : find_tangent_breaks(bounds.spans())) {
+    stops.push_back({b.u, arc.length_at(b.u), b.stalls_in, b.stalls_out, true, b.turn_rad});
+  }
+  stops.push_back({curve.u_max(), length, stalls_at_end(bounds.spans()), false, false, 0.0});
+
+  // Motion between consecutive stops; the turns between motions. A stop's turn is the sum
+  // of the breaks' turns since the last motion, corrected by the (small) heading change
+  // over the clearances and any stretch too short to move along.
+  std::vector<Phase> phases;
+  double pending_turn = 0.0;
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t pending_stop = kNone;
+  double last_heading = 0.0;
+  bool moved = false;
+  for (std::size_t i = 0; i + 1 < stops.size(); ++i) {
+    const Stop& a = stops[i];
+    const Stop& b = stops[i + 1];
+    if (a.is_break) {
+      pending_turn += a.turn_rad;
+      if (pending_stop == kNone) {
+        pending_stop = i;
+      }
     }
-    cap = std::min(cap, limits.wheel_speed_max_rad_s * limits.wheel_radius_m /
-                            (1.0 + kappa * limits.half_track_m));
-    v[i] = cap;
+    const double s_a = a.s_m + (a.stalls_after ? kStallClearanceM : 0.0);
+    const double s_b = b.s_m - (b.stalls_before ? kStallClearanceM : 0.0);
+    if (!(s_b - s_a > kStallClearanceM)) {
+      continue;
+    }
+    const double u_a = a.stalls_after ? arc.parameter_at(s_a) : a.u;
+    double u_b = b.u;
+    if (b.stalls_before) {
+      u_b = arc.parameter_at(s_b);
+    } else if (b.is_break) {
+      u_b = std::nextafter(b.u, -INFINITY);  // the value from the left of the knot
+    }
+    const double heading_a = curve_pose(curve, u_a).heading_rad;
+    if (moved && pending_stop != kNone) {
+      const double turn = pending_turn + std::remainder(heading_a - last_heading - pending_turn,
+                                                        2.0 * std::numbers::pi);
+      if (turn != 0.0) {
+        const Stop& at = stops[pending_stop];
+        Phase p;
+        p.turn.emplace(turn, turn_rate, turn_accel);
+        p.point_m = curve.point(at.u);
+        p.heading_start_rad = last_heading;
+        p.s_m = at.s_m;
+        p.u = at.u;
+        phases.push_back(std::move(p));
+      }
+    }
+    pending_turn = 0.0;
+    pending_stop = kNone;
+    Phase p;
+    p.motion = std::make_unique<MotionSegment>(arc, bounds, u_a, s_a, u_b, s_b, ml);
+    phases.push_back(std::move(p));
+    last_heading = curve_pose(curve, u_b).heading_rad;
+    moved = true;
   }
-  v.front() = 0.0;
-  v.back() = 0.0;
-  // v^2 = v0^2 + 2 a ds: acceleration forward, braking backward.
-  for (std::size_t i = 1; i <= n; ++i) {
-    v[i] = std::min(v[i], std::sqrt(v[i - 1] * v[i - 1] + 2.0 * limits.a_max_m_s2 * ds));
-  }
-  for (std::size_t i = n; i-- > 0;) {
-    v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0 * limits.a_max_m_s2 * ds));
-  }
-  // Time at every grid point; constant acceleration between points.
-  std::vector<double> t(n + 1, 0.0);
-  for (std::size_t i = 1; i <= n; ++i) {
-    const double v_sum = v[i - 1] + v[i];
-    t[i] = t[i - 1] + (v_sum > 0.0 ? 2.0 * ds / v_sum : 0.0);
+  double duration = 0.0;
+  for (Phase& p : phases) {
+    p.t0_s = duration;
+    duration += p.duration_s();
   }
 
   // Resample on the uniform time grid.
-  const double duration = t.back();
-  const auto steps = static_cast<std::size_t>(std::ceil(duration / period_s - 1e-9));
+  const auto steps = phases.empty()
+                         ? std::size_t{0}
+                         : static_cast<std::size_t>(std::ceil(duration / period_s - 1e-9));
   std::vector<ReferenceSample> table;
   table.reserve(steps + 1);
-  std::size_t seg = 0;
+  std::size_t phase = 0;
+  std::size_t cursor = 0;
+  double turn_base = 0.0;
+  bool have_turn_base = false;
   for (std::size_t k = 0; k <= steps; ++k) {
-    const double time = std::min(static_cast<double>(k) * period_s, duration);
-    while (seg + 1 < n && t[seg + 1] < time) {
-      ++seg;
+    const double t = std::min(static_cast<double>(k) * period_s, duration);
+    while (phase + 1 < phases.size() && phases[phase].t0_s + phases[phase].duration_s() < t) {
+      ++phase;
+      cursor = 0;
+      have_turn_base = false;
     }
-    const double dt = t[seg + 1] - t[seg];
-    const double tau = std::clamp(dt > 0.0 ? (time - t[seg]) / dt : 0.0, 0.0, 1.0);
-    // Constant acceleration a on the segment: v(tau) linear, s quadratic in time.
-    const double speed = v[seg] + tau * (v[seg + 1] - v[seg]);
-    const double s_along = ds * static_cast<double>(seg) + 0.5 * (v[seg] + speed) * tau * dt;
-    const double uk = k == steps ? curve.u_max() : arc.parameter_at(s_along);
     ReferenceSample s;
     s.t_s = static_cast<double>(k) * period_s;
-    const CurveDerivatives d = fill_curve_pose(curve, uk, k == 0, k == 0 ? s : table.back(), s);
-    s.v_m_s = k == steps ? 0.0 : speed;
-    const double param_speed = d[1].norm();
-    // omega = v kappa = heading_rate * du/dt, the form that stays finite where C' vanishes.
-    s.omega_rad_s = param_speed > curve.vanishing_speed()
-                        ? curve.heading_rate(uk) * s.v_m_s / param_speed
-                        : 0.0;
-    s.s_m = k == steps ? length : s_along;
+    const ReferenceSample& previous = k == 0 ? s : table.back();
+    if (phases.empty()) {
+      fill_curve_pose(curve, curve.u_min(), true, previous, s);
+    } else if (const Phase& p = phases[phase]; p.motion) {
+      const MotionSegment::State st = p.motion->at(t - p.t0_s, cursor);
+      const CurvePose pose = fill_curve_pose(curve, st.u, k == 0, previous, s);
+      s.v_m_s = st.v_m_s;
+      // omega = v kappa = heading_rate * du/dt.
+      s.omega_rad_s = pose.speed > 0.0 ? pose.heading_rate * s.v_m_s / pose.speed : 0.0;
+      s.s_m = st.s_m;
+    } else {
+      const double tau = t - p.t0_s;
+      if (!have_turn_base) {  // the first sample of this turn: the heading it starts from
+        turn_base = unwrap_near(p.heading_start_rad, previous.theta_rad);
+        have_turn_base = true;
+      }
+      s.x_m = p.point_m.x();
+      s.y_m = p.point_m.y();
+      s.theta_rad = turn_base + p.turn->angle_at(tau);
+      s.omega_rad_s = p.turn->rate_at(tau);
+      s.v_m_s = 0.0;
+      s.kappa_1_m = 0.0;
+      s.s_m = p.s_m;
+      s.u = p.u;
+    }
+    if (k == 0 || k == steps) {
+      // The exact ends of the curve (the motion may keep a clearance from them), at rest.
+      const double u_end = k == 0 ? curve.u_min() : curve.u_max();
+      const Eigen::Vector2d end = curve.point(u_end);
+      s.x_m = end.x();
+      s.y_m = end.y();
+      s.u = u_end;
+      s.s_m = k == 0 ? 0.0 : length;
+      s.v_m_s = 0.0;
+      s.omega_rad_s = 0.0;
+    }
     table.push_back(s);
   }
   return ReferenceTable(std::move(table), period_s);

@@ -10,13 +10,18 @@
 namespace ddmr::trajectory {
 
 /// u(t) = u_min + (u_max - u_min) t / T with T = max|C'| (u_max - u_min) / v_max, so that
-/// v_d = |C'| du/dt peaks at v_max. omega_d = heading_rate(u) du/dt = v_d kappa keeps its
-/// sign (the paper's V/rho with rho = |...| loses it). Tabulated every period_s.
-/// Throws CurveError for v_max <= 0 or period_s <= 0.
+/// v_d = |C'| du/dt peaks at v_max and never exceeds it (max|C'| is a certified upper
+/// bound, CurveBounds). omega_d = heading_rate(u) du/dt = v_d kappa keeps its sign (the
+/// paper's V/rho with rho = |...| loses it). Tabulated every period_s.
+/// A motion uniform in u would take a tangent break (find_tangent_breaks) at speed, with a
+/// jump of the heading: such a curve is refused with a CurveError that names the corner
+/// (the limited profile stops and turns in place there). Throws CurveError for
+/// v_max <= 0 or period_s <= 0.
 [[nodiscard]] ReferenceTable make_paper_profile(const NurbsCurve& curve, double v_max_m_s,
                                                 double period_s);
 
-/// max over u of |C'(u)|: dense sampling then golden-section refinement.
+/// max over u of |C'(u)|, including the one-sided values at knots: a certified upper
+/// bound within 1e-10 of the true maximum (CurveBounds::max_parametric_speed).
 [[nodiscard]] double max_parametric_speed(const NurbsCurve& curve);
 
 }  // namespace ddmr::trajectory
