@@ -11,6 +11,7 @@
 
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/run_session.hpp"
+#include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
 #include "exit_codes.hpp"
@@ -89,6 +90,13 @@ int run(RunCliOptions opt) {
               << ": control_rate_hz: " << scenario.control_rate_hz
               << " Hz is above the 1000 Hz ddmr run supports\n";
     return kExitConfig;
+  }
+  {  // The session builds the curve again; its load-time warnings are printed here.
+    std::vector<std::string> curve_warnings;
+    (void)scenario::build_curve(scenario.trajectory, curve_warnings);
+    for (const auto& w : curve_warnings) {
+      std::cerr << "ddmr run: warning: " << opt.scenario.config_path << ": " << w << "\n";
+    }
   }
   // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
   // flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an

@@ -1,20 +1,34 @@
 #include "ddmr/scenario/scenario_builder.hpp"
 
+#include <cmath>
+
 #include "ddmr/plant/ideal_plant.hpp"
 #include "ddmr/plant/realistic_plant.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
 #include "ddmr/trajectory/limited_profile.hpp"
 #include "ddmr/trajectory/paper_profile.hpp"
+#include "ddmr/trajectory/tangent_break.hpp"
 
 namespace ddmr::scenario {
 
 trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
                                    std::vector<std::string>& warnings) {
-  if (config.mode == TrajectoryConfig::Mode::kInterpolate) {
-    return trajectory::interpolate_points(config.points, config.degree, config.parametrization,
-                                          warnings);
+  trajectory::NurbsCurve curve =
+      config.mode == TrajectoryConfig::Mode::kInterpolate
+          ? trajectory::interpolate_points(config.points, config.degree, config.parametrization,
+                                           warnings)
+          : trajectory::curve_from_control_points(config.points, config.degree, config.weights);
+  for (const trajectory::TangentBreak& b : trajectory::find_tangent_breaks(curve)) {
+    if (std::abs(b.turn_rad) > trajectory::kTangentBreakMinTurnRad) {
+      warnings.push_back("tangent break at " + trajectory::describe(b) +
+                         ": the limited profile stops and turns in place there, the paper "
+                         "profile refuses the curve");
+    } else {
+      warnings.push_back("C' vanishes at " + trajectory::describe(b) +
+                         ": the limited profile stops there");
+    }
   }
-  return trajectory::curve_from_control_points(config.points, config.degree, config.weights);
+  return curve;
 }
 
 trajectory::ReferenceTable build_reference(const trajectory::NurbsCurve& curve,

@@ -14,6 +14,8 @@
 
 namespace ddmr::scenario {
 
+/// The curve; `warnings` receives a line for each dropped duplicate point (interpolate mode)
+/// and each tangent break (position, parameter, turn angle).
 [[nodiscard]] trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
                                                  std::vector<std::string>& warnings);
 
