@@ -55,6 +55,7 @@ add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
 ddmr_add_test(rt spsc_queue_test ddmr_rt)
 ddmr_add_test(rt latency_histogram_test ddmr_rt)
 ddmr_add_test(rt periodic_loop_test ddmr_rt)
+ddmr_add_test(rt wake_signal_test ddmr_rt)
 ddmr_add_test(rt rt_thread_test ddmr_rt)
 ddmr_add_test(runtime control_cycle_test ddmr_runtime)
 ddmr_add_test(runtime io_worker_test ddmr_runtime)

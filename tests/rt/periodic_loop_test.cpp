@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
 #include <vector>
+
+#include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/rt/wake_signal.hpp"
 
 namespace ddmr::rt {
 namespace {
@@ -77,6 +81,105 @@ TEST(PeriodicLoop, StopsWhenAsked) {
       },
       stop);
   EXPECT_EQ(n, 5);
+}
+
+// The sensor-released loop: each event releases one cycle with its data; without events
+// the watchdog releases one watchdog_ns after the last event's stamp and then one every
+// period, on that grid, until an event comes again; a notify whose data an earlier cycle
+// already took releases nothing. (A loaded machine may slip watchdog cycles in between the
+// events; the rules hold for every cycle wherever they fall.)
+TEST(PeriodicLoop, EventsReleaseCyclesAndTheWatchdogTheRest) {
+  constexpr std::int64_t kPeriod = 10'000'000;
+  constexpr std::int64_t kWatchdog = 15'000'000;
+  PeriodicLoop loop({kPeriod, OverrunPolicy::kSkipKeepPhase, 1000});
+  WakeSignal signal;
+  SpscQueue<int> events(16);
+  std::atomic<int> last_seen{0};
+  std::atomic<int> quiet_cycles{0};  ///< watchdog cycles since the last event's cycle
+  std::vector<CycleInfo> cycles;
+  std::vector<int> seen;
+  std::atomic<bool> stop{false};
+  std::thread control([&] {
+    loop.run_triggered(
+        signal, kWatchdog, [&] { return events.size_approx() > 0; },
+        [&](const CycleInfo& info) {
+          int e = 0;
+          const bool fresh = events.pop_latest(e) > 0;
+          seen.push_back(fresh ? e : 0);
+          cycles.push_back(info);
+          quiet_cycles.store(fresh ? 0 : quiet_cycles.load() + 1);
+          if (fresh) {
+            last_seen.store(e, std::memory_order_release);
+          }
+          return e != 4;
+        },
+        stop);
+  });
+  for (int e = 1; e <= 3; ++e) {
+    ASSERT_TRUE(events.try_push(e));
+    signal.notify(monotonic_ns());
+    while (last_seen.load(std::memory_order_acquire) < e) {
+      std::this_thread::yield();
+    }
+  }
+  signal.notify(monotonic_ns());  // no data: this notify must not release a cycle
+  while (quiet_cycles.load() < 3) {
+    std::this_thread::yield();
+  }
+  ASSERT_TRUE(events.try_push(4));
+  signal.notify(monotonic_ns());
+  control.join();
+
+  std::vector<int> events_seen;
+  int quiet_after_third = 0;
+  for (std::size_t k = 0; k < cycles.size(); ++k) {
+    const CycleInfo& c = cycles[k];
+    EXPECT_EQ(c.triggered, seen[k] != 0) << "an event's cycle is released by it, cycle " << k;
+    EXPECT_GE(c.woke_ns, c.planned_ns) << k;
+    if (seen[k] != 0) {
+      events_seen.push_back(seen[k]);
+    } else if (k > 0) {
+      const CycleInfo& p = cycles[k - 1];
+      if (p.triggered) {
+        // watchdog_ns after the event that released the previous cycle (after the third
+        // one, the stray notify, stamped later, did not move it), or whole periods later if
+        // that cycle was preempted past it.
+        EXPECT_GE(c.planned_ns - p.planned_ns, kWatchdog) << k;
+        EXPECT_EQ((c.planned_ns - p.planned_ns - kWatchdog) % kPeriod, 0) << k;
+      } else {
+        EXPECT_GE(c.planned_ns - p.planned_ns, kPeriod) << k;
+        EXPECT_EQ((c.planned_ns - p.planned_ns) % kPeriod, 0) << "phase, cycle " << k;
+      }
+      quiet_after_third += events_seen.size() == 3 ? 1 : 0;
+    }
+    if (k > 0) {  // dt as measured: this wake-up minus the previous one
+      EXPECT_EQ(c.since_last_ns, c.woke_ns - cycles[k - 1].woke_ns);
+    }
+  }
+  EXPECT_EQ(events_seen, (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_GE(quiet_after_third, 3);
+  EXPECT_EQ(loop.cycles(), cycles.size());
+  EXPECT_EQ(loop.triggered_cycles(), 4u);
+  EXPECT_EQ(loop.wake_latency().count(), cycles.size());
+}
+
+TEST(PeriodicLoop, TheTriggeredLoopStopsWhenAskedWithoutEvents) {
+  PeriodicLoop loop({1'000'000, OverrunPolicy::kSkipKeepPhase, 100});
+  WakeSignal signal;
+  std::atomic<bool> stop{false};
+  int n = 0;
+  loop.run_triggered(
+      signal, 1'500'000, [] { return false; },
+      [&](const CycleInfo& info) {
+        EXPECT_FALSE(info.triggered);
+        if (++n == 3) {
+          stop.store(true);
+        }
+        return true;
+      },
+      stop);
+  EXPECT_EQ(n, 3);
+  EXPECT_EQ(loop.triggered_cycles(), 0u);
 }
 
 }  // namespace

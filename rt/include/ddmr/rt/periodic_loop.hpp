@@ -3,12 +3,18 @@
 // A periodic loop on clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME), measured as
 // cyclictest measures: every cycle records its wake-up latency (actual minus planned wake)
 // and its execution time into fixed 1 us histograms, and counts overruns.
+//
+// run_triggered() is the same loop released by an event instead (a sensor report, as PX4
+// runs its rate controller on the gyro): each notify of a WakeSignal releases a cycle, and
+// the timer becomes a watchdog that releases one when no event came within watchdog_ns of
+// the last release, then one every period, in phase, until events come again.
 
 #include <atomic>
 #include <cstdint>
 
 #include "ddmr/rt/latency_histogram.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
+#include "ddmr/rt/wake_signal.hpp"
 
 namespace ddmr::rt {
 
@@ -28,9 +34,10 @@ struct PeriodicLoopConfig {
 
 struct CycleInfo {
   std::uint64_t index = 0;         ///< 0 for the first cycle
-  std::int64_t planned_ns = 0;     ///< release time
+  std::int64_t planned_ns = 0;     ///< release time (run_triggered: the event's stamp)
   std::int64_t woke_ns = 0;        ///< actual wake-up
   std::int64_t since_last_ns = 0;  ///< woke_ns minus the previous cycle's (period on cycle 0)
+  bool triggered = false;          ///< released by an event; false: by the timer (watchdog)
 };
 
 class PeriodicLoop {
@@ -66,6 +73,61 @@ class PeriodicLoop {
     }
   }
 
+  /// Runs `cycle(const CycleInfo&) -> bool` once per event: when `signal` was notified and
+  /// `ready()` holds (the event's data is there: a notify whose data an earlier cycle already
+  /// took releases nothing). When no such event comes within `watchdog_ns` of the last
+  /// release, the timer releases the cycle (CycleInfo::triggered false), and again every
+  /// period after it, in phase, until an event comes. Before the first event the first timer
+  /// release is `watchdog_ns` after the call. Stops as run() does; `stop` is looked at on
+  /// every release, so within watchdog_ns. The wake-up latency recorded is the wake-up minus
+  /// the event's stamp (WakeSignal::notify), or minus the timer's release. Real-time safe as
+  /// long as `cycle` and `ready` are: the loop reads the clock, waits on the futex and
+  /// records.
+  template <typename Ready, typename Cycle>
+  void run_triggered(WakeSignal& signal, std::int64_t watchdog_ns, Ready&& ready, Cycle&& cycle,
+                     const std::atomic<bool>& stop) {
+    std::int64_t previous_wake = monotonic_ns();
+    std::int64_t deadline = previous_wake + watchdog_ns;
+    for (std::uint64_t k = 0; !stop.load(std::memory_order_relaxed); ++k) {
+      bool triggered = false;
+      for (;;) {
+        // The generation first, then the data: an event published after this look wakes
+        // the wait below.
+        const std::uint32_t seen = signal.generation();
+        if (ready()) {
+          triggered = true;
+          break;
+        }
+        if (!signal.wait_until(seen, deadline)) {
+          break;  // the watchdog
+        }
+      }
+      const std::int64_t woke = monotonic_ns();
+      const std::int64_t planned = triggered ? signal.last_stamp_ns() : deadline;
+      wake_latency_.record_ns(woke - planned);
+      const CycleInfo info{k, planned, woke, woke - previous_wake, triggered};
+      previous_wake = woke;
+      const bool keep_going = cycle(info);
+      const std::int64_t done = monotonic_ns();
+      exec_time_.record_ns(done - woke);
+      if (done - woke > config_.period_ns) {
+        exec_overruns_.store(exec_overruns_.load(std::memory_order_relaxed) + 1,
+                             std::memory_order_relaxed);
+      }
+      cycles_.store(k + 1, std::memory_order_relaxed);
+      if (triggered) {
+        triggered_.store(triggered_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+        // watchdog_ns after the event, or later in phase if this cycle ran past that.
+        deadline = next_release(planned + watchdog_ns - config_.period_ns, done);
+      } else {
+        deadline = next_release(deadline, done);
+      }
+      if (!keep_going) {
+        break;
+      }
+    }
+  }
+
   /// The release after `released` for a cycle that finished at `done_ns`, counting the
   /// release times it missed as overruns. Public for tests. Real-time safe.
   std::int64_t next_release(std::int64_t released, std::int64_t done_ns) noexcept;
@@ -84,6 +146,10 @@ class PeriodicLoop {
   [[nodiscard]] std::uint64_t cycles() const noexcept {
     return cycles_.load(std::memory_order_relaxed);
   }
+  /// run_triggered: the cycles an event released (the others were the watchdog's).
+  [[nodiscard]] std::uint64_t triggered_cycles() const noexcept {
+    return triggered_.load(std::memory_order_relaxed);
+  }
   [[nodiscard]] const PeriodicLoopConfig& config() const noexcept { return config_; }
 
  private:
@@ -93,6 +159,7 @@ class PeriodicLoop {
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> exec_overruns_{0};
+  std::atomic<std::uint64_t> triggered_{0};
 };
 
 }  // namespace ddmr::rt
