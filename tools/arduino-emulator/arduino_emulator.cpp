@@ -49,6 +49,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <optional>
 #include <random>
@@ -72,7 +73,7 @@ extern "C" void on_signal(int) {
   g_stop = 1;
 }
 
-constexpr std::int64_t kTickNs = 1'000'000;  ///< the emulator's step: the plant's and the poll's
+constexpr std::int64_t kTickNs = 1'000'000;  ///< the plant's step; host bytes are read on arrival
 constexpr double kTickS = 1e-3;
 constexpr std::int64_t kCommandTimeoutNs = 200'000'000;    ///< the firmware's command watchdog
 constexpr std::int64_t kHardwareWatchdogNs = 250'000'000;  ///< WDTO_250MS
@@ -183,7 +184,7 @@ class Emulator {
     int cycles_done = 0;
     while (!g_stop) {
       next += kTickNs;
-      rt::sleep_until_ns(next);
+      wait_for_tick(next);
       const std::int64_t now = rt::monotonic_ns();
       const double t = static_cast<double>(now - start_ns_) * 1e-9;
       if (opt_.duration_s > 0.0 && t >= opt_.duration_s) {
@@ -449,6 +450,33 @@ class Emulator {
     decoder_.reset();
     host_view_.reset();
     monitor_.reset();
+  }
+
+  /// Until the next tick, blocks on the pty and takes each host frame the moment it arrives
+  /// (as the firmware's UART interrupt does), so that a command's arrival is stamped when it
+  /// lands rather than at the next 1 ms tick: the latency log then measures the host alone.
+  void wait_for_tick(std::int64_t tick_ns) {
+    for (;;) {
+      const std::int64_t left = tick_ns - rt::monotonic_ns();
+      if (left <= 0) {
+        return;
+      }
+      if (!connected_ || pty_.fd() < 0) {
+        rt::sleep_until_ns(tick_ns);
+        return;
+      }
+      pollfd p{pty_.fd(), POLLIN, 0};
+      const timespec timeout{static_cast<time_t>(left / 1'000'000'000),
+                             static_cast<long>(left % 1'000'000'000)};
+      const int ready = ppoll(&p, 1, &timeout, nullptr);
+      if (ready > 0 && (p.revents & POLLIN) != 0) {
+        read_host(static_cast<double>(rt::monotonic_ns() - start_ns_) * 1e-9);
+      } else if (ready != 0) {
+        // Hung up (the host closed the port) or an error: the tick notices; no busy loop.
+        rt::sleep_until_ns(tick_ns);
+        return;
+      }
+    }
   }
 
   // ---- host -> board ----

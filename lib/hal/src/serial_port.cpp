@@ -7,6 +7,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <ctime>
 
 #include "ddmr/rt/monotonic_clock.hpp"
 
@@ -92,8 +93,12 @@ ssize_t SerialPort::read_some(std::uint8_t* buf, std::size_t cap,
     return -1;
   }
   pollfd p{fd_, POLLIN, 0};
-  const int timeout_ms = static_cast<int>((timeout_ns + 999'999) / 1'000'000);
-  const int ready = poll(&p, 1, timeout_ms);
+  // ppoll: a timeout in nanoseconds (poll's milliseconds would round 0.5 ms up to 1 ms);
+  // the thread sleeps in the kernel until a byte arrives, and returns with it at once.
+  const std::int64_t t = timeout_ns > 0 ? timeout_ns : 0;
+  const timespec timeout{static_cast<time_t>(t / 1'000'000'000),
+                         static_cast<long>(t % 1'000'000'000)};
+  const int ready = ppoll(&p, 1, &timeout, nullptr);
   if (ready < 0) {
     return errno == EINTR ? 0 : -1;
   }
