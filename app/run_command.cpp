@@ -83,6 +83,17 @@ int run(RunCliOptions opt) {
       return kExitConfig;
     }
     scenario.control_rate_hz = opt.scenario.rate_hz;
+    if (scenario.run.cycle == scenario::RunConfig::Cycle::kSensor) {
+      const bool serial = scenario.hal.backend == scenario::HalConfig::kSerial;
+      const double report_hz =
+          serial ? scenario.hal.serial_report_rate_hz : scenario.hal.report_rate_hz;
+      if (std::abs(report_hz - opt.scenario.rate_hz) > 1e-9 * report_hz) {
+        std::cerr << "ddmr run: --rate-hz " << opt.scenario.rate_hz << " must equal hal."
+                  << (serial ? "serial" : "simulated") << ".report_rate_hz (" << report_hz
+                  << " Hz) with run.cycle: sensor (each report releases one control cycle)\n";
+        return kExitConfig;
+      }
+    }
   }
   if (scenario.control_rate_hz > 1000.0) {
     std::cerr << "ddmr run: " << scenario.source

@@ -256,6 +256,32 @@ TEST(ScenarioLoader, ReportPeriodIsShorterThanLinkDegraded) {
       (void)parse_scenario(kMinimal + "hal:\n  simulated:\n    report_rate_hz: 21\n", "t.yaml"));
 }
 
+TEST(ScenarioLoader, TheSensorCycleRunsAtTheSelectedBackendsReportRate) {
+  using Cycle = scenario::RunConfig::Cycle;
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.cycle, Cycle::kTimer);
+  EXPECT_EQ(error_of(kMinimal + "run:\n  cycle: gyro\n"),
+            "test.yaml:7:10: run.cycle: 'gyro' is not one of: timer, sensor");
+  // The simulated board reports at 200 Hz by default, the control rate is 100 Hz.
+  EXPECT_EQ(error_of(kMinimal + "run:\n  cycle: sensor\n"),
+            "test.yaml:7:10: run.cycle: control_rate_hz (100 Hz) must equal "
+            "hal.simulated.report_rate_hz (200 Hz) with run.cycle: sensor: each report releases "
+            "one control cycle");
+  const scenario::Scenario sim =
+      parse_scenario(kMinimal + "control_rate_hz: 200\nrun:\n  cycle: sensor\n", "t.yaml");
+  EXPECT_EQ(sim.run.cycle, Cycle::kSensor);
+  // The serial board's announced rate is the one that counts on a serial run (100 Hz by
+  // default), whatever the simulated section says.
+  const std::string serial = "hal:\n  backend: serial\n  serial:\n    device: /dev/ttyACM0\n";
+  EXPECT_NO_THROW((void)parse_scenario(kMinimal + "run:\n  cycle: sensor\n" + serial, "t.yaml"));
+  EXPECT_EQ(error_of(kMinimal + "control_rate_hz: 200\nrun:\n  cycle: sensor\n" + serial),
+            "test.yaml:8:10: run.cycle: control_rate_hz (200 Hz) must equal "
+            "hal.serial.report_rate_hz (100 Hz) with run.cycle: sensor: each report releases one "
+            "control cycle");
+  // The timer cycle takes any pair of rates.
+  EXPECT_NO_THROW((void)parse_scenario(
+      kMinimal + "control_rate_hz: 200\nrun:\n  cycle: timer\n" + serial, "t.yaml"));
+}
+
 TEST(ScenarioLoader, RobotIdFitsTheDdsKeyAndTheMonitorsOutput) {
   const std::string at_limit(255, 'r');
   EXPECT_EQ(parse_scenario(kMinimal + "telemetry:\n  robot_id: " + at_limit + "\n", "t.yaml")

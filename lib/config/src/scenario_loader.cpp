@@ -293,6 +293,9 @@ bool read_bool(YamlMapReader& r, const std::string& key, bool fallback) {
 
 void read_run(YamlMapReader r, scenario::RunConfig& c) {
   reject_moved_rate(r);
+  c.cycle = r.choice("cycle", "timer", {"timer", "sensor"}) == "sensor"
+                ? scenario::RunConfig::Cycle::kSensor
+                : scenario::RunConfig::Cycle::kTimer;
   c.control_priority = static_cast<int>(r.integer("control_priority", c.control_priority, 1, 99));
   c.control_cpu = static_cast<int>(r.integer("control_cpu", c.control_cpu, -1, 1023));
   c.require_rt = read_bool(r, "require_rt", c.require_rt);
@@ -456,6 +459,15 @@ void check_link_timing(const YAML::Node& root, const scenario::Scenario& s,
                                " Hz) must be more often than run.link_degraded_s (" +
                                str(run.link_degraded_s) +
                                " s): the link would look degraded between every two reports");
+  }
+  // The sensor-released cycle runs at the report rate: control_rate_hz, which the gains and
+  // filters are tuned for, must say the same (the run would otherwise run at another rate).
+  if (run.cycle == scenario::RunConfig::Cycle::kSensor &&
+      std::abs(rate_hz - s.control_rate_hz) > 1e-9 * rate_hz) {
+    fail({{"run", "cycle"}, {"control_rate_hz"}, rate},
+         "control_rate_hz (" + str(s.control_rate_hz) + " Hz) must equal hal." +
+             (serial ? "serial" : "simulated") + ".report_rate_hz (" + str(rate_hz) +
+             " Hz) with run.cycle: sensor: each report releases one control cycle");
   }
   // One way: every sensor report the host holds is at least this old, so a latency at or
   // above the link timeout means steering on data the fault logic already counts as lost.

@@ -1,6 +1,7 @@
 #include "ddmr/runtime/io_worker.hpp"
 
 #include <cstring>
+#include <thread>
 
 #include "ddmr/rt/monotonic_clock.hpp"
 
@@ -17,6 +18,15 @@ void IoWorker::send_pending() {
   last_sequence_ = c.sequence;
   if (!link_.write_command(c)) {
     write_failures_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void IoWorker::wait_for_command(std::int64_t deadline_ns) const {
+  // A spin rather than a second futex: waking this thread would be a system call on the
+  // control thread, and a second wake-up latency on the command's way out. yield() lets a
+  // control thread of normal priority (real time refused) run on this CPU meanwhile.
+  while (commands_.size_approx() == 0 && rt::monotonic_ns() < deadline_ns) {
+    std::this_thread::yield();
   }
 }
 
@@ -46,18 +56,21 @@ void IoWorker::publish_status(bool force) {
 }
 
 void IoWorker::run(const std::atomic<bool>& stop) {
-  constexpr std::int64_t kReadTimeoutNs = 500'000;  // keeps command latency under 0.5 ms
   SensorSample sample;
   publish_status(true);
   while (!stop.load(std::memory_order_acquire)) {
-    if (link_.read_sensor(sample.frame, kReadTimeoutNs)) {
+    if (link_.read_sensor(sample.frame, config_.read_timeout_ns)) {
       sample.truth = {};
       (void)link_.read_ground_truth(sample.truth);  // a real board leaves it invalid
       // The status first: what this frame reveals (a break in the board's counts) is then
       // on its way to telemetry before the control thread can act on it and end the run.
       publish_status(false);
       frames_.fetch_add(1, std::memory_order_relaxed);
-      (void)sensors_.try_push(sample);  // a full queue is counted in its drops
+      if (sensors_.try_push(sample) && config_.release != nullptr) {  // full: counted drops
+        const std::int64_t now = rt::monotonic_ns();
+        config_.release->notify(now);
+        wait_for_command(now + config_.command_wait_ns);
+      }
     }
     send_pending();
     publish_status(false);

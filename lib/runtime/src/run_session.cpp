@@ -11,6 +11,7 @@
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/process_setup.hpp"
 #include "ddmr/rt/rt_thread.hpp"
+#include "ddmr/rt/wake_signal.hpp"
 #include "ddmr/runtime/hal_backends.hpp"
 #include "ddmr/runtime/io_worker.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
@@ -18,6 +19,15 @@
 #include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::runtime {
+namespace {
+
+/// run.cycle: sensor: the watchdog releases the cycle 1.5 report periods (3 half periods)
+/// after the last report: late enough that a report's jitter does not trip it, early enough
+/// that a missing report delays the link-health rule by half a period more than the timer
+/// cycle would.
+constexpr std::int64_t kWatchdogHalfPeriods = 3;
+
+}  // namespace
 
 RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
                        void (*on_warning)(const std::string&)) {
@@ -55,6 +65,22 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
                    " is above the 1000 Hz that ddmr run supports (" + scenario.source + ")");
   }
   lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.control_rate_hz));
+  const bool sensor_cycle = rc.cycle == scenario::RunConfig::Cycle::kSensor;
+  if (sensor_cycle) {
+    // The board's reports release the cycle: its rate is the control rate, and the
+    // controller's gains and filters are tuned for that period, so the two must agree (the
+    // loader checks the file; this catches --rate-hz and scenarios built in code).
+    const bool serial = scenario.hal.backend == scenario::HalConfig::kSerial;
+    const double report_hz = serial ? static_cast<double>(scenario.hal.serial_report_rate_hz)
+                                    : scenario.hal.report_rate_hz;
+    if (std::abs(report_hz - scenario.control_rate_hz) > 1e-9 * report_hz) {
+      throw RunError(
+          "run.cycle: sensor: control_rate_hz (" + std::to_string(scenario.control_rate_hz) +
+          " Hz) must equal hal." + (serial ? "serial" : "simulated") + ".report_rate_hz (" +
+          std::to_string(report_hz) + " Hz): the board's reports release the control cycle (" +
+          scenario.source + ")");
+    }
+  }
   // The zero command leaves one period plus 10 ms (the way through the I/O thread and the
   // serial line) before the loss threshold, so that it is at the board within it.
   cc.zero_margin_ns = lc.period_ns + 10'000'000;
@@ -72,6 +98,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   auto report = [&]() {
     LoopReport lr;
     lr.cycles = loop.cycles();
+    lr.sensor_cycle = sensor_cycle;
+    lr.triggered_cycles = loop.triggered_cycles();
     lr.overruns = loop.overruns();
     lr.exec_overruns = loop.exec_overruns();
     lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
@@ -105,7 +133,13 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   if (!link->open(link_error)) {
     throw RunError("cannot open the " + std::string(link->name()) + " link: " + link_error);
   }
-  IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused);
+  rt::WakeSignal release;
+  IoWorkerConfig ic;
+  ic.release = sensor_cycle ? &release : nullptr;
+  IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused, ic);
+  // A report later than this releases the cycle anyway (the watchdog), so that the link's
+  // health is judged and the command ramped down as the timer cycle would.
+  const std::int64_t watchdog_ns = lc.period_ns * kWatchdogHalfPeriods / 2;
 
   // Memory is locked before the threads start, so that their stacks are locked too.
   rt::ProcessSetup process({rc.lock_memory, rc.hold_cpu_dma_latency});
@@ -136,7 +170,13 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
         while (!go.load(std::memory_order_acquire)) {
           std::this_thread::yield();
         }
-        loop.run(cycle, loop_stop);
+        if (sensor_cycle) {
+          loop.run_triggered(
+              release, watchdog_ns, [&] { return sensor_queue.size_approx() > 0; }, cycle,
+              loop_stop);
+        } else {
+          loop.run(cycle, loop_stop);
+        }
         control_done.store(true, std::memory_order_release);
       },
       require_rt);
@@ -225,6 +265,12 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
 }
 
 void print_loop_report(std::FILE* out, const LoopReport& r) {
+  if (r.sensor_cycle) {
+    std::fprintf(out,
+                 "cycle                 sensor: %llu released by a report, %llu by the watchdog\n",
+                 static_cast<unsigned long long>(r.triggered_cycles),
+                 static_cast<unsigned long long>(r.cycles - r.triggered_cycles));
+  }
   std::fprintf(out,
                "control loop          %llu cycles, %llu overruns (%llu from the cycle's own work)\n"
                "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"

@@ -6,6 +6,7 @@
 // commands may be read after the worker stopped. Not real-time safe (it allocates): tests
 // only.
 
+#include <atomic>
 #include <deque>
 #include <string>
 #include <vector>
@@ -31,6 +32,7 @@ class FakeLink final : public RobotLink {
     return true;
   }
   bool read_sensor(SensorFrame& frame, std::int64_t timeout_ns) override {
+    reads_.fetch_add(1);
     if (frames_.empty()) {
       rt::sleep_until_ns(rt::monotonic_ns() + timeout_ns);
       return false;
@@ -51,6 +53,7 @@ class FakeLink final : public RobotLink {
   }
   bool write_command(const WheelCommand& command) override {
     commands_.push_back(command);
+    reads_before_command_.push_back(reads_.load());
     ++counters_.commands_sent;
     return open_;
   }
@@ -66,6 +69,12 @@ class FakeLink final : public RobotLink {
   [[nodiscard]] std::string_view name() const noexcept override { return "fake"; }
 
   [[nodiscard]] const std::vector<WheelCommand>& commands() const { return commands_; }
+  /// For each command written, how many read_sensor calls had begun before it.
+  [[nodiscard]] const std::vector<std::uint64_t>& reads_before_command() const {
+    return reads_before_command_;
+  }
+  /// read_sensor calls so far; any thread.
+  [[nodiscard]] std::uint64_t reads() const { return reads_.load(); }
   [[nodiscard]] bool is_open() const { return open_; }
 
  private:
@@ -76,6 +85,8 @@ class FakeLink final : public RobotLink {
   std::deque<Scripted> frames_;
   GroundTruth truth_{};
   std::vector<WheelCommand> commands_;
+  std::atomic<std::uint64_t> reads_{0};
+  std::vector<std::uint64_t> reads_before_command_;
   std::string open_error_;
   LinkCounters counters_;
   bool open_ = false;

@@ -6,12 +6,17 @@
 // counters, the board's identity, why it is held) to the telemetry thread. It does not judge
 // the link's health: the control thread does, from the frames' receive times. Real-time priority
 // below the control thread when permitted; it may block in the link's read (with a short timeout).
+//
+// With a release signal (run.cycle: sensor) each report pushed is followed by a notify that
+// wakes the control thread, and the I/O thread then waits for the command computed from it
+// and sends it at once: the control thread makes no system call to hand it back.
 
 #include <atomic>
 #include <cstdint>
 
 #include "ddmr/hal/robot_link.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/rt/wake_signal.hpp"
 #include "ddmr/runtime/sensor_sample.hpp"
 
 namespace ddmr::runtime {
@@ -20,6 +25,16 @@ struct IoWorkerConfig {
   /// A status snapshot goes out at least this often, and at once when the link's state,
   /// error or event changes.
   std::int64_t status_period_ns = 100'000'000;
+  /// The sensor-released cycle: notified after every report pushed (null: the timer cycle).
+  rt::WakeSignal* release = nullptr;
+  /// With `release`: how long the I/O thread waits, spinning, for the command computed from
+  /// the report it just handed over, before it goes back to reading. The control thread's
+  /// wake-up plus its cycle take tens of microseconds; a command later than this is sent after
+  /// the next read returns (within read_timeout_ns), as the timer cycle's are.
+  std::int64_t command_wait_ns = 500'000;
+  /// The longest the I/O thread blocks in the link's read: a command the control thread
+  /// pushes meanwhile waits at most this long.
+  std::int64_t read_timeout_ns = 500'000;
 };
 
 class IoWorker {
@@ -49,6 +64,8 @@ class IoWorker {
 
  private:
   void send_pending();
+  /// Spins (yielding) until a command is queued or `deadline_ns`.
+  void wait_for_command(std::int64_t deadline_ns) const;
   void publish_status(bool force);
 
   hal::RobotLink& link_;

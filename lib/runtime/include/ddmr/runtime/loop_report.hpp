@@ -13,6 +13,8 @@ namespace ddmr::runtime {
 struct LoopReport {
   std::uint64_t exec_overruns = 0;  ///< cycles whose own work took longer than a period
   std::uint64_t cycles = 0;
+  bool sensor_cycle = false;           ///< run.cycle: sensor (else the timer released them)
+  std::uint64_t triggered_cycles = 0;  ///< sensor: released by a report (the rest: watchdog)
   std::uint64_t overruns = 0;
   double wake_p50_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
   double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;

@@ -58,6 +58,11 @@ struct SimConfig {
 
 /// `ddmr run`: the real-time app (ignored by `ddmr sim`).
 struct RunConfig {
+  /// What releases the control cycle (`run.cycle`): kTimer, the control period's clock;
+  /// kSensor, each sensor report (control_rate_hz must equal the backend's report rate), with
+  /// the timer as a watchdog 1.5 periods after the last report.
+  enum class Cycle { kTimer, kSensor };
+  Cycle cycle = Cycle::kTimer;
   int control_priority = 80;  ///< SCHED_FIFO priority of the control thread
   int control_cpu = 1;        ///< pin the control thread to this CPU (-1: any)
   bool require_rt = false;    ///< refusal of SCHED_FIFO or mlockall is fatal
