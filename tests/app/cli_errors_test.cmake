@@ -45,3 +45,11 @@ execute_process(COMMAND ${DDMR} sim --config ${SRC}/config/paper.yaml --plant ma
 if(rc EQUAL 0)
   message(FATAL_ERROR "an unknown --plant was accepted")
 endif()
+
+# run.cycle: sensor runs at the board's report rate: a --rate-hz that disagrees is refused.
+file(READ ${SRC}/config/sim.yaml sim)
+string(REPLACE "\nrun:\n" "\nrun:\n  cycle: sensor\n" sensor "${sim}")
+string(REPLACE "report_rate_hz: 200" "report_rate_hz: 100" sensor "${sensor}")
+file(WRITE ${WORK}/sensor.yaml "${sensor}")
+expect_failure(sensor_cycle_rate 2 "--rate-hz 200 must equal hal.simulated.report_rate_hz (100 Hz)"
+               run --config ${WORK}/sensor.yaml --rate-hz 200 --no-dds)

@@ -54,6 +54,29 @@ awk -F, -v s="$stall_at" 'NR > 1 && $1 > s + 1.0 && ($3 != 0 || $4 != 0) { found
   "$work/commands2.csv" || fail "no motion commanded after the stall: no recovery"
 echo "ok: stall -> zero command after $zero_after s, fault counted, recovered"
 
+# 2b. The same stall with the sensor-released cycle (run.cycle: sensor): the watchdog runs the
+# cycle while no report comes, so the link-health rule and the ramp-down still act in time.
+sed 's/^run:$/run:\n  cycle: sensor/' "$work/short.yaml" >"$work/short_sensor.yaml"
+start_emulator --stall-at 2.0 --stall-for-s 1.0 --command-log "$work/commands2b.csv"
+"$ddmr" run --config "$work/short_sensor.yaml" --quiet >"$work/run2b.log" 2>"$work/run2b.err"
+rc=$?
+stop_emulator
+[ $rc -eq 3 ] || fail "stall, sensor cycle: exit $rc, expected 3 (completed after a recovered fault)"
+grep -q "1 losses" "$work/run2b.log" || fail "sensor cycle: the fault was not counted"
+by_report=$(sed -nE 's/^cycle +sensor: ([0-9]+) released by a report, ([0-9]+) by the watchdog/\1/p' "$work/run2b.log")
+by_watchdog=$(sed -nE 's/^cycle +sensor: ([0-9]+) released by a report, ([0-9]+) by the watchdog/\2/p' "$work/run2b.log")
+# About 400 reports in the run; a 1 s stall at 100 Hz leaves about 100 periods to the watchdog.
+[ "${by_report:-0}" -ge 200 ] || fail "sensor cycle: ${by_report:-no} cycles released by a report"
+[ "${by_watchdog:-0}" -ge 50 ] || fail "sensor cycle: ${by_watchdog:-no} watchdog cycles in a 1 s stall"
+stall_at=$(grep -oE '[0-9.]+ s: stalling' "$work/emulator.log" | cut -d' ' -f1)
+zero_after=$(awk -F, -v s="$stall_at" 'NR > 1 && $1 > s && $3 == 0 && $4 == 0 { print $1 - s; exit }' \
+  "$work/commands2b.csv")
+[ -n "$zero_after" ] || fail "sensor cycle: no zero command after the stall"
+within "$zero_after" 0.25 || fail "sensor cycle: zero command $zero_after s after the stall"
+awk -F, -v s="$stall_at" 'NR > 1 && $1 > s + 1.0 && ($3 != 0 || $4 != 0) { found = 1 } END { exit !found }' \
+  "$work/commands2b.csv" || fail "sensor cycle: no motion commanded after the stall: no recovery"
+echo "ok: sensor cycle, stall -> zero command after $zero_after s; $by_report cycles released by a report, $by_watchdog by the watchdog"
+
 # 3. Twenty unplug/replug cycles: no crash, every reconnect counted, no leaked descriptor.
 start_emulator --disconnect-cycles 20 --disconnect-period-s 0.6 --disconnect-for-s 0.3 --boot-s 0.2
 sed 's/^run:$/run:\n  max_outage_s: 60/' "$work/paper.yaml" >"$work/cycles.yaml"
