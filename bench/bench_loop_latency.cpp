@@ -1,7 +1,10 @@
 // Control-loop wake-up latency, measured as cyclictest measures it: a SCHED_FIFO thread
 // sleeps to absolute CLOCK_MONOTONIC release times and records actual minus planned wake-up.
-// This runs ddmr's own rt::PeriodicLoop on an rt::RtThread with an empty cycle.
-// Usage: bench_loop_latency --rate-hz N --cycles N [--priority P] [--cpu C]
+// This runs ddmr's own rt::PeriodicLoop on an rt::RtThread with an empty cycle. Like
+// cyclictest (unless its --laptop), it holds /dev/cpu_dma_latency at 0 while it runs, which
+// keeps idle CPUs out of their deeper (slower to leave) idle states; --no-dma-latency does not
+// (ddmr run's default, run.hold_cpu_dma_latency: false).
+// Usage: bench_loop_latency --rate-hz N --cycles N [--priority P] [--cpu C] [--no-dma-latency]
 //        [--json FILE] [--histogram FILE]
 
 #include <CLI/CLI.hpp>
@@ -27,9 +30,15 @@ int main(int argc, char** argv) {
   app.add_option("--json", json);
   app.add_option("--histogram", histogram, "Write bucket_us,count");
   app.add_option("--label", label);
+  bool no_dma_latency = false;
+  app.add_flag("--no-dma-latency", no_dma_latency,
+               "Do not hold /dev/cpu_dma_latency at 0 (cyclictest --laptop)");
   CLI11_PARSE(app, argc, argv);
 
-  ddmr::rt::ProcessSetup process({true, false});
+  ddmr::rt::ProcessSetup process({true, !no_dma_latency});
+  for (const auto& w : process.warnings()) {
+    std::fprintf(stderr, "bench_loop_latency: %s\n", w.c_str());
+  }
   ddmr::rt::PeriodicLoop loop(
       {static_cast<std::int64_t>(1e9 / rate_hz), ddmr::rt::OverrunPolicy::kSkipKeepPhase, 100000});
   std::vector<double> wake_us;

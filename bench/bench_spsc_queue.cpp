@@ -1,6 +1,9 @@
 // SPSC queue: throughput and one-way latency between two pinned threads with 64-byte
 // items, for ddmr's rt::SpscQueue, boost::lockfree::spsc_queue and
-// moodycamel::ReaderWriterQueue, side by side in one run.
+// moodycamel::ReaderWriterQueue, side by side in one run, beside the floor of any hand-over
+// between the two cores: one atomic word on its own cache line, stamped and acknowledged as
+// the queues' items are (the same one-way method without a queue), and a bare ping-pong of
+// that line (half its round trip: the cache-line transfer alone, no clock read).
 // Usage: bench_spsc_queue [--items N] [--latency-samples N] [--json FILE]
 
 #include <pthread.h>
@@ -8,6 +11,7 @@
 #include <sched.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <boost/lockfree/spsc_queue.hpp>
 #include <chrono>
@@ -122,6 +126,77 @@ std::vector<double> one_way_ns(std::size_t samples) {
   return lat;
 }
 
+// The floor of the one-way figure: the stamp itself is the hand-over, one atomic on a line
+// of its own, measured exactly as one_way_ns measures a queue (the consumer reads the clock,
+// then acknowledges on another line, and the producer waits for that before the next).
+std::vector<double> atomic_one_way_ns(std::size_t samples) {
+  struct alignas(ddmr::rt::kCacheLineBytes) Line {
+    std::atomic<std::int64_t> value{0};
+  };
+  Line stamp, received;
+  std::vector<double> lat(samples);
+  std::thread consumer([&] {
+    pin(1);
+    std::int64_t last = 0;
+    for (std::size_t n = 0; n < samples;) {
+      const std::int64_t s = stamp.value.load(std::memory_order_acquire);
+      if (s != last) {
+        lat[n] = static_cast<double>(ddmr::rt::monotonic_ns() - s);
+        last = s;
+        received.value.store(static_cast<std::int64_t>(++n), std::memory_order_release);
+      }
+    }
+  });
+  pin(0);
+  for (std::size_t n = 0; n < samples; ++n) {
+    std::int64_t now = ddmr::rt::monotonic_ns();
+    while (now == stamp.value.load(std::memory_order_relaxed)) {  // every stamp distinct
+      now = ddmr::rt::monotonic_ns();
+    }
+    stamp.value.store(now, std::memory_order_release);
+    while (received.value.load(std::memory_order_acquire) != static_cast<std::int64_t>(n + 1)) {
+    }
+  }
+  consumer.join();
+  return lat;
+}
+
+// A bare ping-pong of one line between the two pinned threads: each round trip is two
+// transfers of the line and nothing else (no clock read inside); half the mean round trip
+// over many is the hand-over's floor. Returned in ns per one-way hand-over, per block of
+// `per_block` round trips (so that a percentile of blocks is available).
+std::vector<double> ping_pong_half_round_trip_ns(std::size_t blocks, std::size_t per_block) {
+  struct alignas(ddmr::rt::kCacheLineBytes) Line {
+    std::atomic<std::uint64_t> value{0};
+  };
+  Line ball;
+  const std::uint64_t total = static_cast<std::uint64_t>(blocks * per_block);
+  std::thread partner([&] {
+    pin(1);
+    for (std::uint64_t k = 1; k <= total; ++k) {
+      while (ball.value.load(std::memory_order_acquire) != 2 * k - 1) {
+      }
+      ball.value.store(2 * k, std::memory_order_release);
+    }
+  });
+  pin(0);
+  std::vector<double> out(blocks);
+  std::uint64_t k = 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::int64_t start = ddmr::rt::monotonic_ns();
+    for (std::size_t i = 0; i < per_block; ++i) {
+      ++k;
+      ball.value.store(2 * k - 1, std::memory_order_release);
+      while (ball.value.load(std::memory_order_acquire) != 2 * k) {
+      }
+    }
+    out[b] = static_cast<double>(ddmr::rt::monotonic_ns() - start) /
+             (2.0 * static_cast<double>(per_block));
+  }
+  partner.join();
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,15 +230,21 @@ int main(int argc, char** argv) {
   const double t_moody = tp(Moody{});
   std::printf(
       "\none-way latency, one item in flight (the run with the lowest p50 of three, the\n"
-      "queues interleaved so that they share the machine's moods)\n");
+      "queues and the floors interleaved so that they share the machine's moods)\n");
   ddmr::bench::print_header("ns");
-  ddmr::bench::Stats best[3];
+  constexpr const char* kFloor = "floor: one atomic, stamped the same way";
+  constexpr const char* kPingPong = "floor: ping-pong of one line, half round trip";
+  ddmr::bench::Stats best[5];
   for (int round = 0; round < 3; ++round) {
-    const ddmr::bench::Stats runs[3] = {
+    const ddmr::bench::Stats runs[5] = {
         ddmr::bench::stats_of(Ddmr::name(), one_way_ns<Ddmr>(samples)),
         ddmr::bench::stats_of(Boost::name(), one_way_ns<Boost>(samples)),
-        ddmr::bench::stats_of(Moody::name(), one_way_ns<Moody>(samples))};
-    for (int q = 0; q < 3; ++q) {
+        ddmr::bench::stats_of(Moody::name(), one_way_ns<Moody>(samples)),
+        ddmr::bench::stats_of(kFloor, atomic_one_way_ns(samples)),
+        // Blocks of 1 000 round trips: as many blocks as a queue has samples / 100.
+        ddmr::bench::stats_of(kPingPong, ping_pong_half_round_trip_ns(
+                                             std::max<std::size_t>(samples / 100, 10), 1000))};
+    for (int q = 0; q < 5; ++q) {
       if (round == 0 || runs[q].p50 < best[q].p50)
         best[q] = runs[q];
     }
@@ -172,6 +253,19 @@ int main(int argc, char** argv) {
     ddmr::bench::print_row(b);
     out.push_back(ddmr::bench::json_of(b, "ns"));
   }
+  const double floor_p50 = best[3].p50;
+  std::printf(
+      "\np50 as a ratio to the floor (%.0f ns, the same stamped hand-over with no queue):\n",
+      floor_p50);
+  for (int q = 0; q < 3; ++q) {
+    const double ratio = best[q].p50 / std::max(floor_p50, 1e-9);
+    std::printf("  %-32s %5.2f\n", best[q].name.c_str(), ratio);
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "{\"name\": \"%s p50 / floor\", \"value\": %.3f}",
+                  best[q].name.c_str(), ratio);
+    out.push_back(buf);
+  }
+  std::printf("  (a line's transfer alone, half a ping-pong round trip: %.0f ns)\n", best[4].p50);
   const double l_ddmr = best[0].p50;
   const double l_boost = best[1].p50;
   const double l_moody = best[2].p50;
