@@ -45,6 +45,8 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   rt::SpscQueue<hal::WheelCommand> commands(256);
   rt::SpscQueue<StateSample> telemetry(4096);
   ControlCycleConfig cc;
+  rt::LatencyHistogram frame_age(100'000);  // as run_session records it
+  cc.frame_age = &frame_age;
   ControlCycle cycle(tracking, sensors, commands, telemetry, cc);
   rt::PeriodicLoop loop({50'000, rt::OverrunPolicy::kSkipKeepPhase, 10000});  // 20 kHz
   rt::ProcessSetup process({true, false});
@@ -145,6 +147,8 @@ TEST(ControlCycleRt, TheSensorReleasedCycleWaitsOnItsFutexAndMakesNoOtherCall) {
   rt::SpscQueue<hal::WheelCommand> commands(256);
   rt::SpscQueue<StateSample> telemetry(4096);
   ControlCycleConfig cc;
+  rt::LatencyHistogram frame_age(100'000);  // as run_session records it
+  cc.frame_age = &frame_age;
   ControlCycle cycle(tracking, sensors, commands, telemetry, cc);
   rt::PeriodicLoop loop({kPeriodNs, rt::OverrunPolicy::kSkipKeepPhase, 10000});
   rt::WakeSignal release;

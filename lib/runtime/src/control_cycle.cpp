@@ -74,6 +74,9 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   const bool fresh = sensors_.pop_latest(sample_) > 0;
   const hal::SensorFrame& frame = sample_.frame;
   have_frame_ = have_frame_ || fresh;
+  if (fresh && config_.frame_age != nullptr) {
+    config_.frame_age->record_ns(now - frame.host_receive_ns);
+  }
 
   if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
     if (stop_requested_.load(std::memory_order_relaxed)) {

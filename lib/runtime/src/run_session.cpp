@@ -59,6 +59,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
   cc.initial_pose = start;
   cc.link_refused = &link_refused;
+  rt::LatencyHistogram frame_age(100'000);  // 1 us buckets up to 100 ms
+  cc.frame_age = &frame_age;
   rt::PeriodicLoopConfig lc;
   if (!(scenario.control_rate_hz <= 1000.0)) {
     throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +
@@ -109,6 +111,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
     lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
     lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
     lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
+    lr.frame_age_p50_us = frame_age.percentile_us(0.5);
+    lr.frame_age_p99_us = frame_age.percentile_us(0.99);
+    lr.frame_age_max_us = static_cast<double>(frame_age.max_ns()) / 1e3;
     lr.sensor_drops = sensor_queue.drops();
     lr.command_drops = command_queue.drops();
     lr.telemetry_drops = telemetry_queue.drops();
@@ -275,6 +280,7 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                "control loop          %llu cycles, %llu overruns (%llu from the cycle's own work)\n"
                "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
                "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
+               "frame age at use      p50 %.0f us, p99 %.0f us, max %.1f us\n"
                "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu\n"
                "periods without frame %llu\n"
                "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
@@ -286,6 +292,7 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                static_cast<unsigned long long>(r.overruns),
                static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
+               r.frame_age_p50_us, r.frame_age_p99_us, r.frame_age_max_us,
                static_cast<unsigned long long>(r.sensor_drops),
                static_cast<unsigned long long>(r.command_drops),
                static_cast<unsigned long long>(r.telemetry_drops),

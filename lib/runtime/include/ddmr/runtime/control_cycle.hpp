@@ -12,6 +12,7 @@
 #include "ddmr/hal/link_health.hpp"
 #include "ddmr/hal/wheel_command.hpp"
 #include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/rt/latency_histogram.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runtime/run_state.hpp"
@@ -38,6 +39,11 @@ struct ControlCycleConfig {
   std::int64_t max_outage_ns = 30'000'000'000;
   /// The pose the robot starts from (normally the reference's first pose).
   kinematics::Pose2 initial_pose;
+  /// When set, the age of each fresh frame at the cycle that takes it (the cycle's wake-up
+  /// minus the frame's host receive time): the report's wait in the host, which the
+  /// sensor-released cycle removes and the timer cycle adds up to a period of. Recorded by
+  /// the control thread only (real-time safe).
+  rt::LatencyHistogram* frame_age = nullptr;
 };
 
 class ControlCycle {

@@ -18,6 +18,8 @@ struct LoopReport {
   std::uint64_t overruns = 0;
   double wake_p50_us = 0, wake_p99_us = 0, wake_p999_us = 0, wake_max_us = 0;
   double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
+  /// A fresh frame's age at the cycle that took it (ControlCycleConfig::frame_age).
+  double frame_age_p50_us = 0, frame_age_p99_us = 0, frame_age_max_us = 0;
   std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0, dds_drops = 0;
   std::uint64_t periods_without_frame = 0;
   std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
