@@ -62,6 +62,23 @@ TEST(ControlCycle, WaitsForTheFirstFrameThenTracks) {
   EXPECT_EQ(s.link, hal::LinkHealth::kOk);
 }
 
+// The age of a report when a cycle takes it: the cycle's wake-up minus the frame's receive
+// time, once per fresh frame (a period without one records nothing).
+TEST(ControlCycle, RecordsTheAgeOfEachFreshFrameAtTheCycleThatTakesIt) {
+  rt::LatencyHistogram age(100'000);
+  ControlCycleConfig cc;
+  cc.frame_age = &age;
+  Fixture f(cc);
+  f.frame(4);  // received at 4 ms, taken at 10 ms: 6 ms old
+  EXPECT_TRUE(f.at(0, 10));
+  EXPECT_TRUE(f.at(1, 20));  // no new frame
+  f.frame(29);               // 1 ms old at 30 ms
+  EXPECT_TRUE(f.at(2, 30));
+  EXPECT_EQ(age.count(), 2u);
+  EXPECT_EQ(age.max_ns(), 6 * kMs);
+  EXPECT_EQ(age.min_ns(), 1 * kMs);
+}
+
 TEST(ControlCycle, TheGroundTruthBesideAFrameReachesTheLogOnlyAndOnlyForThatFrame) {
   Fixture f;
   SensorSample in;
