@@ -57,6 +57,7 @@ TEST(ControlCycle, WaitsForTheFirstFrameThenTracks) {
   const hal::WheelCommand c = f.last_command();
   EXPECT_NEAR(c.left_rad_s, 0.2 / 0.0475, 1e-9);  // feed-forward at the start: v_d / r
   EXPECT_EQ(c.sequence, 1u);
+  EXPECT_EQ(c.sensor_receive_ns, f.t0 + 5 * kMs);  // computed from the frame received at 5 ms
   StateSample s;
   ASSERT_TRUE(f.telemetry.try_pop(s));
   EXPECT_EQ(s.link, hal::LinkHealth::kOk);
@@ -147,7 +148,8 @@ TEST(ControlCycle, LostLinkCommandsZeroHoldsAndResumesKeepingTheMotionMadeMeanwh
   hal::WheelCommand c = f.last_command();
   EXPECT_EQ(c.left_rad_s, 0.0);
   EXPECT_EQ(c.right_rad_s, 0.0);
-  EXPECT_TRUE(f.at(3, 1000));  // still nothing: still zero
+  EXPECT_EQ(c.sensor_receive_ns, 0);  // the hold's zero answers no report
+  EXPECT_TRUE(f.at(3, 1000));         // still nothing: still zero
   EXPECT_EQ(f.last_command().left_rad_s, 0.0);
   // The board lived on (same odometry epoch) and the robot rolled 0.1 m straight ahead
   // while no report came: 0.1 m / (2 pi 0.0475 m) x 28 000 counts = 9 382 counts.

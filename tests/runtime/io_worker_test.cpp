@@ -80,6 +80,8 @@ TEST(IoWorker, WithAReleaseSignalEachFrameWakesTheControlThreadAndItsCommandGoes
   IoWorkerConfig config;
   config.release = &release;
   config.command_wait_ns = 600'000'000'000;  // ten minutes: the command always comes first
+  rt::LatencyHistogram report_to_command(100'000);
+  config.report_to_command = &report_to_command;
   IoWorker io(link, sensors, commands, nullptr, nullptr, config);
   std::atomic<bool> stop{false};
   std::thread t([&] { io.run(stop); });
@@ -94,6 +96,7 @@ TEST(IoWorker, WithAReleaseSignalEachFrameWakesTheControlThreadAndItsCommandGoes
       hal::WheelCommand c;
       c.sequence = s.frame.sequence;
       c.left_rad_s = 0.1 * s.frame.sequence;
+      c.sensor_receive_ns = s.frame.host_receive_ns;
       ASSERT_TRUE(commands.try_push(c));
       continue;
     }
@@ -113,6 +116,8 @@ TEST(IoWorker, WithAReleaseSignalEachFrameWakesTheControlThreadAndItsCommandGoes
     // Frame i + 1 was read by read_sensor call i + 1; its command went out before the next.
     EXPECT_EQ(link.reads_before_command()[i], i + 1) << "command " << i + 1;
   }
+  // Report -> command recorded once per report answered; the final zero answers none.
+  EXPECT_EQ(report_to_command.count(), 3u);
 }
 
 }  // namespace

@@ -32,12 +32,14 @@ ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<SensorSam
       telemetry_(telemetry),
       config_(config) {}
 
-void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept {
+void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns,
+                        std::int64_t sensor_receive_ns) noexcept {
   hal::WheelCommand c;
   c.sequence = ++command_sequence_;
   c.left_rad_s = w.left_rad_s;
   c.right_rad_s = w.right_rad_s;
   c.host_send_ns = now_ns;
+  c.sensor_receive_ns = sensor_receive_ns;
   (void)commands_.try_push(c);  // a full queue is counted in its drops
 }
 
@@ -164,7 +166,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     ramped_periods_.store(ramped_periods_.load(std::memory_order_relaxed) + 1,
                           std::memory_order_relaxed);
   }
-  send(r.wheel_command, now);
+  send(r.wheel_command, now, frame.host_receive_ns);
 
   StateSample sample;
   sample.cycle = info.index;

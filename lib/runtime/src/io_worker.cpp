@@ -18,6 +18,12 @@ void IoWorker::send_pending() {
   last_sequence_ = c.sequence;
   if (!link_.write_command(c)) {
     write_failures_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (config_.report_to_command != nullptr && c.sensor_receive_ns != 0 &&
+      c.sensor_receive_ns != last_answered_ns_) {
+    config_.report_to_command->record_ns(rt::monotonic_ns() - c.sensor_receive_ns);
+    last_answered_ns_ = c.sensor_receive_ns;
   }
 }
 

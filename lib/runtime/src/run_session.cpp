@@ -61,6 +61,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   cc.link_refused = &link_refused;
   rt::LatencyHistogram frame_age(100'000);  // 1 us buckets up to 100 ms
   cc.frame_age = &frame_age;
+  rt::LatencyHistogram report_to_command(100'000);  // the I/O thread's, IoWorkerConfig
   rt::PeriodicLoopConfig lc;
   if (!(scenario.control_rate_hz <= 1000.0)) {
     throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +
@@ -114,6 +115,10 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
     lr.frame_age_p50_us = frame_age.percentile_us(0.5);
     lr.frame_age_p99_us = frame_age.percentile_us(0.99);
     lr.frame_age_max_us = static_cast<double>(frame_age.max_ns()) / 1e3;
+    lr.report_to_command_p50_us = report_to_command.percentile_us(0.5);
+    lr.report_to_command_p99_us = report_to_command.percentile_us(0.99);
+    lr.report_to_command_p999_us = report_to_command.percentile_us(0.999);
+    lr.report_to_command_max_us = static_cast<double>(report_to_command.max_ns()) / 1e3;
     lr.sensor_drops = sensor_queue.drops();
     lr.command_drops = command_queue.drops();
     lr.telemetry_drops = telemetry_queue.drops();
@@ -141,6 +146,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   rt::WakeSignal release;
   IoWorkerConfig ic;
   ic.release = sensor_cycle ? &release : nullptr;
+  ic.report_to_command = &report_to_command;
   IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused, ic);
   // A report later than this releases the cycle anyway (the watchdog), so that the link's
   // health is judged and the command ramped down as the timer cycle would.
@@ -281,6 +287,8 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
                "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
                "frame age at use      p50 %.0f us, p99 %.0f us, max %.1f us\n"
+               "report to command     p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us "
+               "(a report decoded -> its command written)\n"
                "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu\n"
                "periods without frame %llu\n"
                "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
@@ -293,7 +301,8 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
                r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
                r.frame_age_p50_us, r.frame_age_p99_us, r.frame_age_max_us,
-               static_cast<unsigned long long>(r.sensor_drops),
+               r.report_to_command_p50_us, r.report_to_command_p99_us, r.report_to_command_p999_us,
+               r.report_to_command_max_us, static_cast<unsigned long long>(r.sensor_drops),
                static_cast<unsigned long long>(r.command_drops),
                static_cast<unsigned long long>(r.telemetry_drops),
                static_cast<unsigned long long>(r.dds_drops),

@@ -10,6 +10,9 @@ struct WheelCommand {
   double left_rad_s = 0.0;
   double right_rad_s = 0.0;
   std::int64_t host_send_ns = 0;  ///< CLOCK_MONOTONIC when the control thread issued it
+  /// The host_receive_ns of the sensor report it was computed from; 0 when it was not
+  /// computed from one (the zero of a stop, of a held link). For the host's latency record.
+  std::int64_t sensor_receive_ns = 0;
 };
 
 }  // namespace ddmr::hal

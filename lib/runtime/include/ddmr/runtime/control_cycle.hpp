@@ -90,7 +90,9 @@ class ControlCycle {
                                             const ControlCycleConfig& c) noexcept;
 
  private:
-  void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept;
+  /// `sensor_receive_ns`: the receive time of the report the command was computed from.
+  void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns,
+            std::int64_t sensor_receive_ns = 0) noexcept;
   void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
   void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
 

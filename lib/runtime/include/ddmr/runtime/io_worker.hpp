@@ -15,6 +15,7 @@
 #include <cstdint>
 
 #include "ddmr/hal/robot_link.hpp"
+#include "ddmr/rt/latency_histogram.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/rt/wake_signal.hpp"
 #include "ddmr/runtime/sensor_sample.hpp"
@@ -35,6 +36,10 @@ struct IoWorkerConfig {
   /// The longest the I/O thread blocks in the link's read: a command the control thread
   /// pushes meanwhile waits at most this long.
   std::int64_t read_timeout_ns = 500'000;
+  /// When set, for each report the first command computed from it that is written: the
+  /// write's end minus the report's receive time (the host's whole part of report -> command:
+  /// the wait for the control cycle, the cycle, the way back). Written by the I/O thread only.
+  rt::LatencyHistogram* report_to_command = nullptr;
 };
 
 class IoWorker {
@@ -77,6 +82,7 @@ class IoWorker {
   std::atomic<std::uint64_t> frames_{0};
   std::atomic<std::uint64_t> write_failures_{0};
   std::uint32_t last_sequence_ = 0;
+  std::int64_t last_answered_ns_ = 0;  ///< sensor_receive_ns of the last command recorded
   std::int64_t next_status_ns_ = 0;
   hal::LinkStatus last_status_{};
 };

@@ -20,6 +20,10 @@ struct LoopReport {
   double exec_p50_us = 0, exec_p99_us = 0, exec_max_us = 0;
   /// A fresh frame's age at the cycle that took it (ControlCycleConfig::frame_age).
   double frame_age_p50_us = 0, frame_age_p99_us = 0, frame_age_max_us = 0;
+  /// A report's receive to its command's write, in the I/O thread
+  /// (IoWorkerConfig::report_to_command).
+  double report_to_command_p50_us = 0, report_to_command_p99_us = 0, report_to_command_p999_us = 0,
+         report_to_command_max_us = 0;
   std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0, dds_drops = 0;
   std::uint64_t periods_without_frame = 0;
   std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
