@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "ctl_command.hpp"
 #include "exit_codes.hpp"
 #include "monitor_command.hpp"
 #include "path_command.hpp"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_path_command(app, exit_code);
   ddmr::app::add_run_command(app, exit_code);
   ddmr::app::add_monitor_command(app, exit_code);
+  ddmr::app::add_ctl_command(app, exit_code);
   ddmr::app::add_tune_command(app, exit_code);
   ddmr::app::add_report_command(app, exit_code);
   try {

@@ -102,6 +102,7 @@ int run(RunCliOptions opt) {
   std::signal(SIGPIPE, SIG_IGN);
 
   std::unique_ptr<telemetry::DdsTelemetry> dds;
+  rt::SpscQueue<runtime::OperatorCommand> operator_commands(64);  // DDS -> control thread
   int state_every_n = 1;
   if (scenario.telemetry.dds && !opt.no_dds) {
     telemetry::DdsConfig dc;
@@ -110,7 +111,7 @@ int run(RunCliOptions opt) {
     dc.profile_file = scenario.telemetry.profile_file;
     dc.ros2_compat = scenario.telemetry.ros2_compat;
     try {
-      dds = std::make_unique<telemetry::DdsTelemetry>(dc);
+      dds = std::make_unique<telemetry::DdsTelemetry>(dc, &operator_commands);
     } catch (const telemetry::DdsError& e) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;
@@ -120,6 +121,7 @@ int run(RunCliOptions opt) {
   }
   runtime::RunOptions ro;
   ro.sink = dds.get();
+  ro.operator_commands = dds ? &operator_commands : nullptr;
   ro.state_every_n = state_every_n;
   ro.csv_path = opt.csv_path;
   ro.require_rt = opt.require_rt;
@@ -182,6 +184,12 @@ int run(RunCliOptions opt) {
     }
     std::fprintf(out_file, "result                fault: %s\n", runtime::describe(out.fault));
     return finish_run(opt, kExitRuntime);
+  }
+  if (out.stopped_by_operator) {
+    std::fprintf(stderr,
+                 "ddmr run: stopped by an operator (ddmr ctl stop) before the end of the "
+                 "trajectory\n");
+    return finish_run(opt, kExitOperatorStop);
   }
   if (out.stopped_by_request) {
     const int sig = g_signal.load();

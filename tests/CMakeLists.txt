@@ -59,6 +59,8 @@ ddmr_add_test(rt periodic_loop_test ddmr_rt)
 ddmr_add_test(rt rt_thread_test ddmr_rt)
 ddmr_add_test(runtime control_cycle_test ddmr_runtime)
 ddmr_add_test(runtime io_worker_test ddmr_runtime)
+ddmr_add_test(runtime operator_gate_test ddmr_runtime)
+ddmr_add_test(runtime control_cycle_operator_test ddmr_runtime)
 ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_LIBS})
 target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -114,6 +116,10 @@ add_test(NAME telemetry.dds_pubsub
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/dds_pubsub_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetry)
+add_test(NAME telemetry.operator_commands
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/operator_commands_test.sh $<TARGET_FILE:ddmr>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.operator_commands PROPERTIES TIMEOUT 240 LABELS telemetry)
 ddmr_add_test(telemetry topics_test ddmr_telemetry)
 ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
 # docs/telemetry.md's topics table is the one lib/telemetry's table prints.

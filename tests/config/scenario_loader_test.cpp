@@ -298,5 +298,17 @@ TEST(ScenarioLoader, RobotIdFitsTheDdsKeyAndTheMonitorsOutput) {
             "'_' and '.' are allowed");
 }
 
+TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.operator_heartbeat_s, 0.0);
+  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n", "t.yaml")
+                .run.operator_heartbeat_s,
+            0.5);
+  const std::string e = error_of(kMinimal + "run:\n  operator_heartbeat_s: 61\n");
+  EXPECT_EQ(e.rfind("test.yaml:7:25: run.operator_heartbeat_s: value 61 is out of range", 0), 0u)
+      << e;
+  EXPECT_NE(error_of(kMinimal + "run:\n  operator_heartbeat_s: -1\n").find("out of range"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace ddmr::config

@@ -1,6 +1,7 @@
 // The control thread's contract, measured: after start-up the control cycle makes no heap
 // allocation, takes no mutex and takes no minor page fault, over 10^5 cycles of the real
-// PeriodicLoop on the real (SCHED_FIFO when permitted) control thread.
+// PeriodicLoop on the real (SCHED_FIFO when permitted) control thread, with operator
+// commands (pause, resume, e-stop, reset, heartbeats) arriving throughout.
 
 #include <gtest/gtest.h>
 
@@ -39,7 +40,12 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   rt::SpscQueue<SensorSample> sensors(256);
   rt::SpscQueue<hal::WheelCommand> commands(256);
   rt::SpscQueue<StateSample> telemetry(4096);
+  rt::SpscQueue<OperatorCommand> operator_commands(64);
+  rt::SpscQueue<CommandOutcome> outcomes(64);
   ControlCycleConfig cc;
+  cc.operator_commands = &operator_commands;
+  cc.operator_outcomes = &outcomes;
+  cc.operator_heartbeat_ns = 1'000'000'000;  // the deadman on: heartbeats keep it released
   ControlCycle cycle(tracking, sensors, commands, telemetry, cc);
   rt::PeriodicLoop loop({50'000, rt::OverrunPolicy::kSkipKeepPhase, 10000});  // 20 kHz
   rt::ProcessSetup process({true, false});
@@ -51,8 +57,24 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
     sample_in.truth.valid = true;  // as the simulated board's: the log path is exercised too
     hal::WheelCommand c;
     StateSample sample;
+    CommandOutcome outcome;
+    const OperatorCommandKind script[] = {
+        OperatorCommandKind::kPause, OperatorCommandKind::kResume, OperatorCommandKind::kEStop,
+        OperatorCommandKind::kReset, OperatorCommandKind::kResume, OperatorCommandKind::kPause,
+        OperatorCommandKind::kResume};
+    std::uint32_t n = 0;
     std::int64_t counts = 0;
     while (!done.load()) {
+      if (++n % 50 == 0) {  // a heartbeat every ~5 ms, a command every ~0.1 s
+        OperatorCommand oc;
+        oc.kind = n % 1000 == 0 ? script[(n / 1000) % std::size(script)]
+                                : OperatorCommandKind::kHeartbeat;
+        oc.sequence = n;
+        oc.arrival_ns = rt::monotonic_ns();
+        (void)operator_commands.try_push(oc);
+      }
+      while (outcomes.try_pop(outcome)) {
+      }
       f.sequence++;
       f.mcu_time_us += 100;
       counts += 3;

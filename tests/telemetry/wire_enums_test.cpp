@@ -22,7 +22,9 @@ TEST(WireEnums, RunStateKeepsOrderAndWords) {
                                              {R::kTracking, "tracking"},
                                              {R::kHolding, "holding"},
                                              {R::kDone, "done"},
-                                             {R::kFault, "fault"}};
+                                             {R::kFault, "fault"},
+                                             {R::kPaused, "paused"},
+                                             {R::kEStopped, "e-stopped"}};
   for (const auto& [s, word] : cases) {
     EXPECT_EQ(static_cast<unsigned>(to_wire(s)), static_cast<unsigned>(s));
     EXPECT_STREQ(to_string(to_wire(s)), word);
@@ -31,7 +33,7 @@ TEST(WireEnums, RunStateKeepsOrderAndWords) {
 }
 
 TEST(WireEnums, EventKindWordsAreRuntimes) {
-  for (unsigned k = 0; k <= 8; ++k) {
+  for (unsigned k = 0; k <= 11; ++k) {
     const auto kind = static_cast<runtime::EventKind>(k);
     EXPECT_EQ(static_cast<unsigned>(to_wire(kind)), k);
     EXPECT_STREQ(to_string(to_wire(kind)), runtime::to_string(kind)) << k;
@@ -52,9 +54,9 @@ TEST(WireEnums, LinkWordsAreHals) {
 }
 
 TEST(WireEnums, UnknownValuesReadAsQuestionMark) {
-  EXPECT_STREQ(to_string(static_cast<RunState>(5)), "?");
+  EXPECT_STREQ(to_string(static_cast<RunState>(7)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkHealth>(3)), "?");
-  EXPECT_STREQ(to_string(static_cast<EventKind>(9)), "?");
+  EXPECT_STREQ(to_string(static_cast<EventKind>(12)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkState>(4)), "?");
 }
 

@@ -321,6 +321,7 @@ void read_run(YamlMapReader r, scenario::RunConfig& c) {
   c.status_period_s = r.number("status_period_s", c.status_period_s, {0.05, 3600.0});
   c.telemetry_queue = static_cast<std::size_t>(
       r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
+  c.operator_heartbeat_s = r.number("operator_heartbeat_s", c.operator_heartbeat_s, {0.0, 60.0});
   r.finish();
 }
 

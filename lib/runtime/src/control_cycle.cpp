@@ -30,7 +30,8 @@ ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<SensorSam
       sensors_(sensors),
       commands_(commands),
       telemetry_(telemetry),
-      config_(config) {}
+      config_(config),
+      gate_(config.operator_heartbeat_ns) {}
 
 void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept {
   hal::WheelCommand c;
@@ -74,6 +75,10 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   const bool fresh = sensors_.pop_latest(sample_) > 0;
   const hal::SensorFrame& frame = sample_.frame;
   have_frame_ = have_frame_ || fresh;
+  take_operator_commands(info);
+  if (gate_.stop_requested()) {
+    stop_requested_.store(true, std::memory_order_relaxed);
+  }
 
   if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
     if (stop_requested_.load(std::memory_order_relaxed)) {
@@ -143,6 +148,14 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     state_.store(RunState::kTracking, std::memory_order_release);
   }
 
+  if (gate_.holding()) {
+    hold_for_operator(info, link);
+    return true;
+  }
+  if (operator_held_) {
+    operator_held_ = false;
+    tracking_.resume();  // bumpless, as after an outage
+  }
   if (link == hal::LinkHealth::kDegraded) {
     // Frames are late: hold the reference where it is rather than let it run away from a
     // robot whose pose is no longer being measured.

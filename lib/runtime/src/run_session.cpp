@@ -39,6 +39,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   rt::SpscQueue<StateSample> telemetry_queue(rc.telemetry_queue);
   rt::SpscQueue<hal::LinkStatus> status_queue(64);
   std::atomic<bool> link_refused{false};
+  rt::SpscQueue<CommandOutcome> outcome_queue(64);
 
   ControlCycleConfig cc;
   // The run's one set of link thresholds: the control cycle alone judges the link by them.
@@ -49,6 +50,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
   cc.initial_pose = start;
   cc.link_refused = &link_refused;
+  cc.operator_commands = options.operator_commands;
+  cc.operator_outcomes = &outcome_queue;
+  cc.operator_heartbeat_ns = static_cast<std::int64_t>(rc.operator_heartbeat_s * 1e9);
   rt::PeriodicLoopConfig lc;
   if (!(scenario.control_rate_hz <= 1000.0)) {
     throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +
@@ -97,6 +101,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   tc.state_every_n = options.state_every_n;
   tc.loop_stats = report;
   tc.link_status = &status_queue;
+  tc.operator_outcomes = &outcome_queue;
   TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
 
   link_holder = make_link({scenario, start});
@@ -182,6 +187,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   outcome.state = cycle.state();
   outcome.fault = cycle.fault();
   outcome.stopped_by_request = cycle.stopped_by_request();
+  outcome.stopped_by_operator = cycle.stopped_by_operator();
   outcome.status_output_failed = telemetry.status_output_failed();
   outcome.summary = telemetry.summary();
   outcome.ground_truth = telemetry.had_truth();

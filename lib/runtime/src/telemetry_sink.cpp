@@ -22,6 +22,12 @@ const char* to_string(EventKind k) noexcept {
       return "board";
     case EventKind::kLinkError:
       return "link error";
+    case EventKind::kCommand:
+      return "command";
+    case EventKind::kCommandRefused:
+      return "command refused";
+    case EventKind::kDeadman:
+      return "deadman";
   }
   return "?";
 }

@@ -85,6 +85,18 @@ void TelemetryWorker::take_link_status(const hal::LinkStatus& s) {
   have_link_ = true;
 }
 
+void TelemetryWorker::take_outcome(const CommandOutcome& o) {
+  char text[2 * OperatorCommand::kSenderBytes + 160];
+  format_outcome(o, text, sizeof text);
+  std::fprintf(stderr, "ddmr run: operator: %s\n", text);
+  if (config_.sink != nullptr) {
+    config_.sink->on_event(o.deadman    ? EventKind::kDeadman
+                           : o.accepted ? EventKind::kCommand
+                                        : EventKind::kCommandRefused,
+                           text);
+  }
+}
+
 const char* TelemetryWorker::link_state_text() {
   std::snprintf(link_text_, sizeof link_text_, "%s%s%s)", hal::to_string(link_.state),
                 link_.last_error[0] != '\0' ? ": " : "", link_.last_error);
@@ -144,10 +156,14 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   std::int64_t next_stats = rt::monotonic_ns() + 1'000'000'000;
   StateSample s;
   hal::LinkStatus ls;
+  CommandOutcome outcome;
   for (;;) {
     bool any = false;
     while (config_.link_status != nullptr && config_.link_status->try_pop(ls)) {
       take_link_status(ls);
+    }
+    while (config_.operator_outcomes != nullptr && config_.operator_outcomes->try_pop(outcome)) {
+      take_outcome(outcome);
     }
     while (queue_.try_pop(s)) {
       consume(s);
@@ -176,6 +192,9 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   }
   while (config_.link_status != nullptr && config_.link_status->try_pop(ls)) {
     take_link_status(ls);
+  }
+  while (config_.operator_outcomes != nullptr && config_.operator_outcomes->try_pop(outcome)) {
+    take_outcome(outcome);
   }
   if (config_.sink != nullptr && config_.loop_stats) {
     LoopReport r = config_.loop_stats();

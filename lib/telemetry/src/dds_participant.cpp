@@ -7,7 +7,8 @@ namespace ddmr::telemetry {
 
 using namespace eprosima::fastdds::dds;
 
-DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name) {
+DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
+                               DomainParticipantListener* listener) {
   if (config.domain_id < 0 || config.domain_id > 232) {
     throw DdsError("DDS domain id " + std::to_string(config.domain_id) + " is outside 0..232");
   }
@@ -17,7 +18,8 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name)
       throw DdsError(config.profile_file + ": cannot load the Fast DDS XML profile");
     }
     participant_ = factory->create_participant_with_profile(
-        static_cast<DomainId_t>(config.domain_id), config.participant_profile);
+        static_cast<DomainId_t>(config.domain_id), config.participant_profile, listener,
+        StatusMask::none());
     if (participant_ == nullptr) {
       throw DdsError(config.profile_file + ": no participant profile '" +
                      config.participant_profile + "' (or it cannot be created)");
@@ -25,7 +27,8 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name)
   } else {
     DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
     qos.name(name);
-    participant_ = factory->create_participant(static_cast<DomainId_t>(config.domain_id), qos);
+    participant_ = factory->create_participant(static_cast<DomainId_t>(config.domain_id), qos,
+                                               listener, StatusMask::none());
     if (participant_ == nullptr) {
       throw DdsError("cannot create a DDS participant on domain " +
                      std::to_string(config.domain_id));

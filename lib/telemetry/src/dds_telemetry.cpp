@@ -6,7 +6,11 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <optional>
 
+#include "ddmr/telemetry/command_reader.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetry.h"
@@ -26,6 +30,8 @@ std::uint64_t wall_clock_ns() noexcept {
 
 struct DdsTelemetry::Impl {
   DdsConfig config;
+  PeerIdentities peers;  // before the participant: it outlives the participant's callbacks
+  std::optional<CommandReader> command_listener;
   DdsParticipant participant;
   Publisher* publisher = nullptr;
   /// By TopicId; null for a topic not published (the ROS 2 ones without ros2_compat).
@@ -33,18 +39,31 @@ struct DdsTelemetry::Impl {
   std::uint32_t event_number = 0;
   ddmr::telemetry::RobotState state_msg;
 
-  explicit Impl(const DdsConfig& c) : config(c), participant(c, "ddmr/" + c.robot_id) {
+  Impl(const DdsConfig& c, rt::SpscQueue<runtime::OperatorCommand>* commands)
+      : config(c), participant(c, "ddmr/" + c.robot_id, &peers) {
     DomainParticipant* p = participant.get();
     publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
     if (publisher == nullptr) {
       throw DdsError("cannot create a DDS publisher");
     }
     for (const TopicSpec& t : kTopics) {
-      if (t.family == TopicFamily::kDdmr || c.ros2_compat) {
+      if (t.family == TopicFamily::kDdmr || (t.family == TopicFamily::kRos2 && c.ros2_compat)) {
         writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
       }
     }
     state_msg.robot_id(c.robot_id);
+    if (commands != nullptr) {
+      command_listener.emplace(c.robot_id, peers, *commands);
+      Subscriber* subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+      if (subscriber == nullptr) {
+        throw DdsError("cannot create a DDS subscriber");
+      }
+      DataReader* reader = create_reader(*p, *subscriber, TopicId::kCommands);
+      if (reader->set_listener(&*command_listener, StatusMask::data_available()) !=
+          ReturnCode_t::RETCODE_OK) {
+        throw DdsError("cannot listen to the operator commands");
+      }
+    }
   }
 
   [[nodiscard]] DataWriter* writer(TopicId id) const {
@@ -52,9 +71,18 @@ struct DdsTelemetry::Impl {
   }
 };
 
-DdsTelemetry::DdsTelemetry(const DdsConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+DdsTelemetry::DdsTelemetry(const DdsConfig& config,
+                           rt::SpscQueue<runtime::OperatorCommand>* commands)
+    : impl_(std::make_unique<Impl>(config, commands)) {}
 
-DdsTelemetry::~DdsTelemetry() = default;
+DdsTelemetry::~DdsTelemetry() {
+  // The last events (the run's end, the acknowledgement of a stop) reach the readers that
+  // matched before the participant goes: bounded, so that a stalled reader cannot hold the
+  // exit.
+  if (DataWriter* w = impl_->writer(TopicId::kEvents); w != nullptr) {
+    (void)w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  }
+}
 
 void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
   RobotState& m = impl_->state_msg;

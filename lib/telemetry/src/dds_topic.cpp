@@ -24,6 +24,8 @@ TypeSupport type_support(TopicId id) {
       return TypeSupport(new nav_msgs::msg::dds_::Odometry_PubSubType());
     case TopicId::kRos2ReferencePose:
       return TypeSupport(new geometry_msgs::msg::dds_::PoseStamped_PubSubType());
+    case TopicId::kCommands:
+      return TypeSupport(new CommandPubSubType());
   }
   throw DdsError("no IDL type for topic id " + std::to_string(static_cast<int>(id)));
 }

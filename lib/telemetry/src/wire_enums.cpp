@@ -14,6 +14,10 @@ RunState to_wire(runtime::RunState s) noexcept {
       return RUN_STATE_DONE;
     case runtime::RunState::kFault:
       return RUN_STATE_FAULT;
+    case runtime::RunState::kPaused:
+      return RUN_STATE_PAUSED;
+    case runtime::RunState::kEStopped:
+      return RUN_STATE_ESTOPPED;
   }
   return RUN_STATE_FAULT;
 }
@@ -54,6 +58,12 @@ EventKind to_wire(runtime::EventKind k) noexcept {
       return EVENT_KIND_BOARD;
     case runtime::EventKind::kLinkError:
       return EVENT_KIND_LINK_ERROR;
+    case runtime::EventKind::kCommand:
+      return EVENT_KIND_COMMAND;
+    case runtime::EventKind::kCommandRefused:
+      return EVENT_KIND_COMMAND_REFUSED;
+    case runtime::EventKind::kDeadman:
+      return EVENT_KIND_DEADMAN;
   }
   return EVENT_KIND_FAULT;
 }
@@ -84,6 +94,10 @@ const char* to_string(RunState s) noexcept {
       return "done";
     case RUN_STATE_FAULT:
       return "fault";
+    case RUN_STATE_PAUSED:
+      return "paused";
+    case RUN_STATE_ESTOPPED:
+      return "e-stopped";
   }
   return "?";
 }
@@ -120,6 +134,12 @@ const char* to_string(EventKind k) noexcept {
       return "board";
     case EVENT_KIND_LINK_ERROR:
       return "link error";
+    case EVENT_KIND_COMMAND:
+      return "command";
+    case EVENT_KIND_COMMAND_REFUSED:
+      return "command refused";
+    case EVENT_KIND_DEADMAN:
+      return "deadman";
   }
   return "?";
 }

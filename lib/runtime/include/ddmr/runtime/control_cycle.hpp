@@ -14,6 +14,8 @@
 #include "ddmr/loop/tracking_step.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/operator_command.hpp"
+#include "ddmr/runtime/operator_gate.hpp"
 #include "ddmr/runtime/run_state.hpp"
 #include "ddmr/runtime/sensor_sample.hpp"
 #include "ddmr/runtime/state_sample.hpp"
@@ -38,6 +40,11 @@ struct ControlCycleConfig {
   std::int64_t max_outage_ns = 30'000'000'000;
   /// The pose the robot starts from (normally the reference's first pose).
   kinematics::Pose2 initial_pose;
+  /// Operator commands from the DDS side (null: none) and the answers back to the telemetry
+  /// thread (null: not reported); the deadman's timeout (run.operator_heartbeat_s, 0: off).
+  rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
+  rt::SpscQueue<CommandOutcome>* operator_outcomes = nullptr;
+  std::int64_t operator_heartbeat_ns = 0;
 };
 
 class ControlCycle {
@@ -56,6 +63,11 @@ class ControlCycle {
   [[nodiscard]] RunState state() const noexcept { return state_.load(std::memory_order_acquire); }
   [[nodiscard]] Fault fault() const noexcept { return fault_.load(std::memory_order_acquire); }
   [[nodiscard]] bool stopped_by_request() const noexcept { return stopped_by_request_; }
+  /// The run ended on an operator's stop command (stopped_by_request() is then true too).
+  [[nodiscard]] bool stopped_by_operator() const noexcept { return gate_.stop_requested(); }
+  [[nodiscard]] OperatorMode operator_mode() const noexcept {
+    return operator_mode_.load(std::memory_order_relaxed);
+  }
   /// Seconds along the trajectory at the last period.
   [[nodiscard]] double trajectory_time_s() const noexcept {
     return t_s_.load(std::memory_order_relaxed);
@@ -87,6 +99,9 @@ class ControlCycle {
   void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns) noexcept;
   void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
   void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
+  // control_cycle_operator.cpp
+  void take_operator_commands(const rt::CycleInfo& info) noexcept;
+  void hold_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
 
   loop::TrackingStep& tracking_;
   rt::SpscQueue<SensorSample>& sensors_;
@@ -112,6 +127,9 @@ class ControlCycle {
   std::uint32_t odometry_epoch_ = 0;
   std::atomic<double> estimate_lost_at_s_{-1.0};
   std::atomic<std::uint64_t> ramped_periods_{0};
+  OperatorGate gate_;
+  bool operator_held_ = false;  ///< the last period held for the operator
+  std::atomic<OperatorMode> operator_mode_{OperatorMode::kNormal};
 };
 
 }  // namespace ddmr::runtime

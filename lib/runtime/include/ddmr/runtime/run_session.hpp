@@ -12,6 +12,7 @@
 #include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
 #include "ddmr/runtime/loop_report.hpp"
+#include "ddmr/runtime/operator_command.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/scenario/scenario.hpp"
 
@@ -27,13 +28,17 @@ struct RunOptions {
   /// `state_every_n`-th period.
   TelemetrySink* sink = nullptr;
   int state_every_n = 1;
+  /// Operator commands (`ddmr ctl`) from the DDS side, popped by the control thread; null:
+  /// none. Owned by the caller.
+  rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
 };
 
 struct RunOutcome {
   RunState state = RunState::kWaitingForSensor;
   Fault fault = Fault::kNone;
   bool stopped_by_request = false;
-  bool realtime = false;  ///< the control thread ran under SCHED_FIFO
+  bool stopped_by_operator = false;  ///< by `ddmr ctl stop` (stopped_by_request is set too)
+  bool realtime = false;             ///< the control thread ran under SCHED_FIFO
   bool memory_locked = false;
   bool ground_truth = false;  ///< errors are against the simulator's truth, else the estimate
   std::string rt_warning;     ///< one line, empty when everything was granted

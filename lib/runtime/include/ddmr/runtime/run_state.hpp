@@ -5,8 +5,17 @@
 namespace ddmr::runtime {
 
 /// kHolding: the link was lost; the wheels are commanded to zero and the reference clock is
-/// paused until frames flow again after a fresh handshake.
-enum class RunState : std::uint8_t { kWaitingForSensor, kTracking, kHolding, kDone, kFault };
+/// paused until frames flow again after a fresh handshake. kPaused, kEStopped: held the same
+/// way by the operator (operator_gate.hpp); appended, so that the older values keep theirs.
+enum class RunState : std::uint8_t {
+  kWaitingForSensor,
+  kTracking,
+  kHolding,
+  kDone,
+  kFault,
+  kPaused,
+  kEStopped
+};
 /// kEstimateLost: the board's counts broke (a power loss, a reset while the wheels turned),
 /// so the robot moved in a way nothing measured; the run stops rather than steer from a pose
 /// it does not know. kLinkRefused: the board on the link was refused (its HELLO disagrees

@@ -14,6 +14,7 @@
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runlog/run_metrics.hpp"
+#include "ddmr/runtime/operator_command.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
@@ -32,6 +33,9 @@ struct TelemetryWorkerConfig {
   /// The I/O thread's link snapshots (null: none): shown in the status line, sent with the
   /// loop statistics, and each new board event or link error becomes an event.
   rt::SpscQueue<hal::LinkStatus>* link_status = nullptr;
+  /// The control thread's answers to operator commands (null: none): each one becomes an
+  /// event (the acknowledgement) and a line on stderr.
+  rt::SpscQueue<CommandOutcome>* operator_outcomes = nullptr;
 };
 
 class TelemetryWorker {
@@ -60,6 +64,7 @@ class TelemetryWorker {
   void derive_events(const StateSample& s);
   void print_status(bool final_line);
   void take_link_status(const hal::LinkStatus& s);
+  void take_outcome(const CommandOutcome& o);
   /// "awaiting HELLO: <last error>)" for the status line.
   const char* link_state_text();
 

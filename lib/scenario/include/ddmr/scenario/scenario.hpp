@@ -70,6 +70,9 @@ struct RunConfig {
   double settle_s = 0.5;         ///< keep controlling at rest after the reference ends
   double status_period_s = 1.0;
   std::size_t telemetry_queue = 4096;
+  /// The deadman (docs/security.md): > 0, the robot holds (zero command) while no operator
+  /// heartbeat arrived within this long, and resumes only by command. 0: off.
+  double operator_heartbeat_s = 0.0;
 };
 
 /// The wheel board behind the HAL.

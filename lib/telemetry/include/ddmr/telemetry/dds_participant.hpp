@@ -4,6 +4,7 @@
 // Not real-time safe: the telemetry thread and `ddmr monitor` own it.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -19,7 +20,9 @@ class DdsError : public std::runtime_error {
 class DdsParticipant {
  public:
   /// Throws DdsError when the profile cannot be loaded or the participant not created.
-  explicit DdsParticipant(const DdsConfig& config, const std::string& name);
+  /// `listener` (may be null; must outlive this) hears of every discovered participant.
+  explicit DdsParticipant(const DdsConfig& config, const std::string& name,
+                          eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~DdsParticipant();
   DdsParticipant(const DdsParticipant&) = delete;
   DdsParticipant& operator=(const DdsParticipant&) = delete;

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <memory>
 
+#include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/operator_command.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/telemetry/dds_config.hpp"
 #include "ddmr/telemetry/topics.hpp"
@@ -22,11 +24,15 @@ inline constexpr const char* kLoopStatsTopic = topic(TopicId::kLoopStats).name;
 inline constexpr const char* kEventsTopic = topic(TopicId::kEvents).name;
 inline constexpr const char* kRos2OdomTopic = topic(TopicId::kRos2Odometry).name;
 inline constexpr const char* kRos2ReferenceTopic = topic(TopicId::kRos2ReferencePose).name;
+inline constexpr const char* kCommandsTopic = topic(TopicId::kCommands).name;
 
 class DdsTelemetry final : public runtime::TelemetrySink {
  public:
-  /// Creates the participant and writers. Throws DdsError.
-  explicit DdsTelemetry(const DdsConfig& config);
+  /// Creates the participant and writers. With `commands`, also the reader of the operator
+  /// commands addressed to config.robot_id, which it pushes there (command_reader.hpp).
+  /// Throws DdsError.
+  explicit DdsTelemetry(const DdsConfig& config,
+                        rt::SpscQueue<runtime::OperatorCommand>* commands = nullptr);
   ~DdsTelemetry() override;
 
   void on_state(const runtime::StateSample& sample, double progress) override;

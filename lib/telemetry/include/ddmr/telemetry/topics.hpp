@@ -21,12 +21,14 @@ enum class TopicId : std::uint8_t {
   kEvents,
   kRos2Odometry,
   kRos2ReferencePose,
+  kCommands,
 };
 
 /// kDdmr: always published, read by `ddmr monitor`. kRos2: published with
 /// telemetry.ros2_compat, for ROS 2 tools (rosidl's names: topic rt/<name>, type
-/// <pkg>::msg::dds_::<Msg>_); ddmr itself does not read them.
-enum class TopicFamily : std::uint8_t { kDdmr, kRos2 };
+/// <pkg>::msg::dds_::<Msg>_); ddmr itself does not read them. kOperator: written by
+/// `ddmr ctl`, read by the robot it addresses (docs/security.md).
+enum class TopicFamily : std::uint8_t { kDdmr, kRos2, kOperator };
 
 enum class Reliability : std::uint8_t { kBestEffort, kReliable };
 /// kTransientLocal: a reader that joins late receives the writer's history (its depth).
@@ -52,7 +54,7 @@ struct TopicSpec {
   const char* rate_note;   ///< what sets the rate, for the docs ("" if nothing)
 };
 
-inline constexpr std::array<TopicSpec, 5> kTopics{{
+inline constexpr std::array<TopicSpec, 6> kTopics{{
     {TopicId::kRobotState,
      TopicFamily::kDdmr,
      "ddmr/robot_state",
@@ -91,6 +93,15 @@ inline constexpr std::array<TopicSpec, 5> kTopics{{
      {Reliability::kReliable, Durability::kVolatile, 1, 1, 0},
      50.0,
      "as `ddmr/robot_state`"},
+    // Volatile: a robot that starts later must never act on an old command. Keep-last 16
+    // per robot: a burst of commands (and the heartbeats between them) is not thinned out.
+    {TopicId::kCommands,
+     TopicFamily::kOperator,
+     "ddmr/commands",
+     "ddmr::telemetry::Command",
+     {Reliability::kReliable, Durability::kVolatile, 16, 16, 0},
+     0.0,
+     "`ddmr ctl`; heartbeats at `ddmr ctl heartbeat --period`"},
 }};
 
 inline constexpr std::size_t kTopicCount = kTopics.size();

@@ -1,0 +1,57 @@
+#pragma once
+
+// The operator's say over a run (docs/security.md, "Operator commands"): pause, resume,
+// stop, e-stop (latched) and reset, and the deadman (run.operator_heartbeat_s). A pure
+// state machine, owned by the control thread: it never allocates, locks or blocks.
+//
+//   normal   --pause-->  paused   --resume--> normal   (resume needs a fresh heartbeat
+//   any      --estop-->  e-stopped --reset--> paused    when the deadman is on)
+//   normal   --no heartbeat within the timeout--> paused (the deadman trips)
+//   any      --stop-->   the run ends (a safe stop)
+//
+// Everything else is refused, with the reason. With the deadman on, the run holds from the
+// start until the first heartbeat arrives.
+
+#include <cstdint>
+
+#include "ddmr/runtime/operator_command.hpp"
+
+namespace ddmr::runtime {
+
+class OperatorGate {
+ public:
+  /// `heartbeat_timeout_ns` 0: no deadman.
+  explicit OperatorGate(std::int64_t heartbeat_timeout_ns = 0) noexcept
+      : heartbeat_timeout_ns_(heartbeat_timeout_ns), awaiting_operator_(heartbeat_timeout_ns > 0) {}
+
+  /// Applies `c` in the period that woke at `now_ns`. Returns false for a heartbeat that
+  /// changes nothing (not acknowledged: they come at several Hz); otherwise fills `out`.
+  bool apply(const OperatorCommand& c, std::int64_t now_ns, CommandOutcome& out) noexcept;
+
+  /// Once per period: true when the deadman trips now (fills `out`).
+  bool check_deadman(std::int64_t now_ns, CommandOutcome& out) noexcept;
+
+  /// The wheels must be held at zero and the reference clock paused.
+  [[nodiscard]] bool holding() const noexcept {
+    return mode_ != OperatorMode::kNormal || awaiting_operator_;
+  }
+  [[nodiscard]] OperatorMode mode() const noexcept { return mode_; }
+  [[nodiscard]] bool stop_requested() const noexcept { return stop_; }
+  /// The deadman is on and no heartbeat has arrived yet.
+  [[nodiscard]] bool awaiting_operator() const noexcept { return awaiting_operator_; }
+
+ private:
+  [[nodiscard]] bool heartbeat_fresh(std::int64_t now_ns) const noexcept {
+    return heartbeat_timeout_ns_ <= 0 ||
+           (have_heartbeat_ && now_ns - last_heartbeat_ns_ <= heartbeat_timeout_ns_);
+  }
+
+  std::int64_t heartbeat_timeout_ns_;
+  bool awaiting_operator_;
+  bool have_heartbeat_ = false;
+  std::int64_t last_heartbeat_ns_ = 0;
+  OperatorMode mode_ = OperatorMode::kNormal;
+  bool stop_ = false;
+};
+
+}  // namespace ddmr::runtime

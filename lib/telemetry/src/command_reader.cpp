@@ -1,0 +1,81 @@
+#include "ddmr/telemetry/command_reader.hpp"
+
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include "ddmr/rt/monotonic_clock.hpp"
+#include "ddmr/telemetry/dds_telemetry.hpp"
+
+namespace ddmr::telemetry {
+
+using namespace eprosima::fastdds::dds;
+using runtime::OperatorCommandKind;
+
+bool from_wire(CommandKind wire, OperatorCommandKind& out) noexcept {
+  switch (wire) {
+    case COMMAND_KIND_PAUSE:
+      out = OperatorCommandKind::kPause;
+      return true;
+    case COMMAND_KIND_RESUME:
+      out = OperatorCommandKind::kResume;
+      return true;
+    case COMMAND_KIND_STOP:
+      out = OperatorCommandKind::kStop;
+      return true;
+    case COMMAND_KIND_ESTOP:
+      out = OperatorCommandKind::kEStop;
+      return true;
+    case COMMAND_KIND_RESET:
+      out = OperatorCommandKind::kReset;
+      return true;
+    case COMMAND_KIND_HEARTBEAT:
+      out = OperatorCommandKind::kHeartbeat;
+      return true;
+  }
+  return false;
+}
+
+CommandKind to_wire(OperatorCommandKind k) noexcept {
+  switch (k) {
+    case OperatorCommandKind::kPause:
+      return COMMAND_KIND_PAUSE;
+    case OperatorCommandKind::kResume:
+      return COMMAND_KIND_RESUME;
+    case OperatorCommandKind::kStop:
+      return COMMAND_KIND_STOP;
+    case OperatorCommandKind::kEStop:
+      return COMMAND_KIND_ESTOP;
+    case OperatorCommandKind::kReset:
+      return COMMAND_KIND_RESET;
+    case OperatorCommandKind::kHeartbeat:
+      return COMMAND_KIND_HEARTBEAT;
+  }
+  return COMMAND_KIND_HEARTBEAT;
+}
+
+void CommandReader::on_data_available(DataReader* reader) {
+  std::lock_guard lock(producer_);
+  Command sample;
+  SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || sample.robot_id() != robot_id_) {
+      continue;
+    }
+    runtime::OperatorCommand c;
+    c.arrival_ns = rt::monotonic_ns();
+    c.arrival_wall_ns = wall_clock_ns();
+    c.sequence = sample.number();
+    if (!from_wire(sample.kind(), c.kind)) {
+      continue;  // another version's command: never guess what it meant
+    }
+    const std::string who = peers_.of(info.sample_identity.writer_guid().guidPrefix);
+    const std::size_t n = std::min(who.size(), sizeof c.sender - 1);
+    who.copy(c.sender, n);
+    c.sender[n] = '\0';
+    (void)queue_.try_push(c);
+  }
+}
+
+}  // namespace ddmr::telemetry

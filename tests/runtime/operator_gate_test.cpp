@@ -1,0 +1,140 @@
+// The operator's state machine (operator_gate.hpp): every command from every mode against
+// the table written out here, the latch of the e-stop, and the deadman's timing.
+
+#include "ddmr/runtime/operator_gate.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ddmr::runtime {
+namespace {
+
+using K = OperatorCommandKind;
+using M = OperatorMode;
+constexpr std::int64_t kMs = 1'000'000;
+
+OperatorCommand command(K kind, std::int64_t arrival_ns = 0) {
+  OperatorCommand c;
+  c.kind = kind;
+  c.arrival_ns = arrival_ns;
+  return c;
+}
+
+// Drives a gate to `mode` (no deadman).
+OperatorGate in_mode(M mode) {
+  OperatorGate g;
+  CommandOutcome o;
+  if (mode == M::kPaused) {
+    EXPECT_TRUE(g.apply(command(K::kPause), 0, o));
+  } else if (mode == M::kEStopped) {
+    EXPECT_TRUE(g.apply(command(K::kEStop), 0, o));
+  }
+  EXPECT_EQ(g.mode(), mode);
+  return g;
+}
+
+TEST(OperatorGate, TransitionTable) {
+  struct Row {
+    M from;
+    K kind;
+    bool accepted;
+    M to;
+  };
+  // The table of docs/security.md, "Operator commands".
+  const Row rows[] = {
+      {M::kNormal, K::kPause, true, M::kPaused},
+      {M::kNormal, K::kResume, false, M::kNormal},
+      {M::kNormal, K::kEStop, true, M::kEStopped},
+      {M::kNormal, K::kReset, false, M::kNormal},
+      {M::kPaused, K::kPause, false, M::kPaused},
+      {M::kPaused, K::kResume, true, M::kNormal},
+      {M::kPaused, K::kEStop, true, M::kEStopped},
+      {M::kPaused, K::kReset, false, M::kPaused},
+      {M::kEStopped, K::kPause, false, M::kEStopped},
+      {M::kEStopped, K::kResume, false, M::kEStopped},
+      {M::kEStopped, K::kEStop, true, M::kEStopped},
+      {M::kEStopped, K::kReset, true, M::kPaused},
+  };
+  for (const Row& r : rows) {
+    OperatorGate g = in_mode(r.from);
+    CommandOutcome o;
+    ASSERT_TRUE(g.apply(command(r.kind), 5 * kMs, o));
+    EXPECT_EQ(o.accepted, r.accepted) << to_string(r.from) << " " << to_string(r.kind);
+    EXPECT_EQ(g.mode(), r.to) << to_string(r.from) << " " << to_string(r.kind);
+    EXPECT_EQ(o.mode, r.to);
+    EXPECT_EQ(g.holding(), r.to != M::kNormal);
+    EXPECT_FALSE(g.stop_requested());
+    EXPECT_EQ(std::string(o.text).rfind(r.accepted ? "accepted" : "refused", 0), 0u) << o.text;
+  }
+}
+
+TEST(OperatorGate, StopIsAcceptedFromEveryMode) {
+  for (M m : {M::kNormal, M::kPaused, M::kEStopped}) {
+    OperatorGate g = in_mode(m);
+    CommandOutcome o;
+    ASSERT_TRUE(g.apply(command(K::kStop), 0, o));
+    EXPECT_TRUE(o.accepted);
+    EXPECT_TRUE(g.stop_requested());
+  }
+}
+
+TEST(OperatorGate, WithoutDeadmanHeartbeatsChangeNothing) {
+  OperatorGate g;
+  CommandOutcome o;
+  EXPECT_FALSE(g.holding());
+  EXPECT_FALSE(g.apply(command(K::kHeartbeat), 0, o));
+  EXPECT_FALSE(g.check_deadman(3'600'000 * kMs, o));
+  EXPECT_FALSE(g.holding());
+}
+
+TEST(OperatorGate, DeadmanHoldsUntilTheFirstHeartbeatThenTripsAfterTheTimeout) {
+  OperatorGate g(500 * kMs);
+  CommandOutcome o;
+  EXPECT_TRUE(g.holding());  // no operator yet
+  EXPECT_TRUE(g.awaiting_operator());
+  EXPECT_FALSE(g.check_deadman(10'000 * kMs, o));  // waiting is not a trip
+  ASSERT_TRUE(g.apply(command(K::kHeartbeat, 1'000 * kMs), 1'001 * kMs, o));
+  EXPECT_TRUE(o.deadman);
+  EXPECT_TRUE(o.accepted);
+  EXPECT_FALSE(g.holding());
+  // Heartbeats every 100 ms up to 2.0 s: no trip.
+  for (std::int64_t t = 1'100; t <= 2'000; t += 100) {
+    EXPECT_FALSE(g.apply(command(K::kHeartbeat, t * kMs), t * kMs, o));
+    EXPECT_FALSE(g.check_deadman(t * kMs, o));
+  }
+  // The last heartbeat arrived at 2.0 s: at 2.5 s exactly it is still within the timeout,
+  // 1 ns later it is not.
+  EXPECT_FALSE(g.check_deadman(2'500 * kMs, o));
+  ASSERT_TRUE(g.check_deadman(2'500 * kMs + 1, o));
+  EXPECT_TRUE(o.deadman);
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(g.mode(), M::kPaused);
+  EXPECT_FALSE(g.check_deadman(2'600 * kMs, o));  // one trip, not one per period
+  // Resumes only by command, and only with a fresh heartbeat.
+  ASSERT_TRUE(g.apply(command(K::kResume), 2'700 * kMs, o));
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(g.mode(), M::kPaused);
+  EXPECT_FALSE(g.apply(command(K::kHeartbeat, 2'800 * kMs), 2'800 * kMs, o));
+  EXPECT_EQ(g.mode(), M::kPaused);  // a heartbeat alone does not resume
+  ASSERT_TRUE(g.apply(command(K::kResume), 2'850 * kMs, o));
+  EXPECT_TRUE(o.accepted);
+  EXPECT_FALSE(g.holding());
+}
+
+TEST(OperatorGate, FormatsTheAcknowledgement) {
+  CommandOutcome o;
+  o.command = command(K::kEStop, 1'000 * kMs);
+  o.command.sequence = 42;
+  std::snprintf(o.command.sender, sizeof o.command.sender, "CN=op");
+  o.accepted = true;
+  o.text = "accepted: x";
+  o.applied_ns = 1'003 * kMs + 500'000;
+  o.t_s = 2.5;
+  o.cycle = 7;
+  char buf[256];
+  EXPECT_STREQ(format_outcome(o, buf, sizeof buf),
+               "estop seq=42 from \"CN=op\" accepted: x (t = 2.50 s, cycle 7, 3.5 ms after "
+               "arrival)");
+}
+
+}  // namespace
+}  // namespace ddmr::runtime
