@@ -1,7 +1,7 @@
 // The control cycle's operator hunk (operator_gate.hpp): commands from the SPSC queue, the
 // deadman, the hold. Real-time safe.
 
-#include <time.h>
+#include <ctime>
 
 #include "ddmr/runtime/control_cycle.hpp"
 
@@ -13,7 +13,7 @@ void ControlCycle::take_operator_commands(const rt::CycleInfo& info) noexcept {
   auto report = [&] {
     o.t_s = t_s_.load(std::memory_order_relaxed);
     o.cycle = info.index;
-    timespec wall{};
+    std::timespec wall{};
     clock_gettime(CLOCK_REALTIME, &wall);  // vDSO: no system call, no allocation
     o.applied_wall_ns = static_cast<std::uint64_t>(wall.tv_sec) * 1'000'000'000u +
                         static_cast<std::uint64_t>(wall.tv_nsec);
