@@ -26,6 +26,8 @@ struct CtlOptions {
   int domain = 0;
   std::string robot = "ddmr";
   std::string profile_file;
+  std::string keystore;
+  std::string enclave;
   std::string action;
   double timeout_s = 10.0;
   double period_s = 0.1;
@@ -41,6 +43,8 @@ int run_ctl(const CtlOptions& opt) {
   telemetry::DdsConfig dc;
   dc.domain_id = opt.domain;
   dc.profile_file = opt.profile_file;
+  dc.keystore = opt.keystore;
+  dc.enclave = opt.enclave;
   telemetry::DdsOperator op(dc, opt.robot);
   const int timeout_ms = static_cast<int>(std::lround(opt.timeout_s * 1e3));
   if (!op.wait_for_robot(timeout_ms)) {
@@ -91,6 +95,8 @@ void add_ctl_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--robot", opt->robot, "The robot id (telemetry.robot_id)");
   cmd->add_option("--domain", opt->domain, "DDS domain id")->check(CLI::Range(0, 232));
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
+  cmd->add_option("--enclave", opt->enclave, "This operator's enclave in the keystore");
   cmd->add_option("--timeout", opt->timeout_s,
                   "Wait this long for the robot, then for its acknowledgement")
       ->check(CLI::PositiveNumber);
@@ -98,8 +104,15 @@ void add_ctl_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.001, 60.0));
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr ctl", [&] {
+      if (opt->keystore.empty() != opt->enclave.empty()) {
+        std::cerr << "ddmr ctl: --keystore and --enclave go together\n";
+        return kExitConfig;
+      }
       try {
         return run_ctl(*opt);
+      } catch (const telemetry::DdsSecurityError& e) {
+        std::cerr << "ddmr ctl: DDS Security: " << e.what() << "\n";
+        return kExitConfig;
       } catch (const telemetry::DdsError& e) {
         std::cerr << "ddmr ctl: " << e.what() << "\n";
         return kExitRuntime;

@@ -4,6 +4,7 @@
 
 #include "ctl_command.hpp"
 #include "exit_codes.hpp"
+#include "keys_command.hpp"
 #include "monitor_command.hpp"
 #include "path_command.hpp"
 #include "report_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   ddmr::app::add_run_command(app, exit_code);
   ddmr::app::add_monitor_command(app, exit_code);
   ddmr::app::add_ctl_command(app, exit_code);
+  ddmr::app::add_keys_command(app, exit_code);
   ddmr::app::add_tune_command(app, exit_code);
   ddmr::app::add_report_command(app, exit_code);
   try {

@@ -34,6 +34,8 @@ struct MonitorOptions {
   std::string csv_path;
   double timeout_s = 10.0;
   std::string profile_file;
+  std::string keystore;
+  std::string enclave;
 };
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -135,6 +137,8 @@ int run_monitor(const MonitorOptions& opt) {
   telemetry::DdsConfig dc;
   dc.domain_id = opt.domain;
   dc.profile_file = opt.profile_file;
+  dc.keystore = opt.keystore;
+  dc.enclave = opt.enclave;
   telemetry::DdsMonitor monitor(dc, opt.robot);
   std::signal(SIGINT, on_monitor_signal);
   std::signal(SIGTERM, on_monitor_signal);
@@ -206,7 +210,7 @@ int run_monitor(const MonitorOptions& opt) {
     if (!anything && now - start > std::chrono::duration<double>(opt.timeout_s)) {
       std::cerr << "ddmr monitor: nothing arrived on DDS domain " << opt.domain
                 << (opt.robot.empty() ? "" : " for robot " + opt.robot) << " within "
-                << opt.timeout_s << " s\n";
+                << opt.timeout_s << " s (" << monitor.matched_writers() << " writers matched)\n";
       return kExitRuntime;
     }
     if (live && now - last_draw > std::chrono::milliseconds(250)) {
@@ -231,10 +235,19 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--timeout", opt->timeout_s, "Exit != 0 if nothing arrives within S seconds")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
+  cmd->add_option("--enclave", opt->enclave, "This monitor's enclave in the keystore");
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr monitor", [&] {
+      if (opt->keystore.empty() != opt->enclave.empty()) {
+        std::cerr << "ddmr monitor: --keystore and --enclave go together\n";
+        return kExitConfig;
+      }
       try {
         return run_monitor(*opt);
+      } catch (const telemetry::DdsSecurityError& e) {
+        std::cerr << "ddmr monitor: DDS Security: " << e.what() << "\n";
+        return kExitConfig;
       } catch (const telemetry::DdsError& e) {
         std::cerr << "ddmr monitor: " << e.what() << "\n";
         return kExitRuntime;

@@ -110,8 +110,14 @@ int run(RunCliOptions opt) {
     dc.robot_id = scenario.telemetry.robot_id;
     dc.profile_file = scenario.telemetry.profile_file;
     dc.ros2_compat = scenario.telemetry.ros2_compat;
+    dc.keystore = scenario.telemetry.keystore;
+    dc.enclave = scenario.telemetry.enclave;
     try {
       dds = std::make_unique<telemetry::DdsTelemetry>(dc, &operator_commands);
+    } catch (const telemetry::DdsSecurityError& e) {
+      // Fail closed: never plain DDS when security is configured.
+      std::cerr << "ddmr run: error: DDS Security: " << e.what() << "\n";
+      return kExitConfig;
     } catch (const telemetry::DdsError& e) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;

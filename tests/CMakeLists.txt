@@ -120,6 +120,12 @@ add_test(NAME telemetry.operator_commands
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/operator_commands_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.operator_commands PROPERTIES TIMEOUT 240 LABELS telemetry)
+# DDS Security (docs/security.md).
+ddmr_add_test(security keystore_test ddmr_security ddmr_telemetry)
+add_test(NAME security.dds_security
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/dds_security_test.sh $<TARGET_FILE:ddmr>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS security)
 ddmr_add_test(telemetry topics_test ddmr_telemetry)
 ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
 # docs/telemetry.md's topics table is the one lib/telemetry's table prints.

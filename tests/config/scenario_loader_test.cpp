@@ -310,5 +310,24 @@ TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
             std::string::npos);
 }
 
+TEST(ScenarioLoader, TelemetrySecurityNeedsAKeystoreAndAValidEnclave) {
+  const scenario::Scenario s =
+      parse_scenario(kMinimal + "telemetry:\n  security:\n    keystore: keys\n    enclave: pi-1\n",
+                     "/etc/ddmr/robot.yaml");
+  EXPECT_EQ(s.telemetry.keystore, "/etc/ddmr/keys");  // relative to the config file
+  EXPECT_EQ(s.telemetry.enclave, "pi-1");
+  EXPECT_TRUE(parse_scenario(kMinimal, "t.yaml").telemetry.keystore.empty());
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  security:\n    enclave: pi\n"),
+            "test.yaml:8:5: telemetry.security.keystore: required: the keystore made by `ddmr "
+            "keys create`");
+  const std::string e =
+      error_of(kMinimal + "telemetry:\n  security:\n    keystore: k\n    enclave: a/b\n");
+  EXPECT_EQ(e.rfind("test.yaml:9:14: telemetry.security.enclave: enclave name 'a/b'", 0), 0u) << e;
+  EXPECT_NE(error_of(kMinimal + "telemetry:\n  security:\n    keystore: k\n    enclave: pi\n" +
+                     "    extra: 1\n")
+                .find("security.extra"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace ddmr::config

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ddmr/control/controller_registry.hpp"
+#include "ddmr/security/keystore.hpp"
 #include "yaml_map_reader.hpp"
 
 namespace ddmr::config {
@@ -418,6 +419,27 @@ void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::st
     }
   }
   c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
+  if (r.has("security")) {
+    YamlMapReader s = r.map("security", false);
+    c.keystore = read_string(s, "keystore", "");
+    if (c.keystore.empty()) {
+      s.fail(r.node("security", false), s.key_path("keystore"),
+             "required: the keystore made by `ddmr keys create`");
+    }
+    if (c.keystore[0] != '/') {
+      const auto slash = source.rfind('/');
+      if (slash != std::string::npos) {
+        c.keystore = source.substr(0, slash + 1) + c.keystore;
+      }
+    }
+    c.enclave = read_string(s, "enclave", "");
+    try {
+      security::check_enclave_name(c.enclave);
+    } catch (const std::invalid_argument& e) {
+      s.fail(s.node("enclave", true), s.key_path("enclave"), e.what());
+    }
+    s.finish();
+  }
   r.finish();
 }
 

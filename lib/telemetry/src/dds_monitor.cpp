@@ -1,6 +1,7 @@
 #include "ddmr/telemetry/dds_monitor.hpp"
 
 #include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -63,6 +64,16 @@ std::optional<LoopStats> DdsMonitor::take_stats() {
 }
 std::optional<Event> DdsMonitor::take_event() {
   return impl_->take<Event>(impl_->events);
+}
+
+int DdsMonitor::matched_writers() const {
+  int n = 0;
+  for (DataReader* r : {impl_->state, impl_->stats, impl_->events}) {
+    SubscriptionMatchedStatus s;
+    r->get_subscription_matched_status(s);
+    n += s.total_count;
+  }
+  return n;
 }
 
 bool DdsMonitor::wait(int timeout_ms) {

@@ -39,7 +39,15 @@ struct DdsOperator::Impl {
     if (publisher == nullptr || subscriber == nullptr) {
       throw DdsError("cannot create a DDS publisher and subscriber");
     }
-    commands = create_writer(*p, *publisher, TopicId::kCommands);
+    try {
+      commands = create_writer(*p, *publisher, TopicId::kCommands);
+    } catch (const DdsError&) {
+      if (!c.secured()) {
+        throw;
+      }
+      throw DdsError("access control refused enclave '" + c.enclave + "' the writer of " +
+                     topic(TopicId::kCommands).name + " (its permissions do not allow it)");
+    }
     state = create_reader(*p, *subscriber, TopicId::kRobotState);
     events = create_reader(*p, *subscriber, TopicId::kEvents);
   }

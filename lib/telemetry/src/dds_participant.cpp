@@ -1,38 +1,108 @@
 #include "ddmr/telemetry/dds_participant.hpp"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <algorithm>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <filesystem>
+#include <memory>
+
+#include "ddmr/security/enclave_check.hpp"
 
 namespace ddmr::telemetry {
 
 using namespace eprosima::fastdds::dds;
+using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+
+namespace {
+
+std::string file_uri(const std::string& path) {
+  return "file://" + std::filesystem::absolute(path).string();
+}
+
+// The builtin plugins of DDS Security 1.1 as Fast DDS 2.9 names them: PKI-DH
+// authentication, Access-Permissions, AES-GCM-GMAC.
+void secure(DomainParticipantQos& qos, const security::EnclaveFiles& f, const std::string& source) {
+  auto& props = qos.properties().properties();
+  const std::pair<const char*, std::string> set[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", file_uri(f.ca_cert)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", file_uri(f.cert)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", file_uri(f.key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", file_uri(f.ca_cert)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", file_uri(f.governance_p7s)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", file_uri(f.permissions_p7s)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : set) {
+    props.emplace_back(name, value);
+  }
+  // Shared memory off: every byte goes through the (encrypted) UDP path, the one the packet
+  // capture test watches.
+  auto& t = qos.transport();
+  if (t.use_builtin_transports) {
+    t.use_builtin_transports = false;
+    t.user_transports.push_back(std::make_shared<UDPv4TransportDescriptor>());
+  }
+  auto& user = t.user_transports;
+  user.erase(std::remove_if(user.begin(), user.end(),
+                            [](const auto& d) {
+                              return std::dynamic_pointer_cast<SharedMemTransportDescriptor>(d) !=
+                                     nullptr;
+                            }),
+             user.end());
+  if (user.empty()) {
+    throw DdsSecurityError(source +
+                           ": no UDP transport left once shared memory is off (DDS "
+                           "Security needs one)");
+  }
+}
+
+}  // namespace
 
 DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
                                DomainParticipantListener* listener) {
   if (config.domain_id < 0 || config.domain_id > 232) {
     throw DdsError("DDS domain id " + std::to_string(config.domain_id) + " is outside 0..232");
   }
+  security::EnclaveFiles enclave;
+  if (config.secured()) {
+    try {
+      enclave = security::check_enclave(config.keystore, config.enclave);
+    } catch (const security::KeystoreError& e) {
+      throw DdsSecurityError(e.what());
+    }
+  }
   auto* factory = DomainParticipantFactory::get_instance();
+  DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   if (!config.profile_file.empty()) {
     if (factory->load_XML_profiles_file(config.profile_file) != ReturnCode_t::RETCODE_OK) {
       throw DdsError(config.profile_file + ": cannot load the Fast DDS XML profile");
     }
-    participant_ = factory->create_participant_with_profile(
-        static_cast<DomainId_t>(config.domain_id), config.participant_profile, listener,
-        StatusMask::none());
-    if (participant_ == nullptr) {
+    if (factory->get_participant_qos_from_profile(config.participant_profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
       throw DdsError(config.profile_file + ": no participant profile '" +
-                     config.participant_profile + "' (or it cannot be created)");
+                     config.participant_profile + "'");
     }
-  } else {
-    DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
-    qos.name(name);
-    participant_ = factory->create_participant(static_cast<DomainId_t>(config.domain_id), qos,
-                                               listener, StatusMask::none());
-    if (participant_ == nullptr) {
-      throw DdsError("cannot create a DDS participant on domain " +
-                     std::to_string(config.domain_id));
+  }
+  qos.name(config.secured() ? "ddmr" : name);
+  if (config.secured()) {
+    secure(
+        qos, enclave,
+        config.profile_file.empty() ? std::string("the default transports") : config.profile_file);
+  }
+  participant_ = factory->create_participant(static_cast<DomainId_t>(config.domain_id), qos,
+                                             listener, StatusMask::none());
+  if (participant_ == nullptr) {
+    if (config.secured()) {
+      throw DdsSecurityError(enclave.dir + ": Fast DDS's security plugins refused the enclave");
     }
+    throw DdsError((config.profile_file.empty() ? std::string() : config.profile_file + ": ") +
+                   "cannot create a DDS participant on domain " + std::to_string(config.domain_id));
   }
 }
 

@@ -103,6 +103,10 @@ struct TelemetryConfig {
   double state_rate_hz = 50.0;  ///< robot-state topic rate, up to the loop rate
   std::string profile_file;     ///< Fast DDS XML profile, relative to the config file
   bool ros2_compat = false;
+  /// DDS Security (`telemetry.security`, docs/security.md): the keystore (relative to the
+  /// config file) and this robot's enclave in it. Empty keystore: plain DDS.
+  std::string keystore;
+  std::string enclave;
 };
 
 struct Scenario {

@@ -12,6 +12,11 @@ struct DdsConfig {
   std::string profile_file;
   std::string participant_profile = "ddmr_participant";
   bool ros2_compat = false;  ///< also publish nav_msgs/Odometry and geometry_msgs/PoseStamped
+  /// DDS Security (docs/security.md): a keystore (ddmr keys) and this participant's enclave
+  /// in it. Empty keystore: plain DDS. Set, the participant is secured or not created at all.
+  std::string keystore;
+  std::string enclave;
+  [[nodiscard]] bool secured() const noexcept { return !keystore.empty(); }
 };
 
 }  // namespace ddmr::telemetry

@@ -27,6 +27,10 @@ class DdsMonitor {
   /// Blocks up to timeout_ms until any reader has data. True if some arrived.
   bool wait(int timeout_ms);
 
+  /// Writers the readers ever matched (all topics): 0 when nothing on the domain would (or,
+  /// secured, was allowed to) talk to this monitor.
+  [[nodiscard]] int matched_writers() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# DDS Security across processes on loopback (docs/security.md), with a keystore made by
+# `ddmr keys`: a secured robot and a secured monitor exchange samples; an unsecured monitor
+# and one whose certificate comes from another CA receive nothing and match nothing; a
+# monitor-role identity cannot send `ctl estop` (refused by access control; the robot never
+# sees it), an operator's is named by its certificate; a packet capture finds the robot id
+# in clear without security and nowhere with it; every fail-closed case stops `ddmr run`
+# and `ddmr monitor` with exit 2 and one line naming the file and the reason.
+# Usage: dds_security_test.sh DDMR SOURCE_DIR
+set -uo pipefail
+ddmr=$1
+src=$2
+domain=$((120 + $$ % 100))
+source "$src/tests/support/shell_test.sh"
+echo "domain $domain"
+command -v tcpdump >/dev/null || fail "tcpdump is missing (scripts/install-deps installs it)"
+id=sekrit-robot-7
+
+ks=$work/ks
+"$ddmr" keys create --keystore "$ks" >"$work/keys.log" 2>&1 || fail "keys create: $(cat "$work/keys.log")"
+for e in robot1:robot mon1:monitor op1:operator robot2:robot; do
+  "$ddmr" keys enclave "${e%%:*}" --role "${e##*:}" --keystore "$ks" >>"$work/keys.log" 2>&1 ||
+    fail "keys enclave $e: $(cat "$work/keys.log")"
+done
+"$ddmr" keys enclave expired --role robot --days -1 --keystore "$ks" >>"$work/keys.log" 2>&1 ||
+  fail "keys enclave expired: $(cat "$work/keys.log")"
+"$ddmr" keys create --keystore "$ks" >"$work/again.txt" 2>&1 && fail "a second keys create overwrote the CA"
+grep -q "a keystore is already there" "$work/again.txt" || fail "again: $(cat "$work/again.txt")"
+other=$work/other-ca
+"$ddmr" keys create --keystore "$other" >>"$work/keys.log" 2>&1 &&
+  "$ddmr" keys enclave mon1 --role monitor --keystore "$other" >>"$work/keys.log" 2>&1 ||
+  fail "the other keystore: $(cat "$work/keys.log")"
+for f in public/ca.cert.pem private/ca.key.pem enclaves/governance.xml enclaves/governance.p7s \
+    enclaves/robot1/cert.pem enclaves/robot1/key.pem enclaves/robot1/permissions.xml \
+    enclaves/robot1/permissions.p7s; do
+  [ -s "$ks/$f" ] || fail "the keystore has no $f"
+done
+openssl x509 -in "$ks/enclaves/robot1/cert.pem" -noout -text | grep -q "prime256v1" ||
+  fail "the robot's key is not ECDSA prime256v1"
+grep -q "<subject_name>CN=mon1</subject_name>" "$ks/enclaves/mon1/permissions.xml" || fail "mon1's subject"
+grep -q "<publish>" "$ks/enclaves/mon1/permissions.xml" && fail "a monitor may publish"
+
+# A robot config: tests/data/short-run.yaml slowed to about 20 s.
+robot_cfg() {  # robot_cfg KEYSTORE ENCLAVE [PROFILE]
+  local sec=""
+  [ -n "$1" ] && sec="\n  security:\n    keystore: $1\n    enclave: $2"
+  local prof=""
+  [ -n "${3:-}" ] && prof="\n  profile_file: $3"
+  sed -e 's/^  kind: limited$/  kind: limited\n  v_max_m_s: 0.05/' \
+      -e "s|^run:$|telemetry:\n  domain_id: $domain\n  robot_id: $id$prof$sec\nrun:|" \
+      "$src/tests/data/short-run.yaml"
+}
+robot_cfg "$ks" robot1 >"$work/secured.yaml"
+robot_cfg "" "" "$src/config/dds/udp.xml" >"$work/plain.yaml"
+grep -q "enclave: robot1" "$work/secured.yaml" || fail "tests/data/short-run.yaml changed shape"
+
+# capture FILE: tcpdump on every interface (loopback and multicast), until stop_capture.
+capture() {
+  tcpdump -Z root -i any --immediate-mode -U -w "$1" udp >"$1.log" 2>&1 & cap=$!; bg_pids+=($cap)
+  wait_until 20 grep -q "listening on" "$1.log" || fail "tcpdump did not start: $(cat "$1.log")"
+}
+stop_capture() { kill -INT $cap; wait $cap 2>/dev/null; }
+count_in() { grep -a -o "$1" "$2" | wc -l; }
+
+# 1. Secured robot, secured monitor: samples flow; nothing readable on the wire.
+capture "$work/secured.pcap"
+"$ddmr" run --config "$work/secured.yaml" --quiet >"$work/robot.log" 2>"$work/robot.err" & run=$!; bg_pids+=($run)
+"$ddmr" monitor --domain $domain --keystore "$ks" --enclave mon1 --count 20 --timeout 30 \
+  >"$work/mon.txt" 2>"$work/mon.err" || fail "secured monitor: $(cat "$work/mon.err")"
+[ "$(grep -c "^state robot=$id " "$work/mon.txt")" -eq 20 ] || fail "the secured monitor got no 20 samples"
+echo "ok: a secured monitor read 20 samples of the secured robot"
+
+# 2. Unsecured, and another CA's certificate: 0 samples, 0 writers matched.
+"$ddmr" monitor --domain $domain --count 1 --timeout 5 >"$work/plainmon.txt" 2>&1 &&
+  fail "an unsecured monitor read the secured robot"
+grep -q "(0 writers matched)" "$work/plainmon.txt" || fail "plain monitor: $(cat "$work/plainmon.txt")"
+grep -q "^state" "$work/plainmon.txt" && fail "an unsecured monitor got samples"
+"$ddmr" monitor --domain $domain --keystore "$other" --enclave mon1 --count 1 --timeout 5 \
+  >"$work/othermon.txt" 2>&1 && fail "a monitor of another CA read the secured robot"
+grep -q "(0 writers matched)" "$work/othermon.txt" || fail "other-CA monitor: $(cat "$work/othermon.txt")"
+grep -q "^state" "$work/othermon.txt" && fail "a monitor of another CA got samples"
+echo "ok: unsecured and other-CA monitors: 0 samples, 0 writers matched"
+
+# 3. A monitor may not command; an operator may, and is named by its certificate.
+"$ddmr" ctl --domain $domain --robot $id --keystore "$ks" --enclave mon1 --timeout 10 estop \
+  >"$work/monctl.txt" 2>&1 && fail "a monitor-role identity sent estop"
+grep -q "access control refused enclave 'mon1' the writer of ddmr/commands" "$work/monctl.txt" ||
+  fail "monitor ctl: $(cat "$work/monctl.txt")"
+"$ddmr" ctl --domain $domain --robot $id --keystore "$ks" --enclave op1 --timeout 20 pause \
+  >"$work/opctl.txt" 2>&1 || fail "operator pause: $(cat "$work/opctl.txt")"
+grep -q 'from "/CN=op1" accepted' "$work/opctl.txt" || fail "operator identity: $(cat "$work/opctl.txt")"
+grep -q "estop" "$work/robot.err" && fail "the robot saw the monitor's estop"
+"$ddmr" ctl --domain $domain --robot $id --keystore "$ks" --enclave op1 --timeout 20 stop \
+  >"$work/opstop.txt" 2>&1 || fail "operator stop: $(cat "$work/opstop.txt")"
+wait $run; rc=$?
+[ $rc -eq 4 ] || fail "the secured robot exited $rc after ctl stop, expected 4"
+stop_capture
+echo "ok: the monitor's estop was refused by access control; the operator's pause and stop were acknowledged from /CN=op1"
+
+# 4. The robot id on the wire: in clear without security, nowhere with it.
+secured_rtps=$(count_in RTPS "$work/secured.pcap")
+secured_id=$(count_in "$id" "$work/secured.pcap")
+capture "$work/plain.pcap"
+"$ddmr" run --config "$work/plain.yaml" --quiet >"$work/plainrobot.log" 2>&1 & run=$!; bg_pids+=($run)
+"$ddmr" monitor --domain $domain --profile "$src/config/dds/udp.xml" --count 20 --timeout 30 \
+  >"$work/plainmon2.txt" 2>&1 || fail "plain monitor: $(cat "$work/plainmon2.txt")"
+kill -INT $run; wait $run
+stop_capture
+plain_rtps=$(count_in RTPS "$work/plain.pcap")
+plain_id=$(count_in "$id" "$work/plain.pcap")
+[ "$secured_rtps" -gt 20 ] && [ "$plain_rtps" -gt 20 ] ||
+  fail "too little RTPS traffic captured (secured $secured_rtps, plain $plain_rtps headers): $(ls -l "$work"/*.pcap; cat "$work/plain.pcap.log")"
+[ "$plain_id" -ge 20 ] || fail "the robot id was not in clear without security ($plain_id times)"
+[ "$secured_id" -eq 0 ] || fail "the robot id is on the wire $secured_id times with security"
+echo "ok: robot id in the capture: $plain_id times without security, $secured_id with ($secured_rtps RTPS headers)"
+
+# 5. Fail closed: exit 2, one line naming the file and the reason.
+expect_refusal() {  # expect_refusal NAME SENTENCE KEYSTORE ENCLAVE
+  robot_cfg "$3" "$4" >"$work/$1.yaml"
+  "$ddmr" run --config "$work/$1.yaml" --quiet >"$work/$1.log" 2>"$work/$1.err"; rc=$?
+  [ $rc -eq 2 ] || fail "$1: ddmr run exited $rc, expected 2: $(cat "$work/$1.err")"
+  grep -q -- "^ddmr run: error: DDS Security: $2$" "$work/$1.err" || fail "$1: run said: $(cat "$work/$1.err")"
+  grep -q "tracking started\|^result" "$work/$1.log" && fail "$1: the robot ran"
+  "$ddmr" monitor --domain $domain --keystore "$3" --enclave "$4" --count 1 --timeout 3 \
+    >"$work/$1.mon" 2>&1; rc=$?
+  [ $rc -eq 2 ] || fail "$1: ddmr monitor exited $rc, expected 2: $(cat "$work/$1.mon")"
+  grep -q -- "^ddmr monitor: DDS Security: $2$" "$work/$1.mon" || fail "$1: monitor said: $(cat "$work/$1.mon")"
+  echo "ok: $1: $2"
+}
+broken() { rm -rf "$work/broken"; cp -r "$ks" "$work/broken"; }
+e=$work/broken/enclaves/robot1
+broken; rm "$e/permissions.p7s"
+expect_refusal missing "$e/permissions.p7s: missing" "$work/broken" robot1
+broken; rm "$e/key.pem"; mkdir "$e/key.pem"
+expect_refusal unreadable "$e/key.pem: unreadable (Is a directory)" "$work/broken" robot1
+broken
+expect_refusal expired "$work/broken/enclaves/expired/cert.pem: expired" "$work/broken" expired
+broken; cp "$other/enclaves/mon1/cert.pem" "$e/cert.pem"
+expect_refusal foreign-cert "$e/cert.pem: not signed by the keystore's CA $work/broken/public/ca.cert.pem .*" "$work/broken" robot1
+broken; cp "$ks/enclaves/robot2/key.pem" "$e/key.pem"
+expect_refusal wrong-key "$e/key.pem: does not match the certificate $e/cert.pem" "$work/broken" robot1
+broken; cp "$other/enclaves/mon1/permissions.p7s" "$e/permissions.p7s"
+expect_refusal foreign-permissions "$e/permissions.p7s: not signed by the keystore's CA $work/broken/public/ca.cert.pem .*" "$work/broken" robot1
+broken; cp "$other/enclaves/governance.p7s" "$work/broken/enclaves/governance.p7s"
+expect_refusal foreign-governance "$work/broken/enclaves/governance.p7s: not signed by the keystore's CA $work/broken/public/ca.cert.pem .*" "$work/broken" robot1
+echo "1 passed, 0 failed"
