@@ -153,6 +153,9 @@ int run_monitor(const MonitorOptions& opt) {
            "v,omega,wheel_left_cmd,wheel_right_cmd,wheel_left,wheel_right,link,state\n";
   }
   const bool live = opt.count == 0 && isatty(STDOUT_FILENO) == 1;
+  if (!live) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // one line per sample, as it arrives (tail -f)
+  }
   const auto start = std::chrono::steady_clock::now();
   auto last_draw = start;
   std::optional<telemetry::RobotState> last_state;

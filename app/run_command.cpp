@@ -122,6 +122,20 @@ int run(RunCliOptions opt) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;
     }
+    if (dds->robot_id_taken()) {
+      // Two robots with one id: their states, events and commands would mix.
+      if (!scenario.telemetry.warn_on_duplicate_robot_id) {
+        std::cerr << "ddmr run: error: robot id '" << dc.robot_id << "' is already on DDS domain "
+                  << dc.domain_id
+                  << ": another robot publishes it; give this one its own telemetry.robot_id "
+                     "(or set telemetry.duplicate_robot_id: warn)\n";
+        return kExitConfig;
+      }
+      std::cerr << "ddmr run: WARNING: robot id '" << dc.robot_id << "' is already on DDS domain "
+                << dc.domain_id
+                << ": another robot publishes it; monitors will mix the two and both will obey "
+                   "ddmr ctl commands for it\n";
+    }
     const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
     state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
   }

@@ -120,6 +120,10 @@ add_test(NAME telemetry.operator_commands
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/operator_commands_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.operator_commands PROPERTIES TIMEOUT 240 LABELS telemetry)
+add_test(NAME telemetry.deployment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/deployment_test.sh $<TARGET_FILE:ddmr>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.deployment PROPERTIES TIMEOUT 240 LABELS telemetry)
 # DDS Security (docs/security.md).
 ddmr_add_test(security keystore_test ddmr_security ddmr_telemetry)
 add_test(NAME security.dds_security

@@ -32,6 +32,19 @@ TEST(WireEnums, RunStateKeepsOrderAndWords) {
   }
 }
 
+TEST(WireEnums, TheFinalSampleOfAStoppedRunReadsStopped) {
+  runtime::StateSample s;
+  s.run_state = static_cast<std::uint8_t>(runtime::RunState::kDone);
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_DONE);
+  s.final = true;
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_DONE);  // completed
+  s.stop_requested = true;
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_STOPPED);
+  EXPECT_STREQ(to_string(RUN_STATE_STOPPED), "stopped");
+  s.run_state = static_cast<std::uint8_t>(runtime::RunState::kFault);
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_FAULT);  // a fault stays a fault
+}
+
 TEST(WireEnums, EventKindWordsAreRuntimes) {
   for (unsigned k = 0; k <= 11; ++k) {
     const auto kind = static_cast<runtime::EventKind>(k);
@@ -54,7 +67,7 @@ TEST(WireEnums, LinkWordsAreHals) {
 }
 
 TEST(WireEnums, UnknownValuesReadAsQuestionMark) {
-  EXPECT_STREQ(to_string(static_cast<RunState>(7)), "?");
+  EXPECT_STREQ(to_string(static_cast<RunState>(8)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkHealth>(3)), "?");
   EXPECT_STREQ(to_string(static_cast<EventKind>(12)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkState>(4)), "?");

@@ -106,7 +106,13 @@ const char* TelemetryWorker::link_state_text() {
 void TelemetryWorker::consume(const StateSample& s) {
   derive_events(s);
   if (s.final) {
-    return;  // a copy of the last sample, for the events only
+    // A copy of the last sample: its events, and the final state (done, fault, stopped) on
+    // the state stream, never decimated away. Not logged: the CSV has the sample already.
+    if (config_.sink != nullptr) {
+      const double total = config_.reference_duration_s;
+      config_.sink->on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
+    }
+    return;
   }
   ++samples_;
   last_ = s;

@@ -3,18 +3,23 @@
 #include <time.h>
 
 #include <array>
+#include <chrono>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <optional>
+#include <thread>
 
 #include "ddmr/telemetry/command_reader.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetry.h"
 #include "ddmr/telemetry/ros2_messages.hpp"
+#include "ddmr/telemetry/topic_qos.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
 
 namespace ddmr::telemetry {
@@ -75,6 +80,65 @@ DdsTelemetry::DdsTelemetry(const DdsConfig& config,
                            rt::SpscQueue<runtime::OperatorCommand>* commands)
     : impl_(std::make_unique<Impl>(config, commands)) {}
 
+bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
+  using Clock = std::chrono::steady_clock;
+  DomainParticipant* p = impl_->participant.get();
+  Subscriber* sub = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  if (sub == nullptr) {
+    throw DdsError("cannot create a DDS subscriber");
+  }
+  // Readers on this participant's own topics (a topic exists once per participant).
+  auto reader_of = [&](TopicId id) {
+    DataReader* r =
+        sub->create_datareader(impl_->writer(id)->get_topic(), reader_qos(topic(id).qos));
+    if (r == nullptr) {
+      throw DdsError(std::string("cannot create a DDS reader for ") + topic(id).name);
+    }
+    return r;
+  };
+  DataReader* states = reader_of(TopicId::kRobotState);
+  DataReader* events = reader_of(TopicId::kEvents);
+  const auto own = p->guid().guidPrefix;
+  const std::string& id = impl_->config.robot_id;
+  auto ours = [&](const std::string& robot, const SampleInfo& info) {
+    return info.valid_data && robot == id && info.sample_identity.writer_guid().guidPrefix != own;
+  };
+  const auto start = Clock::now();
+  auto last_change = start;
+  int matched = 0;
+  bool taken = false;
+  while (!taken) {
+    RobotState s;
+    Event e;
+    SampleInfo info;
+    while (!taken && states->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      taken = ours(s.robot_id(), info);
+    }
+    while (!taken && events->take_next_sample(&e, &info) == ReturnCode_t::RETCODE_OK) {
+      taken = ours(e.robot_id(), info);
+    }
+    int now_matched = 0;
+    for (DataReader* r : {states, events}) {
+      SubscriptionMatchedStatus m;
+      r->get_subscription_matched_status(m);
+      now_matched += m.total_count;
+    }
+    const auto now = Clock::now();
+    if (now_matched != matched) {
+      matched = now_matched;
+      last_change = now;
+    }
+    if (now - last_change > std::chrono::milliseconds(settle_ms) ||
+        now - start > std::chrono::milliseconds(max_wait_ms)) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  sub->delete_contained_entities();
+  p->delete_subscriber(sub);
+  return taken;
+}
+
 DdsTelemetry::~DdsTelemetry() {
   // The last events (the run's end, the acknowledgement of a stop) reach the readers that
   // matched before the participant goes: bounded, so that a stalled reader cannot hold the
@@ -113,7 +177,7 @@ void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
   m.wheel_left_rad_s(s.record.wheel_measured.left_rad_s);
   m.wheel_right_rad_s(s.record.wheel_measured.right_rad_s);
   m.link_health(to_wire(s.link));
-  m.run_state(run_state_to_wire(s.run_state));
+  m.run_state(run_state_to_wire(s));
   auto count = [this](bool ok) {
     (ok ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
   };

@@ -26,6 +26,14 @@ RunState run_state_to_wire(std::uint8_t run_state) noexcept {
   return to_wire(static_cast<runtime::RunState>(run_state));
 }
 
+RunState run_state_to_wire(const runtime::StateSample& s) noexcept {
+  if (s.final && s.stop_requested &&
+      s.run_state == static_cast<std::uint8_t>(runtime::RunState::kDone)) {
+    return RUN_STATE_STOPPED;
+  }
+  return run_state_to_wire(s.run_state);
+}
+
 LinkHealth to_wire(hal::LinkHealth h) noexcept {
   switch (h) {
     case hal::LinkHealth::kOk:
@@ -98,6 +106,8 @@ const char* to_string(RunState s) noexcept {
       return "paused";
     case RUN_STATE_ESTOPPED:
       return "e-stopped";
+    case RUN_STATE_STOPPED:
+      return "stopped";
   }
   return "?";
 }

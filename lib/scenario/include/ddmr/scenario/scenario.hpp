@@ -107,6 +107,9 @@ struct TelemetryConfig {
   /// config file) and this robot's enclave in it. Empty keystore: plain DDS.
   std::string keystore;
   std::string enclave;
+  /// `telemetry.duplicate_robot_id`: false (refuse): `ddmr run` does not start when another
+  /// robot on the domain has this robot_id; true (warn): it starts and warns loudly.
+  bool warn_on_duplicate_robot_id = false;
 };
 
 struct Scenario {

@@ -35,6 +35,12 @@ class DdsTelemetry final : public runtime::TelemetrySink {
                         rt::SpscQueue<runtime::OperatorCommand>* commands = nullptr);
   ~DdsTelemetry() override;
 
+  /// Whether another participant on the domain publishes robot states or events keyed with
+  /// this robot id (a second robot configured with the same id). Listens until discovery
+  /// settles: `settle_ms` without a new matched writer, at most `max_wait_ms`. Call before
+  /// the run. Not real-time safe.
+  [[nodiscard]] bool robot_id_taken(int settle_ms = 1000, int max_wait_ms = 4000);
+
   void on_state(const runtime::StateSample& sample, double progress) override;
   void on_loop_stats(const runtime::LoopReport& report) override;
   void on_event(runtime::EventKind kind, const std::string& text) override;

@@ -19,6 +19,9 @@ namespace ddmr::telemetry {
 [[nodiscard]] RunState to_wire(runtime::RunState s) noexcept;
 /// StateSample::run_state holds a runtime::RunState; a value outside it is sent as fault.
 [[nodiscard]] RunState run_state_to_wire(std::uint8_t run_state) noexcept;
+/// A sample's state on the wire: its run state, but stopped for the final sample of a run
+/// stopped on request (runtime has no such state: such a run ends done).
+[[nodiscard]] RunState run_state_to_wire(const runtime::StateSample& s) noexcept;
 [[nodiscard]] LinkHealth to_wire(hal::LinkHealth h) noexcept;
 [[nodiscard]] EventKind to_wire(runtime::EventKind k) noexcept;
 [[nodiscard]] LinkState to_wire(hal::LinkState s) noexcept;

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Deployment (docs/telemetry.md, "Transports and domain"): the loopback profile
+# (config/dds/loopback.xml) is discovered by a peer restricted to 127.0.0.1, which a robot on
+# the default transports is not (on a host with an external address), and all its traffic
+# stays on 127.0.0.1 (a packet capture); the state stream ends with the run's final state
+# (done, stopped); a second `ddmr run` with a robot id already on the domain refuses to start
+# (exit 2), or with telemetry.duplicate_robot_id: warn starts and warns.
+# Usage: deployment_test.sh DDMR SOURCE_DIR
+set -uo pipefail
+ddmr=$1
+src=$2
+domain=$((30 + $$ % 90))
+source "$src/tests/support/shell_test.sh"
+echo "domain $domain"
+lo=$src/config/dds/loopback.xml
+cfg() {  # cfg ROBOT_ID SLOW(0|1) EXTRA_TELEMETRY_LINES > FILE
+  local slow=""
+  [ "$2" = 1 ] && slow='s/^  kind: limited$/  kind: limited\n  v_max_m_s: 0.05/'
+  sed -e "${slow:-s/^\$//}" \
+      -e "s|^run:$|telemetry:\n  domain_id: $domain\n  robot_id: $1$3\nrun:|" "$src/tests/data/short-run.yaml"
+}
+
+# 1. Loopback only: a localhost-only peer (ddmr monitor on the same profile) reads the
+#    robot; every packet is 127.0.0.1 to 127.0.0.1.
+cfg lo1 0 "\n  profile_file: $lo" >"$work/lo.yaml"
+grep -q "profile_file: $lo" "$work/lo.yaml" || fail "tests/data/short-run.yaml changed shape"
+command -v tcpdump >/dev/null || fail "tcpdump is missing (scripts/install-deps installs it)"
+tcpdump -Z root -i any --immediate-mode -U -w "$work/lo.pcap" udp >"$work/tcpdump.log" 2>&1 & cap=$!
+bg_pids+=($cap)
+wait_until 20 grep -q "listening on" "$work/tcpdump.log" || fail "tcpdump did not start"
+"$ddmr" monitor --domain $domain --profile "$lo" --robot lo1 --timeout 30 >"$work/lo_mon.txt" 2>&1 & mon=$!
+bg_pids+=($mon)
+"$ddmr" run --config "$work/lo.yaml" --quiet >"$work/lo.log" 2>"$work/lo.err" || fail "the loopback run failed"
+wait_until 30 grep -q "state=done" "$work/lo_mon.txt" || fail "the monitor never saw state=done: $(tail -3 "$work/lo_mon.txt")"
+kill -INT $mon; wait $mon
+kill -INT $cap; wait $cap
+n=$(grep -c "^state robot=lo1 " "$work/lo_mon.txt")
+[ "$n" -ge 100 ] || fail "a localhost-only peer got only $n samples of the loopback robot"
+[ "$(grep '^state ' "$work/lo_mon.txt" | tail -1 | sed -E 's/.* state=//')" = done ] ||
+  fail "the last state sample is not the final state: $(grep '^state ' "$work/lo_mon.txt" | tail -1)"
+tcpdump -nn -r "$work/lo.pcap" 2>/dev/null | grep -o "IP [0-9.]* > [0-9.]*" |
+  sed -E 's/\.[0-9]+( |$)/\1/g' | sort | uniq -c >"$work/addresses.txt"
+grep -q " IP 127.0.0.1 > 127.0.0.1$" "$work/addresses.txt" || fail "no loopback traffic captured"
+grep -v " IP 127.0.0.1 > 127.0.0.1$" "$work/addresses.txt" &&
+  fail "the loopback profile sent to other addresses: $(cat "$work/addresses.txt")"
+echo "ok: a localhost-only peer read $n samples ending with state=done; all traffic: $(cat "$work/addresses.txt")"
+
+# 2. The default transports advertise the external address only: a localhost-only peer
+#    never discovers such a robot (only meaningful with an external address).
+if ip -4 -o addr show scope global 2>/dev/null | grep -q inet; then
+  cfg def1 1 "" >"$work/def.yaml"
+  "$ddmr" run --config "$work/def.yaml" --quiet >"$work/def.log" 2>&1 & run=$!; bg_pids+=($run)
+  "$ddmr" monitor --domain $domain --profile "$lo" --robot def1 --count 1 --timeout 8 \
+    >"$work/def_mon.txt" 2>&1 && fail "a localhost-only peer discovered a robot on the default transports"
+  grep -q "(0 writers matched)" "$work/def_mon.txt" || fail "def: $(cat "$work/def_mon.txt")"
+  kill -INT $run; wait $run
+  echo "ok: on the default transports a localhost-only peer matched nothing (the gap the profile closes)"
+fi
+
+# 3. Duplicate robot id; the final state of a stopped run.
+cfg dup 1 "" >"$work/dup.yaml"
+cfg dup 1 "\n  duplicate_robot_id: warn" >"$work/dupwarn.yaml"
+"$ddmr" monitor --domain $domain --robot dup --timeout 60 >"$work/dup_mon.txt" 2>&1 & mon=$!; bg_pids+=($mon)
+"$ddmr" run --config "$work/dup.yaml" --quiet --csv "$work/dup.csv" >"$work/dup.log" 2>"$work/dup.err" & run=$!
+bg_pids+=($run)
+wait_until 60 rows_at_least "$work/dup.csv" 50 || fail "the first robot did not start"
+"$ddmr" run --config "$work/dup.yaml" --quiet >"$work/dup2.log" 2>"$work/dup2.err"; rc=$?
+[ $rc -eq 2 ] || fail "a second robot with the same id exited $rc, expected 2"
+grep -q "^ddmr run: error: robot id 'dup' is already on DDS domain $domain: another robot publishes it" \
+  "$work/dup2.err" || fail "dup2: $(cat "$work/dup2.err")"
+grep -q "tracking started\|^result" "$work/dup2.log" && fail "the second robot ran"
+"$ddmr" run --config "$work/dupwarn.yaml" --quiet --csv "$work/dup3.csv" >"$work/dup3.log" 2>"$work/dup3.err" & run3=$!
+bg_pids+=($run3)
+wait_until 30 grep -q "^ddmr run: WARNING: robot id 'dup' is already on DDS domain $domain" "$work/dup3.err" ||
+  fail "no warning: $(cat "$work/dup3.err")"
+wait_until 60 rows_at_least "$work/dup3.csv" 20 || fail "the warned robot did not start"
+kill -INT $run3; wait $run3
+kill -INT $run; wait $run
+wait_until 30 grep -q "state=stopped" "$work/dup_mon.txt" || fail "the monitor never saw state=stopped"
+kill -INT $mon; wait $mon
+echo "ok: a second robot 'dup' refused: $(cat "$work/dup2.err"); with warn it ran; the stopped run's last state: stopped"
+echo "1 passed, 0 failed"
