@@ -310,6 +310,15 @@ TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
             std::string::npos);
 }
 
+TEST(ScenarioLoader, DuplicateRobotIdRefusesByDefault) {
+  EXPECT_FALSE(parse_scenario(kMinimal, "t.yaml").telemetry.warn_on_duplicate_robot_id);
+  EXPECT_TRUE(parse_scenario(kMinimal + "telemetry:\n  duplicate_robot_id: warn\n", "t.yaml")
+                  .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_NE(error_of(kMinimal + "telemetry:\n  duplicate_robot_id: ignore\n")
+                .find("telemetry.duplicate_robot_id"),
+            std::string::npos);
+}
+
 TEST(ScenarioLoader, TelemetrySecurityNeedsAKeystoreAndAValidEnclave) {
   const scenario::Scenario s =
       parse_scenario(kMinimal + "telemetry:\n  security:\n    keystore: keys\n    enclave: pi-1\n",
