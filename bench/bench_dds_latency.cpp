@@ -2,8 +2,12 @@
 // 1 kHz: ddmr's path (DdsTelemetry::on_state filling and writing RobotState with its QoS)
 // against the floor, a bare Fast DDS writer of the same type with default QoS. The
 // subscriber is a plain reader with a listener, as `ddmr monitor` reads. Both ends stamp
-// with CLOCK_MONOTONIC (same machine).
+// with CLOCK_MONOTONIC (same machine). With --keystore (docs/security.md) both ends are
+// secured: the publishers with enclave "robot", the subscriber with "monitor". Also the
+// discovery time: from the bare publisher's participant creation to its writer matching the
+// subscriber (which has been up for 2 s).
 // Usage: bench_dds_latency --profile FILE.xml --label NAME [--samples N] [--json FILE]
+//                          [--keystore DIR]
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -102,7 +107,18 @@ int main(int argc, char** argv) {
   app.add_option("--label", label);
   app.add_option("--samples", samples);
   app.add_option("--json", json);
+  std::string keystore;
+  app.add_option("--keystore", keystore, "Secure both ends with this keystore's enclaves "
+                                         "'robot' (publishers) and 'monitor' (subscriber)");
   CLI11_PARSE(app, argc, argv);
+  ddmr::telemetry::DdsConfig sub_config = config;
+  if (!keystore.empty()) {
+    config.keystore = sub_config.keystore = keystore;
+    config.enclave = "robot";
+    sub_config.enclave = "monitor";
+  }
+  const std::string discovery_file = "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-disc";
+  double discovery_ms = -1.0;
 
   std::vector<std::string> objects;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -112,7 +128,7 @@ int main(int argc, char** argv) {
         "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-" + std::to_string(mode);
     const pid_t child = fork();
     if (child == 0) {
-      _exit(subscriber(config, samples, file));
+      _exit(subscriber(sub_config, samples, file));
     }
     std::this_thread::sleep_for(std::chrono::seconds(2));  // discovery
     // The publisher is a process of its own too: Fast DDS's singletons do not survive a fork
@@ -125,6 +141,7 @@ int main(int argc, char** argv) {
       if (mode == 0) {
         ours = std::make_unique<ddmr::telemetry::DdsTelemetry>(config);
       } else {
+        const std::int64_t t0 = ddmr::rt::monotonic_ns();
         bare_p = std::make_unique<ddmr::telemetry::DdsParticipant>(config, "bench bare");
         TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
         type.register_type(bare_p->get());
@@ -134,6 +151,13 @@ int main(int argc, char** argv) {
         DataWriterQos q = DATAWRITER_QOS_DEFAULT;
         q.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
         bare = pub->create_datawriter(topic, q);
+        PublicationMatchedStatus matched;
+        while (bare->get_publication_matched_status(matched) == ReturnCode_t::RETCODE_OK &&
+               matched.current_count == 0 && ddmr::rt::monotonic_ns() - t0 < 20'000'000'000) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        std::ofstream(discovery_file) << static_cast<double>(ddmr::rt::monotonic_ns() - t0) / 1e6
+                                      << '\n';
       }
       std::this_thread::sleep_for(std::chrono::seconds(1));  // matching
       ddmr::runtime::StateSample s;
@@ -171,7 +195,16 @@ int main(int argc, char** argv) {
         ddmr::bench::stats_of(label + (mode == 0 ? ": ddmr publisher" : ": bare Fast DDS"), v);
     ddmr::bench::print_row(st);
     objects.push_back(ddmr::bench::json_of(st, "us"));
+    if (mode == 1) {
+      std::ifstream(discovery_file) >> discovery_ms;
+      std::remove(discovery_file.c_str());
+    }
   }
+  // One sample: a time, not a distribution (scripts/bench repeats the program for more).
+  std::printf("%s: discovery, participant created -> writer matched: %.1f ms\n", label.c_str(),
+              discovery_ms);
+  objects.push_back(ddmr::bench::json_of(
+      ddmr::bench::stats_of(label + ": discovery", {discovery_ms}), "ms"));
   ddmr::bench::write_json(json, objects);
   return 0;
 }
