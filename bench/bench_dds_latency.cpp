@@ -108,8 +108,9 @@ int main(int argc, char** argv) {
   app.add_option("--samples", samples);
   app.add_option("--json", json);
   std::string keystore;
-  app.add_option("--keystore", keystore, "Secure both ends with this keystore's enclaves "
-                                         "'robot' (publishers) and 'monitor' (subscriber)");
+  app.add_option("--keystore", keystore,
+                 "Secure both ends with this keystore's enclaves "
+                 "'robot' (publishers) and 'monitor' (subscriber)");
   CLI11_PARSE(app, argc, argv);
   ddmr::telemetry::DdsConfig sub_config = config;
   if (!keystore.empty()) {
@@ -119,6 +120,7 @@ int main(int argc, char** argv) {
   }
   const std::string discovery_file = "/tmp/ddmr-bench-dds-" + std::to_string(getpid()) + "-disc";
   double discovery_ms = -1.0;
+  double create_ms = -1.0;
 
   std::vector<std::string> objects;
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -141,8 +143,11 @@ int main(int argc, char** argv) {
       if (mode == 0) {
         ours = std::make_unique<ddmr::telemetry::DdsTelemetry>(config);
       } else {
-        const std::int64_t t0 = ddmr::rt::monotonic_ns();
+        const std::int64_t t_start = ddmr::rt::monotonic_ns();
         bare_p = std::make_unique<ddmr::telemetry::DdsParticipant>(config, "bench bare");
+        // Secured, creating the participant includes the fail-closed checks of the enclave
+        // (openssl runs): timed apart from discovery.
+        const std::int64_t t0 = ddmr::rt::monotonic_ns();
         TypeSupport type(new ddmr::telemetry::RobotStatePubSubType());
         type.register_type(bare_p->get());
         Topic* topic = bare_p->get()->create_topic(ddmr::telemetry::kStateTopic,
@@ -157,7 +162,7 @@ int main(int argc, char** argv) {
           std::this_thread::sleep_for(std::chrono::milliseconds(1));
         }
         std::ofstream(discovery_file) << static_cast<double>(ddmr::rt::monotonic_ns() - t0) / 1e6
-                                      << '\n';
+                                      << ' ' << static_cast<double>(t0 - t_start) / 1e6 << '\n';
       }
       std::this_thread::sleep_for(std::chrono::seconds(1));  // matching
       ddmr::runtime::StateSample s;
@@ -196,15 +201,18 @@ int main(int argc, char** argv) {
     ddmr::bench::print_row(st);
     objects.push_back(ddmr::bench::json_of(st, "us"));
     if (mode == 1) {
-      std::ifstream(discovery_file) >> discovery_ms;
+      std::ifstream(discovery_file) >> discovery_ms >> create_ms;
       std::remove(discovery_file.c_str());
     }
   }
   // One sample: a time, not a distribution (scripts/bench repeats the program for more).
-  std::printf("%s: discovery, participant created -> writer matched: %.1f ms\n", label.c_str(),
-              discovery_ms);
+  std::printf(
+      "%s: discovery, participant created -> writer matched: %.1f ms (creating it: %.1f ms)\n",
+      label.c_str(), discovery_ms, create_ms);
+  objects.push_back(
+      ddmr::bench::json_of(ddmr::bench::stats_of(label + ": discovery", {discovery_ms}), "ms"));
   objects.push_back(ddmr::bench::json_of(
-      ddmr::bench::stats_of(label + ": discovery", {discovery_ms}), "ms"));
+      ddmr::bench::stats_of(label + ": participant creation", {create_ms}), "ms"));
   ddmr::bench::write_json(json, objects);
   return 0;
 }

@@ -78,6 +78,8 @@ TEST(TopicGrants, EachRoleAsDocumented) {
   EXPECT_FALSE(has(robot.publish, commands));
   EXPECT_TRUE(has(robot.subscribe, commands));
   EXPECT_TRUE(has(robot.subscribe, "ddmr/robot_state"));  // to see a duplicate robot id
+  EXPECT_TRUE(has(robot.subscribe, "ddmr/events"));
+  EXPECT_EQ(robot.subscribe.size(), 3u);
   for (const auto& t : kTopics) {
     const bool telemetry = t.family != TopicFamily::kOperator;
     EXPECT_EQ(has(robot.publish, t.name), telemetry) << t.name;

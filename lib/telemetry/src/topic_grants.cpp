@@ -11,7 +11,7 @@ security::TopicGrants topic_grants(security::Role role) {
     switch (role) {
       case security::Role::kRobot:
         (telemetry ? g.publish : g.subscribe).emplace_back(t.name);
-        if (t.id == TopicId::kRobotState) {
+        if (t.id == TopicId::kRobotState || t.id == TopicId::kEvents) {
           g.subscribe.emplace_back(t.name);
         }
         break;

@@ -15,7 +15,7 @@
 namespace ddmr::security {
 
 /// What an enclave may do (its permissions.xml): a robot publishes its topics and reads
-/// the commands (and the robot states, to see a duplicate id); a monitor reads only; an
+/// the commands (and the robot states and events, to see a duplicate id); a monitor reads only; an
 /// operator reads and commands.
 enum class Role { kRobot, kMonitor, kOperator };
 
