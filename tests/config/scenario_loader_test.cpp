@@ -311,8 +311,14 @@ TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
 }
 
 TEST(ScenarioLoader, DuplicateRobotIdRefusesByDefault) {
-  EXPECT_FALSE(parse_scenario(kMinimal, "t.yaml").telemetry.warn_on_duplicate_robot_id);
-  EXPECT_TRUE(parse_scenario(kMinimal + "telemetry:\n  duplicate_robot_id: warn\n", "t.yaml")
+  // Refused when the robot is named; the default id only warns (every unnamed run shares it).
+  EXPECT_FALSE(parse_scenario(kMinimal + "telemetry:\n  robot_id: pi\n", "t.yaml")
+                   .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_TRUE(parse_scenario(kMinimal, "t.yaml").telemetry.warn_on_duplicate_robot_id);
+  EXPECT_FALSE(parse_scenario(kMinimal + "telemetry:\n  duplicate_robot_id: refuse\n", "t.yaml")
+                   .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_TRUE(parse_scenario(kMinimal + "telemetry:\n  robot_id: pi\n  duplicate_robot_id: warn\n",
+                             "t.yaml")
                   .telemetry.warn_on_duplicate_robot_id);
   EXPECT_NE(error_of(kMinimal + "telemetry:\n  duplicate_robot_id: ignore\n")
                 .find("telemetry.duplicate_robot_id"),

@@ -420,7 +420,8 @@ void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::st
   }
   c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
   c.warn_on_duplicate_robot_id =
-      r.choice("duplicate_robot_id", std::string("refuse"), {"refuse", "warn"}) == "warn";
+      r.choice("duplicate_robot_id", std::string(r.has("robot_id") ? "refuse" : "warn"),
+               {"refuse", "warn"}) == "warn";
   if (r.has("security")) {
     YamlMapReader s = r.map("security", false);
     c.keystore = read_string(s, "keystore", "");

@@ -108,7 +108,9 @@ struct TelemetryConfig {
   std::string keystore;
   std::string enclave;
   /// `telemetry.duplicate_robot_id`: false (refuse): `ddmr run` does not start when another
-  /// robot on the domain has this robot_id; true (warn): it starts and warns loudly.
+  /// robot on the domain has this robot_id; true (warn): it starts and warns loudly. Its
+  /// default is refuse when `robot_id` is written, warn when it is left at "ddmr" (the id
+  /// every unconfigured robot and test run shares).
   bool warn_on_duplicate_robot_id = false;
 };
 
