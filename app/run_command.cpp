@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/run_session.hpp"
@@ -103,6 +104,7 @@ int run(RunCliOptions opt) {
 
   std::unique_ptr<telemetry::DdsTelemetry> dds;
   rt::SpscQueue<runtime::OperatorCommand> operator_commands(64);  // DDS -> control thread
+  std::jthread duplicate_watch;  // joined before `dds` goes: declared after it
   int state_every_n = 1;
   if (scenario.telemetry.dds && !opt.no_dds) {
     telemetry::DdsConfig dc;
@@ -122,19 +124,26 @@ int run(RunCliOptions opt) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;
     }
-    if (dds->robot_id_taken()) {
-      // Two robots with one id: their states, events and commands would mix.
-      if (!scenario.telemetry.warn_on_duplicate_robot_id) {
+    // Two robots with one id: their states, events and commands would mix. Refused: the
+    // run waits for the answer; warned: the answer comes during the run, which starts at once.
+    if (!scenario.telemetry.warn_on_duplicate_robot_id) {
+      if (dds->robot_id_taken()) {
         std::cerr << "ddmr run: error: robot id '" << dc.robot_id << "' is already on DDS domain "
                   << dc.domain_id
                   << ": another robot publishes it; give this one its own telemetry.robot_id "
                      "(or set telemetry.duplicate_robot_id: warn)\n";
         return kExitConfig;
       }
-      std::cerr << "ddmr run: WARNING: robot id '" << dc.robot_id << "' is already on DDS domain "
-                << dc.domain_id
-                << ": another robot publishes it; monitors will mix the two and both will obey "
-                   "ddmr ctl commands for it\n";
+    } else {
+      duplicate_watch = std::jthread([d = dds.get(), dc] {
+        if (d->robot_id_taken()) {
+          std::fprintf(stderr,
+                       "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
+                       "robot publishes it; monitors will mix the two and both will obey ddmr "
+                       "ctl commands for it\n",
+                       dc.robot_id.c_str(), dc.domain_id);
+        }
+      });
     }
     const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
     state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
