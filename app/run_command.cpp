@@ -136,7 +136,7 @@ int run(RunCliOptions opt) {
       }
     } else {
       duplicate_watch = std::jthread([d = dds.get(), dc] {
-        if (d->robot_id_taken()) {
+        if (d->robot_id_taken(3000, 10000)) {  // beside the run: no hurry, a longer look
           std::fprintf(stderr,
                        "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
                        "robot publishes it; monitors will mix the two and both will obey ddmr "

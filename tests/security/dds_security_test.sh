@@ -56,7 +56,9 @@ grep -q "enclave: robot1" "$work/secured.yaml" || fail "tests/data/short-run.yam
 
 # capture FILE: tcpdump on every interface (loopback and multicast), until stop_capture.
 capture() {
-  tcpdump -Z root -i any --immediate-mode -U -w "$1" udp >"$1.log" 2>&1 & cap=$!; bg_pids+=($cap)
+  # Only this domain's ports (RTPS: 7400 + 250 domain + 0..249): other tests run beside it.
+  tcpdump -Z root -i any --immediate-mode -U -w "$1" udp portrange \
+    "$((7400 + 250 * domain))-$((7400 + 250 * domain + 249))" >"$1.log" 2>&1 & cap=$!; bg_pids+=($cap)
   wait_until 20 grep -q "listening on" "$1.log" || fail "tcpdump did not start: $(cat "$1.log")"
 }
 stop_capture() { kill -INT $cap; wait $cap 2>/dev/null; }
