@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/run_session.hpp"
@@ -121,6 +122,8 @@ int run(RunCliOptions opt) {
   std::signal(SIGPIPE, SIG_IGN);
 
   std::unique_ptr<telemetry::DdsTelemetry> dds;
+  rt::SpscQueue<runtime::OperatorCommand> operator_commands(64);  // DDS -> control thread
+  std::jthread duplicate_watch;  // joined before `dds` goes: declared after it
   int state_every_n = 1;
   if (scenario.telemetry.dds && !opt.no_dds) {
     telemetry::DdsConfig dc;
@@ -128,17 +131,45 @@ int run(RunCliOptions opt) {
     dc.robot_id = scenario.telemetry.robot_id;
     dc.profile_file = scenario.telemetry.profile_file;
     dc.ros2_compat = scenario.telemetry.ros2_compat;
+    dc.keystore = scenario.telemetry.keystore;
+    dc.enclave = scenario.telemetry.enclave;
     try {
-      dds = std::make_unique<telemetry::DdsTelemetry>(dc);
+      dds = std::make_unique<telemetry::DdsTelemetry>(dc, &operator_commands);
+    } catch (const telemetry::DdsSecurityError& e) {
+      // Fail closed: never plain DDS when security is configured.
+      std::cerr << "ddmr run: error: DDS Security: " << e.what() << "\n";
+      return kExitConfig;
     } catch (const telemetry::DdsError& e) {
       std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
       return kExitRuntime;
+    }
+    // Two robots with one id: their states, events and commands would mix. Refused: the
+    // run waits for the answer; warned: the answer comes during the run, which starts at once.
+    if (!scenario.telemetry.warn_on_duplicate_robot_id) {
+      if (dds->robot_id_taken()) {
+        std::cerr << "ddmr run: error: robot id '" << dc.robot_id << "' is already on DDS domain "
+                  << dc.domain_id
+                  << ": another robot publishes it; give this one its own telemetry.robot_id "
+                     "(or set telemetry.duplicate_robot_id: warn)\n";
+        return kExitConfig;
+      }
+    } else {
+      duplicate_watch = std::jthread([d = dds.get(), dc] {
+        if (d->robot_id_taken(3000, 10000)) {  // beside the run: no hurry, a longer look
+          std::fprintf(stderr,
+                       "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
+                       "robot publishes it; monitors will mix the two and both will obey ddmr "
+                       "ctl commands for it\n",
+                       dc.robot_id.c_str(), dc.domain_id);
+        }
+      });
     }
     const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
     state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
   }
   runtime::RunOptions ro;
   ro.sink = dds.get();
+  ro.operator_commands = dds ? &operator_commands : nullptr;
   ro.state_every_n = state_every_n;
   ro.csv_path = opt.csv_path;
   ro.require_rt = opt.require_rt;
@@ -201,6 +232,12 @@ int run(RunCliOptions opt) {
     }
     std::fprintf(out_file, "result                fault: %s\n", runtime::describe(out.fault));
     return finish_run(opt, kExitRuntime);
+  }
+  if (out.stopped_by_operator) {
+    std::fprintf(stderr,
+                 "ddmr run: stopped by an operator (ddmr ctl stop) before the end of the "
+                 "trajectory\n");
+    return finish_run(opt, kExitOperatorStop);
   }
   if (out.stopped_by_request) {
     const int sig = g_signal.load();

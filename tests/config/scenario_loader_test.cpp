@@ -357,5 +357,51 @@ TEST(ScenarioLoader, RobotIdFitsTheDdsKeyAndTheMonitorsOutput) {
             "'_' and '.' are allowed");
 }
 
+TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.operator_heartbeat_s, 0.0);
+  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n", "t.yaml")
+                .run.operator_heartbeat_s,
+            0.5);
+  const std::string e = error_of(kMinimal + "run:\n  operator_heartbeat_s: 61\n");
+  EXPECT_EQ(e.rfind("test.yaml:7:25: run.operator_heartbeat_s: value 61 is out of range", 0), 0u)
+      << e;
+  EXPECT_NE(error_of(kMinimal + "run:\n  operator_heartbeat_s: -1\n").find("out of range"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, DuplicateRobotIdRefusesByDefault) {
+  // Refused when the robot is named; the default id only warns (every unnamed run shares it).
+  EXPECT_FALSE(parse_scenario(kMinimal + "telemetry:\n  robot_id: pi\n", "t.yaml")
+                   .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_TRUE(parse_scenario(kMinimal, "t.yaml").telemetry.warn_on_duplicate_robot_id);
+  EXPECT_FALSE(parse_scenario(kMinimal + "telemetry:\n  duplicate_robot_id: refuse\n", "t.yaml")
+                   .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_TRUE(parse_scenario(kMinimal + "telemetry:\n  robot_id: pi\n  duplicate_robot_id: warn\n",
+                             "t.yaml")
+                  .telemetry.warn_on_duplicate_robot_id);
+  EXPECT_NE(error_of(kMinimal + "telemetry:\n  duplicate_robot_id: ignore\n")
+                .find("telemetry.duplicate_robot_id"),
+            std::string::npos);
+}
+
+TEST(ScenarioLoader, TelemetrySecurityNeedsAKeystoreAndAValidEnclave) {
+  const scenario::Scenario s =
+      parse_scenario(kMinimal + "telemetry:\n  security:\n    keystore: keys\n    enclave: pi-1\n",
+                     "/etc/ddmr/robot.yaml");
+  EXPECT_EQ(s.telemetry.keystore, "/etc/ddmr/keys");  // relative to the config file
+  EXPECT_EQ(s.telemetry.enclave, "pi-1");
+  EXPECT_TRUE(parse_scenario(kMinimal, "t.yaml").telemetry.keystore.empty());
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  security:\n    enclave: pi\n"),
+            "test.yaml:8:5: telemetry.security.keystore: required: the keystore made by `ddmr "
+            "keys create`");
+  const std::string e =
+      error_of(kMinimal + "telemetry:\n  security:\n    keystore: k\n    enclave: a/b\n");
+  EXPECT_EQ(e.rfind("test.yaml:9:14: telemetry.security.enclave: enclave name 'a/b'", 0), 0u) << e;
+  EXPECT_NE(error_of(kMinimal + "telemetry:\n  security:\n    keystore: k\n    enclave: pi\n" +
+                     "    extra: 1\n")
+                .find("security.extra"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace ddmr::config

@@ -22,7 +22,9 @@ TEST(WireEnums, RunStateKeepsOrderAndWords) {
                                              {R::kTracking, "tracking"},
                                              {R::kHolding, "holding"},
                                              {R::kDone, "done"},
-                                             {R::kFault, "fault"}};
+                                             {R::kFault, "fault"},
+                                             {R::kPaused, "paused"},
+                                             {R::kEStopped, "e-stopped"}};
   for (const auto& [s, word] : cases) {
     EXPECT_EQ(static_cast<unsigned>(to_wire(s)), static_cast<unsigned>(s));
     EXPECT_STREQ(to_string(to_wire(s)), word);
@@ -30,8 +32,21 @@ TEST(WireEnums, RunStateKeepsOrderAndWords) {
   }
 }
 
+TEST(WireEnums, TheFinalSampleOfAStoppedRunReadsStopped) {
+  runtime::StateSample s;
+  s.run_state = static_cast<std::uint8_t>(runtime::RunState::kDone);
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_DONE);
+  s.final = true;
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_DONE);  // completed
+  s.stop_requested = true;
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_STOPPED);
+  EXPECT_STREQ(to_string(RUN_STATE_STOPPED), "stopped");
+  s.run_state = static_cast<std::uint8_t>(runtime::RunState::kFault);
+  EXPECT_EQ(run_state_to_wire(s), RUN_STATE_FAULT);  // a fault stays a fault
+}
+
 TEST(WireEnums, EventKindWordsAreRuntimes) {
-  for (unsigned k = 0; k <= 8; ++k) {
+  for (unsigned k = 0; k <= 11; ++k) {
     const auto kind = static_cast<runtime::EventKind>(k);
     EXPECT_EQ(static_cast<unsigned>(to_wire(kind)), k);
     EXPECT_STREQ(to_string(to_wire(kind)), runtime::to_string(kind)) << k;
@@ -52,9 +67,9 @@ TEST(WireEnums, LinkWordsAreHals) {
 }
 
 TEST(WireEnums, UnknownValuesReadAsQuestionMark) {
-  EXPECT_STREQ(to_string(static_cast<RunState>(5)), "?");
+  EXPECT_STREQ(to_string(static_cast<RunState>(8)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkHealth>(3)), "?");
-  EXPECT_STREQ(to_string(static_cast<EventKind>(9)), "?");
+  EXPECT_STREQ(to_string(static_cast<EventKind>(12)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkState>(4)), "?");
 }
 

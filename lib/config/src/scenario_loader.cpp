@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "ddmr/control/controller_registry.hpp"
+#include "ddmr/security/keystore.hpp"
 #include "yaml_map_reader.hpp"
 
 namespace ddmr::config {
@@ -357,6 +358,7 @@ void read_run(YamlMapReader r, scenario::RunConfig& c) {
   c.status_period_s = r.number("status_period_s", c.status_period_s, {0.05, 3600.0});
   c.telemetry_queue = static_cast<std::size_t>(
       r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
+  c.operator_heartbeat_s = r.number("operator_heartbeat_s", c.operator_heartbeat_s, {0.0, 60.0});
   r.finish();
 }
 
@@ -453,6 +455,30 @@ void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::st
     }
   }
   c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
+  c.warn_on_duplicate_robot_id =
+      r.choice("duplicate_robot_id", std::string(r.has("robot_id") ? "refuse" : "warn"),
+               {"refuse", "warn"}) == "warn";
+  if (r.has("security")) {
+    YamlMapReader s = r.map("security", false);
+    c.keystore = read_string(s, "keystore", "");
+    if (c.keystore.empty()) {
+      s.fail(r.node("security", false), s.key_path("keystore"),
+             "required: the keystore made by `ddmr keys create`");
+    }
+    if (c.keystore[0] != '/') {
+      const auto slash = source.rfind('/');
+      if (slash != std::string::npos) {
+        c.keystore = source.substr(0, slash + 1) + c.keystore;
+      }
+    }
+    c.enclave = read_string(s, "enclave", "");
+    try {
+      security::check_enclave_name(c.enclave);
+    } catch (const std::invalid_argument& e) {
+      s.fail(s.node("enclave", true), s.key_path("enclave"), e.what());
+    }
+    s.finish();
+  }
   r.finish();
 }
 

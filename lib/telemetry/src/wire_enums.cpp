@@ -14,12 +14,24 @@ RunState to_wire(runtime::RunState s) noexcept {
       return RUN_STATE_DONE;
     case runtime::RunState::kFault:
       return RUN_STATE_FAULT;
+    case runtime::RunState::kPaused:
+      return RUN_STATE_PAUSED;
+    case runtime::RunState::kEStopped:
+      return RUN_STATE_ESTOPPED;
   }
   return RUN_STATE_FAULT;
 }
 
 RunState run_state_to_wire(std::uint8_t run_state) noexcept {
   return to_wire(static_cast<runtime::RunState>(run_state));
+}
+
+RunState run_state_to_wire(const runtime::StateSample& s) noexcept {
+  if (s.final && s.stop_requested &&
+      s.run_state == static_cast<std::uint8_t>(runtime::RunState::kDone)) {
+    return RUN_STATE_STOPPED;
+  }
+  return run_state_to_wire(s.run_state);
 }
 
 LinkHealth to_wire(hal::LinkHealth h) noexcept {
@@ -54,6 +66,12 @@ EventKind to_wire(runtime::EventKind k) noexcept {
       return EVENT_KIND_BOARD;
     case runtime::EventKind::kLinkError:
       return EVENT_KIND_LINK_ERROR;
+    case runtime::EventKind::kCommand:
+      return EVENT_KIND_COMMAND;
+    case runtime::EventKind::kCommandRefused:
+      return EVENT_KIND_COMMAND_REFUSED;
+    case runtime::EventKind::kDeadman:
+      return EVENT_KIND_DEADMAN;
   }
   return EVENT_KIND_FAULT;
 }
@@ -84,6 +102,12 @@ const char* to_string(RunState s) noexcept {
       return "done";
     case RUN_STATE_FAULT:
       return "fault";
+    case RUN_STATE_PAUSED:
+      return "paused";
+    case RUN_STATE_ESTOPPED:
+      return "e-stopped";
+    case RUN_STATE_STOPPED:
+      return "stopped";
   }
   return "?";
 }
@@ -120,6 +144,12 @@ const char* to_string(EventKind k) noexcept {
       return "board";
     case EVENT_KIND_LINK_ERROR:
       return "link error";
+    case EVENT_KIND_COMMAND:
+      return "command";
+    case EVENT_KIND_COMMAND_REFUSED:
+      return "command refused";
+    case EVENT_KIND_DEADMAN:
+      return "deadman";
   }
   return "?";
 }

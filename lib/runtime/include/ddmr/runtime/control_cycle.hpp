@@ -15,6 +15,8 @@
 #include "ddmr/rt/latency_histogram.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
+#include "ddmr/runtime/operator_command.hpp"
+#include "ddmr/runtime/operator_gate.hpp"
 #include "ddmr/runtime/run_state.hpp"
 #include "ddmr/runtime/sensor_sample.hpp"
 #include "ddmr/runtime/state_sample.hpp"
@@ -44,6 +46,11 @@ struct ControlCycleConfig {
   /// sensor-released cycle removes and the timer cycle adds up to a period of. Recorded by
   /// the control thread only (real-time safe).
   rt::LatencyHistogram* frame_age = nullptr;
+  /// Operator commands from the DDS side (null: none) and the answers back to the telemetry
+  /// thread (null: not reported); the deadman's timeout (run.operator_heartbeat_s, 0: off).
+  rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
+  rt::SpscQueue<CommandOutcome>* operator_outcomes = nullptr;
+  std::int64_t operator_heartbeat_ns = 0;
 };
 
 class ControlCycle {
@@ -62,6 +69,11 @@ class ControlCycle {
   [[nodiscard]] RunState state() const noexcept { return state_.load(std::memory_order_acquire); }
   [[nodiscard]] Fault fault() const noexcept { return fault_.load(std::memory_order_acquire); }
   [[nodiscard]] bool stopped_by_request() const noexcept { return stopped_by_request_; }
+  /// The run ended on an operator's stop command (stopped_by_request() is then true too).
+  [[nodiscard]] bool stopped_by_operator() const noexcept { return gate_.stop_requested(); }
+  [[nodiscard]] OperatorMode operator_mode() const noexcept {
+    return operator_mode_.load(std::memory_order_relaxed);
+  }
   /// Seconds along the trajectory at the last period.
   [[nodiscard]] double trajectory_time_s() const noexcept {
     return t_s_.load(std::memory_order_relaxed);
@@ -95,6 +107,9 @@ class ControlCycle {
             std::int64_t sensor_receive_ns = 0) noexcept;
   void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
   void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
+  // control_cycle_operator.cpp
+  void take_operator_commands(const rt::CycleInfo& info) noexcept;
+  void hold_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
 
   loop::TrackingStep& tracking_;
   rt::SpscQueue<SensorSample>& sensors_;
@@ -120,6 +135,9 @@ class ControlCycle {
   std::uint32_t odometry_epoch_ = 0;
   std::atomic<double> estimate_lost_at_s_{-1.0};
   std::atomic<std::uint64_t> ramped_periods_{0};
+  OperatorGate gate_;
+  bool operator_held_ = false;  ///< the last period held for the operator
+  std::atomic<OperatorMode> operator_mode_{OperatorMode::kNormal};
 };
 
 }  // namespace ddmr::runtime

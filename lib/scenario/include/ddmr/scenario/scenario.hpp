@@ -75,6 +75,9 @@ struct RunConfig {
   double settle_s = 0.5;         ///< keep controlling at rest after the reference ends
   double status_period_s = 1.0;
   std::size_t telemetry_queue = 4096;
+  /// The deadman (docs/security.md): > 0, the robot holds (zero command) while no operator
+  /// heartbeat arrived within this long, and resumes only by command. 0: off.
+  double operator_heartbeat_s = 0.0;
 };
 
 /// The wheel board behind the HAL.
@@ -105,6 +108,15 @@ struct TelemetryConfig {
   double state_rate_hz = 50.0;  ///< robot-state topic rate, up to the loop rate
   std::string profile_file;     ///< Fast DDS XML profile, relative to the config file
   bool ros2_compat = false;
+  /// DDS Security (`telemetry.security`, docs/security.md): the keystore (relative to the
+  /// config file) and this robot's enclave in it. Empty keystore: plain DDS.
+  std::string keystore;
+  std::string enclave;
+  /// `telemetry.duplicate_robot_id`: false (refuse): `ddmr run` does not start when another
+  /// robot on the domain has this robot_id; true (warn): it starts and warns loudly. Its
+  /// default is refuse when `robot_id` is written, warn when it is left at "ddmr" (the id
+  /// every unconfigured robot and test run shares).
+  bool warn_on_duplicate_robot_id = false;
 };
 
 struct Scenario {
