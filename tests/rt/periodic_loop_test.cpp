@@ -91,6 +91,7 @@ TEST(PeriodicLoop, StopsWhenAsked) {
 TEST(PeriodicLoop, EventsReleaseCyclesAndTheWatchdogTheRest) {
   constexpr std::int64_t kPeriod = 10'000'000;
   constexpr std::int64_t kWatchdog = 15'000'000;
+  constexpr std::int64_t kMinInterval = kPeriod / 2;
   PeriodicLoop loop({kPeriod, OverrunPolicy::kSkipKeepPhase, 1000});
   WakeSignal signal;
   SpscQueue<int> events(16);
@@ -101,7 +102,7 @@ TEST(PeriodicLoop, EventsReleaseCyclesAndTheWatchdogTheRest) {
   std::atomic<bool> stop{false};
   std::thread control([&] {
     loop.run_triggered(
-        signal, kWatchdog, [&] { return events.size_approx() > 0; },
+        signal, kWatchdog, kMinInterval, [&] { return events.size_approx() > 0; },
         [&](const CycleInfo& info) {
           int e = 0;
           const bool fresh = events.pop_latest(e) > 0;
@@ -154,6 +155,9 @@ TEST(PeriodicLoop, EventsReleaseCyclesAndTheWatchdogTheRest) {
     }
     if (k > 0) {  // dt as measured: this wake-up minus the previous one
       EXPECT_EQ(c.since_last_ns, c.woke_ns - cycles[k - 1].woke_ns);
+      if (c.triggered) {
+        EXPECT_GE(c.since_last_ns, kMinInterval) << "releases at least min_interval apart";
+      }
     }
   }
   EXPECT_EQ(events_seen, (std::vector<int>{1, 2, 3, 4}));
@@ -163,13 +167,56 @@ TEST(PeriodicLoop, EventsReleaseCyclesAndTheWatchdogTheRest) {
   EXPECT_EQ(loop.wake_latency().count(), cycles.size());
 }
 
+// A burst of events (the reports a held-up host finds buffered) releases one cycle per
+// min_interval, each with the newest event: not one cycle per event microseconds apart.
+TEST(PeriodicLoop, ABurstOfEventsJoinsOneReleaseAfterTheHoldOff) {
+  constexpr std::int64_t kMinInterval = 200'000'000;  // long: the bursts below are far shorter
+  PeriodicLoop loop({2 * kMinInterval, OverrunPolicy::kSkipKeepPhase, 1000});
+  WakeSignal signal;
+  SpscQueue<int> events(16);
+  std::vector<CycleInfo> cycles;
+  std::vector<int> seen;
+  std::atomic<int> taken{0};
+  std::atomic<bool> stop{false};
+  std::thread control([&] {
+    loop.run_triggered(
+        signal, 60 * kMinInterval, kMinInterval, [&] { return events.size_approx() > 0; },
+        [&](const CycleInfo& info) {
+          int e = 0;
+          seen.push_back(events.pop_latest(e) > 0 ? e : 0);
+          cycles.push_back(info);
+          taken.store(static_cast<int>(cycles.size()), std::memory_order_release);
+          return cycles.size() < 2;
+        },
+        stop);
+  });
+  const std::int64_t started = monotonic_ns();
+  for (int burst = 0; burst < 2; ++burst) {
+    for (int e = 5 * burst + 1; e <= 5 * burst + 5; ++e) {
+      ASSERT_TRUE(events.try_push(e));
+      signal.notify(monotonic_ns());
+    }
+    while (taken.load(std::memory_order_acquire) < burst + 1) {
+      std::this_thread::yield();
+    }
+  }
+  control.join();
+  ASSERT_EQ(cycles.size(), 2u);
+  EXPECT_EQ(seen, (std::vector<int>{5, 10}));
+  EXPECT_TRUE(cycles[0].triggered);
+  EXPECT_TRUE(cycles[1].triggered);
+  EXPECT_GE(cycles[0].woke_ns - started, 0);
+  EXPECT_GE(cycles[1].woke_ns - cycles[0].woke_ns, kMinInterval);
+  EXPECT_EQ(loop.triggered_cycles(), 2u);
+}
+
 TEST(PeriodicLoop, TheTriggeredLoopStopsWhenAskedWithoutEvents) {
   PeriodicLoop loop({1'000'000, OverrunPolicy::kSkipKeepPhase, 100});
   WakeSignal signal;
   std::atomic<bool> stop{false};
   int n = 0;
   loop.run_triggered(
-      signal, 1'500'000, [] { return false; },
+      signal, 1'500'000, 500'000, [] { return false; },
       [&](const CycleInfo& info) {
         EXPECT_FALSE(info.triggered);
         if (++n == 3) {

@@ -126,9 +126,10 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
 
 // run.cycle: sensor. The stand-in for the I/O thread pushes a report, notifies the control
 // thread and waits for the command, as io_worker.cpp does; the control thread runs the real
-// ControlCycle under PeriodicLoop::run_triggered. Its only system calls are futex waits (at
-// most two per cycle: a spurious wake-up or a notify racing the wait can add one): no sleep,
-// no FUTEX_WAKE or write to hand the command back, no allocation, lock or page fault.
+// ControlCycle under PeriodicLoop::run_triggered. Its only system calls are futex waits
+// (about one per report; a spurious wake-up, a notify racing the wait or a hold-off can add
+// one or two): no sleep, no FUTEX_WAKE or write to hand the command back, no allocation,
+// lock or page fault.
 TEST(ControlCycleRt, TheSensorReleasedCycleWaitsOnItsFutexAndMakesNoOtherCall) {
   constexpr std::uint64_t kWarmup = 1000;
   constexpr std::uint64_t kMeasured = 20'000;
@@ -205,7 +206,7 @@ TEST(ControlCycleRt, TheSensorReleasedCycleWaitsOnItsFutexAndMakesNoOtherCall) {
         loop.run_triggered(
             // The watchdog far off (the stand-in's sleeps are not a board's clock): this
             // test is about the reports' releases.
-            release, 50 * kPeriodNs, [&] { return sensors.size_approx() > 0; },
+            release, 50 * kPeriodNs, kPeriodNs / 2, [&] { return sensors.size_approx() > 0; },
             [&](const rt::CycleInfo& info) {
               if (info.index == kWarmup) {
                 before = test::rt_probe_counts();
@@ -238,7 +239,7 @@ TEST(ControlCycleRt, TheSensorReleasedCycleWaitsOnItsFutexAndMakesNoOtherCall) {
   // by one, and each wait was one futex call, give or take the races above.
   EXPECT_GT(triggered_after - triggered_before, kMeasured / 2);
   EXPECT_GT(after.futex_waits - before.futex_waits, 0u);
-  EXPECT_LE(after.futex_waits - before.futex_waits, 2 * kMeasured);
+  EXPECT_LE(after.futex_waits - before.futex_waits, 3 * kMeasured);
   EXPECT_GT(commands_back, kMeasured / 2);
   std::printf(
       "control thread: %s; %llu of %llu cycles released by a report, %llu futex waits, %llu "

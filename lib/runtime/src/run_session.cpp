@@ -149,7 +149,11 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   ic.report_to_command = &report_to_command;
   IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused, ic);
   // A report later than this releases the cycle anyway (the watchdog), so that the link's
-  // health is judged and the command ramped down as the timer cycle would.
+  // health is judged and the command ramped down as the timer cycle would. Releases are at
+  // least half a period apart: the reports buffered while the host was held up come out of
+  // the port together, and one cycle each, a few microseconds apart, would feed the
+  // controller a burst of stale frames at dt ~ 0 (a derivative kick per frame, measured:
+  // docs/benchmarks.md, section 5).
   const std::int64_t watchdog_ns = lc.period_ns * kWatchdogHalfPeriods / 2;
 
   // Memory is locked before the threads start, so that their stacks are locked too.
@@ -183,8 +187,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
         }
         if (sensor_cycle) {
           loop.run_triggered(
-              release, watchdog_ns, [&] { return sensor_queue.size_approx() > 0; }, cycle,
-              loop_stop);
+              release, watchdog_ns, lc.period_ns / 2,
+              [&] { return sensor_queue.size_approx() > 0; }, cycle, loop_stop);
         } else {
           loop.run(cycle, loop_stop);
         }

@@ -75,28 +75,37 @@ class PeriodicLoop {
 
   /// Runs `cycle(const CycleInfo&) -> bool` once per event: when `signal` was notified and
   /// `ready()` holds (the event's data is there: a notify whose data an earlier cycle already
-  /// took releases nothing). When no such event comes within `watchdog_ns` of the last
-  /// release, the timer releases the cycle (CycleInfo::triggered false), and again every
-  /// period after it, in phase, until an event comes. Before the first event the first timer
-  /// release is `watchdog_ns` after the call. Stops as run() does; `stop` is looked at on
-  /// every release, so within watchdog_ns. The wake-up latency recorded is the wake-up minus
-  /// the event's stamp (WakeSignal::notify), or minus the timer's release. Real-time safe as
-  /// long as `cycle` and `ready` are: the loop reads the clock, waits on the futex and
-  /// records.
+  /// took releases nothing). Releases are at least `min_interval_ns` apart: an event sooner
+  /// than that after the last release waits until then, and the events that come meanwhile
+  /// join it (a burst, such as the reports buffered while the host was held up, releases two
+  /// cycles, not one per report a fraction of a period apart). When no event comes within
+  /// `watchdog_ns` of the last release, the timer releases the cycle (CycleInfo::triggered
+  /// false), and again every period after it, in phase, until an event comes. Before the
+  /// first event the first timer release is `watchdog_ns` after the call. Stops as run()
+  /// does; `stop` is looked at on every release, so within watchdog_ns. The wake-up latency
+  /// recorded is the wake-up minus the newest event's stamp (WakeSignal::notify), or minus
+  /// the timer's release. Real-time safe as long as `cycle` and `ready` are: the loop reads
+  /// the clock, waits on the futex (its only system call) and records.
   template <typename Ready, typename Cycle>
-  void run_triggered(WakeSignal& signal, std::int64_t watchdog_ns, Ready&& ready, Cycle&& cycle,
-                     const std::atomic<bool>& stop) {
+  void run_triggered(WakeSignal& signal, std::int64_t watchdog_ns, std::int64_t min_interval_ns,
+                     Ready&& ready, Cycle&& cycle, const std::atomic<bool>& stop) {
     std::int64_t previous_wake = monotonic_ns();
     std::int64_t deadline = previous_wake + watchdog_ns;
     for (std::uint64_t k = 0; !stop.load(std::memory_order_relaxed); ++k) {
       bool triggered = false;
+      const std::int64_t hold_off = previous_wake + min_interval_ns;
       for (;;) {
         // The generation first, then the data: an event published after this look wakes
         // the wait below.
         const std::uint32_t seen = signal.generation();
         if (ready()) {
-          triggered = true;
-          break;
+          // Too soon after the last release: wait out the hold-off (on the futex, so that
+          // this stays the one system call; a notify meanwhile only brings newer data).
+          if (monotonic_ns() >= hold_off || !signal.wait_until(seen, hold_off)) {
+            triggered = true;
+            break;
+          }
+          continue;
         }
         if (!signal.wait_until(seen, deadline)) {
           break;  // the watchdog
