@@ -44,19 +44,25 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(ddmr_idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/idl)
 set(ddmr_gen_root ${CMAKE_CURRENT_BINARY_DIR}/telemetry_gen)
 set(ddmr_gen_dir ${ddmr_gen_root}/ddmr/telemetry/gen)
+# One fastddsgen run for both files: two runs side by side (make -j) race in the tool and one
+# of them can end without its PubSubTypes files (seen with -j2).
+set(ddmr_idls ddmr_telemetry ros2_msgs)
 set(ddmr_gen_sources "")
-foreach(idl ddmr_telemetry ros2_msgs)
-  set(outputs ${ddmr_gen_dir}/${idl}.cxx ${ddmr_gen_dir}/${idl}.h
-              ${ddmr_gen_dir}/${idl}PubSubTypes.cxx ${ddmr_gen_dir}/${idl}PubSubTypes.h)
-  add_custom_command(
-    OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${ddmr_gen_dir}
-    COMMAND ${FASTDDSGEN} -replace -d ${ddmr_gen_dir} ${ddmr_idl_dir}/${idl}.idl
-    DEPENDS ${ddmr_idl_dir}/${idl}.idl
-    COMMENT "fastddsgen ${idl}.idl"
-    VERBATIM)
+set(ddmr_gen_outputs "")
+set(ddmr_idl_files "")
+foreach(idl ${ddmr_idls})
+  list(APPEND ddmr_gen_outputs ${ddmr_gen_dir}/${idl}.cxx ${ddmr_gen_dir}/${idl}.h
+       ${ddmr_gen_dir}/${idl}PubSubTypes.cxx ${ddmr_gen_dir}/${idl}PubSubTypes.h)
   list(APPEND ddmr_gen_sources ${ddmr_gen_dir}/${idl}.cxx ${ddmr_gen_dir}/${idl}PubSubTypes.cxx)
+  list(APPEND ddmr_idl_files ${ddmr_idl_dir}/${idl}.idl)
 endforeach()
+add_custom_command(
+  OUTPUT ${ddmr_gen_outputs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ddmr_gen_dir}
+  COMMAND ${FASTDDSGEN} -replace -d ${ddmr_gen_dir} ${ddmr_idl_files}
+  DEPENDS ${ddmr_idl_files}
+  COMMENT "fastddsgen ${ddmr_idls}"
+  VERBATIM)
 add_library(ddmr_telemetry_types STATIC ${ddmr_gen_sources})
 target_include_directories(ddmr_telemetry_types SYSTEM PUBLIC ${ddmr_gen_root} ${ddmr_gen_dir})
 target_link_libraries(ddmr_telemetry_types PUBLIC fastrtps fastcdr)
