@@ -60,12 +60,7 @@ class PeriodicLoop {
       previous_wake = woke;
       const bool keep_going = cycle(info);
       const std::int64_t done = monotonic_ns();
-      exec_time_.record_ns(done - woke);
-      if (done - woke > config_.period_ns) {
-        exec_overruns_.store(exec_overruns_.load(std::memory_order_relaxed) + 1,
-                             std::memory_order_relaxed);
-      }
-      cycles_.store(k + 1, std::memory_order_relaxed);
+      record_cycle(k, woke, done);
       next = next_release(next, done);
       if (!keep_going) {
         break;
@@ -118,12 +113,7 @@ class PeriodicLoop {
       previous_wake = woke;
       const bool keep_going = cycle(info);
       const std::int64_t done = monotonic_ns();
-      exec_time_.record_ns(done - woke);
-      if (done - woke > config_.period_ns) {
-        exec_overruns_.store(exec_overruns_.load(std::memory_order_relaxed) + 1,
-                             std::memory_order_relaxed);
-      }
-      cycles_.store(k + 1, std::memory_order_relaxed);
+      record_cycle(k, woke, done);
       if (triggered) {
         triggered_.store(triggered_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
         // watchdog_ns after the event, or later in phase if this cycle ran past that.
@@ -162,6 +152,17 @@ class PeriodicLoop {
   [[nodiscard]] const PeriodicLoopConfig& config() const noexcept { return config_; }
 
  private:
+  // What both loops record after a cycle: its execution time, an overrun of its own work,
+  // and the count.
+  void record_cycle(std::uint64_t index, std::int64_t woke_ns, std::int64_t done_ns) noexcept {
+    exec_time_.record_ns(done_ns - woke_ns);
+    if (done_ns - woke_ns > config_.period_ns) {
+      exec_overruns_.store(exec_overruns_.load(std::memory_order_relaxed) + 1,
+                           std::memory_order_relaxed);
+    }
+    cycles_.store(index + 1, std::memory_order_relaxed);
+  }
+
   PeriodicLoopConfig config_;
   LatencyHistogram wake_latency_;
   LatencyHistogram exec_time_;
