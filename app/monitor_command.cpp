@@ -16,8 +16,11 @@
 
 #include "ddmr/telemetry/dds_monitor.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/fleet_roster.hpp"
+#include "ddmr/telemetry/fleet_table.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
 #include "exit_codes.hpp"
+#include "web_monitor.hpp"
 
 namespace ddmr::app {
 namespace {
@@ -36,6 +39,7 @@ struct MonitorOptions {
   std::string profile_file;
   std::string keystore;
   std::string enclave;
+  std::string web;  ///< --web [ADDR:]PORT
 };
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -71,14 +75,35 @@ void print_stats_line(const telemetry::LoopStats& l) {
       l.link_event().c_str());
 }
 
-void draw_live(const std::optional<telemetry::RobotState>& s,
-               const std::optional<telemetry::LoopStats>& l,
+// The robot whose detail the live view shows: --robot's, else the first live one by id.
+const telemetry::RosterEntry* shown_robot(const telemetry::FleetRoster& roster,
+                                          const MonitorOptions& opt) {
+  if (!opt.robot.empty()) {
+    return roster.find(opt.robot);
+  }
+  for (const telemetry::RosterEntry& r : roster.robots()) {
+    if (!r.gone) {
+      return &r;
+    }
+  }
+  return roster.robots().empty() ? nullptr : &roster.robots().front();
+}
+
+// The live view: every robot of the domain, one line each, then the detail of one.
+void draw_live(const telemetry::FleetRoster& roster, std::int64_t now_ns,
                const std::deque<telemetry::Event>& events, const MonitorOptions& opt,
                std::uint64_t samples) {
   std::printf("\033[H\033[J");
   std::printf("ddmr monitor  domain %d  robot %s  samples %llu\n\n", opt.domain,
               opt.robot.empty() ? "(all)" : opt.robot.c_str(),
               static_cast<unsigned long long>(samples));
+  std::fputs(telemetry::format_fleet_table(roster, now_ns).c_str(), stdout);
+  const telemetry::RosterEntry* shown = shown_robot(roster, opt);
+  const std::optional<telemetry::RobotState> no_state;
+  const std::optional<telemetry::LoopStats> no_stats;
+  const std::optional<telemetry::RobotState>& s = shown != nullptr ? shown->state : no_state;
+  const std::optional<telemetry::LoopStats>& l = shown != nullptr ? shown->stats : no_stats;
+  std::printf("\n");
   if (s) {
     std::printf("robot %-12s  state %-8s  link %-8s  t %7.2f s  progress %5.1f %%\n",
                 s->robot_id().c_str(), telemetry::to_string(s->run_state()),
@@ -128,7 +153,8 @@ void draw_live(const std::optional<telemetry::RobotState>& s,
   }
   std::printf("\nevents\n");
   for (const auto& e : events) {
-    std::printf("  #%-3u %-13s %s\n", e.number(), telemetry::to_string(e.kind()), e.text().c_str());
+    std::printf("  %-12.12s #%-3u %-13s %s\n", e.robot_id().c_str(), e.number(),
+                telemetry::to_string(e.kind()), e.text().c_str());
   }
   std::fflush(stdout);
 }
@@ -158,15 +184,19 @@ int run_monitor(const MonitorOptions& opt) {
   }
   const auto start = std::chrono::steady_clock::now();
   auto last_draw = start;
-  std::optional<telemetry::RobotState> last_state;
-  std::optional<telemetry::LoopStats> last_stats;
+  telemetry::FleetRoster roster;
+  const auto ns_of = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  };
   std::deque<telemetry::Event> events;
   std::uint64_t samples = 0;
   bool anything = false;
   while (!g_interrupted.load()) {
     (void)monitor.wait(100);
+    const std::int64_t arrived_ns = ns_of(std::chrono::steady_clock::now());
     while (auto e = monitor.take_event()) {
       anything = true;
+      roster.on_event(*e, arrived_ns);
       if (!live) {
         print_event_line(*e);
       }
@@ -177,7 +207,7 @@ int run_monitor(const MonitorOptions& opt) {
     }
     while (auto l = monitor.take_stats()) {
       anything = true;
-      last_stats = l;
+      roster.on_stats(*l, arrived_ns);
       if (!live && opt.count == 0) {
         print_stats_line(*l);  // with --count only state lines are counted and shown
       }
@@ -185,7 +215,7 @@ int run_monitor(const MonitorOptions& opt) {
     while (auto s = monitor.take_state()) {
       anything = true;
       ++samples;
-      last_state = s;
+      roster.on_state(*s, arrived_ns);
       if (csv.is_open()) {
         char line[1024];
         std::snprintf(line, sizeof line,
@@ -217,7 +247,8 @@ int run_monitor(const MonitorOptions& opt) {
       return kExitRuntime;
     }
     if (live && now - last_draw > std::chrono::milliseconds(250)) {
-      draw_live(last_state, last_stats, events, opt, samples);
+      (void)roster.expire(ns_of(now));
+      draw_live(roster, ns_of(now), events, opt, samples);
       last_draw = now;
     }
   }
@@ -240,6 +271,10 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
   cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
   cmd->add_option("--enclave", opt->enclave, "This monitor's enclave in the keystore");
+  auto* web = cmd->add_option("--web", opt->web,
+                              "Serve the web view on [ADDR:]PORT (127.0.0.1 unless ADDR; port 0 "
+                              "picks a free one) until interrupted");
+  web->excludes(cmd->get_option("--count"))->excludes(cmd->get_option("--csv"));
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr monitor", [&] {
       if (opt->keystore.empty() != opt->enclave.empty()) {
@@ -247,6 +282,16 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
         return kExitConfig;
       }
       try {
+        if (!opt->web.empty()) {
+          WebMonitorOptions w;
+          w.dds.domain_id = opt->domain;
+          w.dds.profile_file = opt->profile_file;
+          w.dds.keystore = opt->keystore;
+          w.dds.enclave = opt->enclave;
+          w.robot = opt->robot;
+          w.listen = opt->web;
+          return run_web_monitor(w);
+        }
         return run_monitor(*opt);
       } catch (const telemetry::DdsSecurityError& e) {
         std::cerr << "ddmr monitor: DDS Security: " << e.what() << "\n";

@@ -65,3 +65,25 @@ ddmr_add_library(ddmr_telemetry telemetry ddmr_telemetry_types ddmr_runtime ddmr
 # `ddmr tune`: NLopt over the simulator.
 find_package(NLopt REQUIRED)
 ddmr_add_library(ddmr_tune tune ddmr_sim ddmr_config ${NLOPT_LIBRARIES} Threads::Threads)
+
+# Edge: `ddmr monitor --web`: HTTP and WebSocket with Boost.Beast (header-only: the headers
+# are found directly, so that the arm64 cross build uses them as they are), nlohmann::json.
+# The page's files are embedded into a source file in the build tree at build time.
+find_path(DDMR_BOOST_INCLUDE_DIR boost/beast.hpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+set(ddmr_web_assets index.html monitor.js monitor.css)
+set(ddmr_web_asset_paths ${ddmr_web_assets})
+list(TRANSFORM ddmr_web_asset_paths PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/assets/)
+string(JOIN "," ddmr_web_asset_list ${ddmr_web_assets})
+set(ddmr_web_gen ${CMAKE_CURRENT_BINARY_DIR}/web_gen/monitor_assets.cpp)
+add_custom_command(
+  OUTPUT ${ddmr_web_gen}
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/web/assets
+          -DFILES=${ddmr_web_asset_list} -DOUT=${ddmr_web_gen}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/web/embed_assets.cmake
+  DEPENDS ${ddmr_web_asset_paths} ${CMAKE_CURRENT_SOURCE_DIR}/web/embed_assets.cmake
+  COMMENT "embedding the web view's assets"
+  VERBATIM)
+ddmr_add_library(ddmr_web web ddmr_telemetry nlohmann_json::nlohmann_json Threads::Threads)
+target_sources(ddmr_web PRIVATE ${ddmr_web_gen})
+target_include_directories(ddmr_web SYSTEM PUBLIC ${DDMR_BOOST_INCLUDE_DIR})

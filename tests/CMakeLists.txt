@@ -156,6 +156,22 @@ add_test(NAME telemetry.topics_doc
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/topics_doc_test.sh
                  $<TARGET_FILE:ddmr-topics-table> ${PROJECT_SOURCE_DIR}/docs/telemetry.md)
 set_tests_properties(telemetry.topics_doc PROPERTIES LABELS telemetry)
+ddmr_add_test(telemetry fleet_roster_test ddmr_telemetry)
+ddmr_add_test(telemetry fleet_table_test ddmr_telemetry)
+
+# The web view (ddmr monitor --web): its parts, then the page in a real browser (headless
+# Debian chromium through chromedriver and python3-selenium) against ddmr run.
+ddmr_add_test(web listen_address_test ddmr_web)
+ddmr_add_test(web outgoing_queue_test ddmr_web)
+ddmr_add_test(web trace_history_test ddmr_web)
+ddmr_add_test(web json_messages_test ddmr_web)
+ddmr_add_test(web web_server_test ddmr_web)
+target_compile_definitions(web_server_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME web.browser
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
+                 --ddmr $<TARGET_FILE:ddmr> --source ${PROJECT_SOURCE_DIR}
+                 --out ${CMAKE_CURRENT_BINARY_DIR}/web_monitor)
+set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS web)
 
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)

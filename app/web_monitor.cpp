@@ -1,0 +1,117 @@
+#include "web_monitor.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "ddmr/telemetry/dds_monitor.hpp"
+#include "ddmr/telemetry/fleet_roster.hpp"
+#include "ddmr/web/json_messages.hpp"
+#include "ddmr/web/listen_address.hpp"
+#include "ddmr/web/trace_history.hpp"
+#include "ddmr/web/web_server.hpp"
+#include "exit_codes.hpp"
+
+namespace ddmr::app {
+namespace {
+
+std::atomic<bool> g_web_interrupted{false};
+extern "C" void on_web_monitor_signal(int) {
+  g_web_interrupted.store(true);
+}
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+int run_web_monitor(const WebMonitorOptions& opt) {
+  web::WebServerConfig wc;
+  try {
+    wc.listen = web::parse_listen_address(opt.listen);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--web: ") + e.what());
+  }
+  std::optional<web::WebServer> server;
+  try {
+    server.emplace(wc, web::monitor_assets());
+  } catch (const web::WebError& e) {
+    std::cerr << "ddmr monitor: --web: " << e.what() << "\n";
+    return kExitRuntime;
+  }
+  telemetry::DdsMonitor monitor(opt.dds, opt.robot);
+  std::signal(SIGINT, on_web_monitor_signal);
+  std::signal(SIGTERM, on_web_monitor_signal);
+  std::printf("ddmr monitor: serving %s (DDS domain %d%s%s)\n", server->url().c_str(),
+              opt.dds.domain_id, opt.robot.empty() ? "" : ", robot ", opt.robot.c_str());
+  std::fflush(stdout);
+
+  telemetry::FleetRoster roster;
+  std::map<std::string, web::TraceHistory, std::less<>> histories;
+  const auto roster_now = [&](std::int64_t now) {
+    return web::roster_message(roster, now, opt.dds.domain_id, server->stats());
+  };
+  server->set_json("/api/robots", roster_now(steady_ns()));
+  std::int64_t last_roster = 0;
+  constexpr std::int64_t kRosterPeriodNs = 500'000'000;
+  while (!g_web_interrupted.load()) {
+    (void)monitor.wait(100);
+    const std::int64_t now = steady_ns();
+    while (auto e = monitor.take_event()) {
+      roster.on_event(*e, now);
+      server->broadcast(web::event_message(*e));
+    }
+    while (auto l = monitor.take_stats()) {
+      roster.on_stats(*l, now);
+      server->broadcast(web::stats_message(*l));
+    }
+    while (auto s = monitor.take_state()) {
+      roster.on_state(*s, now);
+      histories.try_emplace(s->robot_id()).first->second.add(*s);
+      server->broadcast(web::state_message(*s));
+    }
+    // A new page gets the fleet and each robot's trace so far, then the live samples.
+    for (const std::uint64_t client : server->take_new_clients()) {
+      std::vector<std::string> first{roster_now(now)};
+      for (const telemetry::RosterEntry& r : roster.robots()) {
+        if (const auto h = histories.find(r.robot_id); h != histories.end()) {
+          first.push_back(web::history_message(r.robot_id, h->second));
+        }
+        if (r.state) {
+          first.push_back(web::latest_state_message(*r.state));
+        }
+        if (r.stats) {
+          first.push_back(web::stats_message(*r.stats));
+        }
+        if (r.last_event) {
+          first.push_back(web::event_message(*r.last_event));
+        }
+      }
+      server->welcome(client, first);
+    }
+    if (now - last_roster >= kRosterPeriodNs) {
+      last_roster = now;
+      (void)roster.expire(now);
+      std::string m = roster_now(now);
+      server->set_json("/api/robots", m);
+      server->broadcast(std::move(m));
+    }
+  }
+  const web::WebServerStats st = server->stats();
+  std::fprintf(stderr, "ddmr monitor: web: %llu messages sent, %llu dropped, %llu clients closed\n",
+               static_cast<unsigned long long>(st.sent),
+               static_cast<unsigned long long>(st.dropped),
+               static_cast<unsigned long long>(st.closed));
+  return kExitOk;
+}
+
+}  // namespace ddmr::app
