@@ -160,7 +160,8 @@ ddmr_add_test(telemetry fleet_roster_test ddmr_telemetry)
 ddmr_add_test(telemetry fleet_table_test ddmr_telemetry)
 
 # The web view (ddmr monitor --web): its parts, then the page in a real browser (headless
-# Debian chromium through chromedriver and python3-selenium) against ddmr run.
+# Debian chromium through chromedriver and python3-selenium, in Debian's /usr/bin/python3)
+# against ddmr run.
 ddmr_add_test(web listen_address_test ddmr_web)
 ddmr_add_test(web outgoing_queue_test ddmr_web)
 ddmr_add_test(web trace_history_test ddmr_web)
@@ -168,7 +169,7 @@ ddmr_add_test(web json_messages_test ddmr_web)
 ddmr_add_test(web web_server_test ddmr_web)
 target_compile_definitions(web_server_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME web.browser
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
                  --ddmr $<TARGET_FILE:ddmr> --source ${PROJECT_SOURCE_DIR}
                  --out ${CMAKE_CURRENT_BINARY_DIR}/web_monitor)
 set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS web)

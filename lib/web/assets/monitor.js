@@ -122,9 +122,11 @@ function prepare(canvas) {
   return g;
 }
 
-function axes(g, box, xr, yr, sx, sy) {
+// Grid, ticks and frame. yLog: y is log10 of the value, ticked at whole decades.
+function axes(g, box, xr, yr, sx, sy, yLog) {
   g.strokeStyle = '#eee'; g.fillStyle = '#666'; g.lineWidth = 1;
-  const xs = xr ? niceStep(xr[1] - xr[0], 6) : 0, ys = niceStep(yr[1] - yr[0], 5);
+  const xs = xr ? niceStep(xr[1] - xr[0], 6) : 0;
+  const ys = yLog ? Math.max(1, Math.round(niceStep(yr[1] - yr[0], 5))) : niceStep(yr[1] - yr[0], 5);
   g.textAlign = 'center'; g.textBaseline = 'top';
   for (let x = xr ? Math.ceil(xr[0] / xs) * xs : 1; xr && x <= xr[1]; x += xs) {
     const px = sx(x);
@@ -135,7 +137,7 @@ function axes(g, box, xr, yr, sx, sy) {
   for (let y = Math.ceil(yr[0] / ys) * ys; y <= yr[1]; y += ys) {
     const py = sy(y);
     g.beginPath(); g.moveTo(box.x0, py); g.lineTo(box.x1, py); g.stroke();
-    g.fillText(+y.toPrecision(6) + '', box.x0 - 4, py);
+    g.fillText(yLog ? +Math.pow(10, y).toPrecision(3) + '' : +y.toPrecision(6) + '', box.x0 - 4, py);
   }
   g.strokeStyle = '#999';
   g.strokeRect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
@@ -155,6 +157,9 @@ function polyline(g, xs, ys, sx, sy, stride) {
 function legend(g, box, series) {
   let x = box.x0 + 6;
   g.textAlign = 'left'; g.textBaseline = 'top';
+  const width = series.reduce((w, s) => w + 30 + g.measureText(s.label).width, 0);
+  g.fillStyle = 'rgba(255, 255, 255, 0.85)';
+  g.fillRect(box.x0 + 1, box.y0 + 1, width + 6, 16);
   for (const s of series) {
     g.strokeStyle = s.color; g.setLineDash(s.dash || []); g.lineWidth = 2;
     g.beginPath(); g.moveTo(x, box.y0 + 8); g.lineTo(x + 18, box.y0 + 8); g.stroke();
@@ -164,15 +169,20 @@ function legend(g, box, series) {
   }
 }
 
-// A time series chart: series = [{ys, color, label, dash}], all against t.
-function timeChart(canvas, t, series) {
+// A time series chart: series = [{ys, color, label, dash}], all against t; yLog: a log
+// scale (for the gains, which span decades: Table II's K_I is a thousand times K_D).
+function timeChart(canvas, t, series, yLog) {
   const g = prepare(canvas);
   const box = { x0: 48, y0: 8, x1: canvas.width - 8, y1: canvas.height - 20 };
+  if (yLog) {
+    yLog = series.every(s => s.ys.every(v => v > 0));
+    if (yLog) series = series.map(s => ({ ...s, ys: s.ys.map(Math.log10) }));
+  }
   const xr = range([t]), yr = range(series.map(s => s.ys));
   const pad = 0.05 * (yr[1] - yr[0]); yr[0] -= pad; yr[1] += pad;
   const sx = x => box.x0 + (x - xr[0]) / (xr[1] - xr[0]) * (box.x1 - box.x0);
   const sy = y => box.y1 - (y - yr[0]) / (yr[1] - yr[0]) * (box.y1 - box.y0);
-  axes(g, box, xr, yr, sx, sy);
+  axes(g, box, xr, yr, sx, sy, yLog);
   const stride = Math.max(1, Math.floor(t.length / (2 * (box.x1 - box.x0))));
   for (const s of series) {
     g.strokeStyle = s.color; g.lineWidth = 1.5; g.setLineDash(s.dash || []);
@@ -269,7 +279,7 @@ function renderDetail() {
   timeChart(document.getElementById('gains'), tr.t_s, [
     { ys: tr.kp, color: '#1565c0', label: 'K_P' },
     { ys: tr.ki, color: '#2e7d32', label: 'K_I' },
-    { ys: tr.kd, color: '#c62828', label: 'K_D' }]);
+    { ys: tr.kd, color: '#c62828', label: 'K_D' }], true);
   timeChart(document.getElementById('wheels'), tr.t_s, [
     { ys: tr.wheel_left_cmd_rad_s, color: '#1565c0', dash: [5, 3], label: 'left cmd' },
     { ys: tr.wheel_left_rad_s, color: '#1565c0', label: 'left' },

@@ -1,0 +1,219 @@
+#!/usr/bin/python3
+"""The web view of `ddmr monitor --web` in a real browser (Debian's chromium, headless,
+through chromedriver and python3-selenium), and the terminal view of `ddmr monitor` on a
+pseudo-terminal, both against `ddmr run` on the simulated robot:
+
+- the page lists the robot, its trace (the path plot's point count) grows, its error field
+  changes;
+- a second robot appears in both views when it starts, and is marked gone when it is stopped;
+- the first one is marked gone (done) when its run completes;
+- screenshots are saved to --out (web-monitor.png mid-run, web-monitor-done.png at the end).
+
+Every wait is on a condition with a generous deadline. Usage:
+  web_monitor_test.py --ddmr BUILD/app/ddmr --source SRC --out DIR
+"""
+import argparse
+import json
+import os
+import pty
+import re
+import select
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import urllib.request
+
+from selenium import webdriver
+from selenium.common.exceptions import TimeoutException, WebDriverException
+from selenium.webdriver.chrome.options import Options
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import WebDriverWait
+
+DEADLINE_S = 90
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--ddmr", required=True)
+parser.add_argument("--source", required=True)
+parser.add_argument("--out", required=True)
+args = parser.parse_args()
+
+os.makedirs(args.out, exist_ok=True)
+work = tempfile.mkdtemp(prefix="ddmr-web-")
+domain = 10 + os.getpid() % 220
+alpha, beta = f"web-alpha-{os.getpid()}", f"web-beta-{os.getpid()}"
+print(f"domain {domain}, robots {alpha} and {beta}, output in {args.out}", flush=True)
+processes = []
+driver = None
+
+
+def fail(message):
+    print(f"FAIL: {message}", flush=True)
+    for name in sorted(os.listdir(work)):
+        if name.endswith(".log"):
+            with open(os.path.join(work, name), errors="replace") as f:
+                print(f"--- {name}\n" + "".join(f.readlines()[-25:]), flush=True)
+    if driver is not None:
+        try:
+            driver.save_screenshot(os.path.join(args.out, "failure.png"))
+            with open(os.path.join(args.out, "failure.html"), "w") as f:
+                f.write(driver.page_source)
+        except WebDriverException:
+            pass
+    sys.exit(1)
+
+
+def config(robot_id):
+    """config/sim.yaml on this test's domain, as robot `robot_id`."""
+    with open(os.path.join(args.source, "config/sim.yaml")) as f:
+        text = f.read()
+    if "\nrun:\n" not in text:
+        fail("config/sim.yaml changed shape: no 'run:' section to put telemetry before")
+    text = text.replace("\nrun:\n", f"\ntelemetry:\n  domain_id: {domain}\n  robot_id: {robot_id}\nrun:\n", 1)
+    path = os.path.join(work, f"{robot_id}.yaml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def start(name, argv, **kw):
+    log = open(os.path.join(work, f"{name}.log"), "w")
+    p = subprocess.Popen(argv, stdout=kw.pop("stdout", log), stderr=log, stdin=subprocess.DEVNULL, **kw)
+    processes.append(p)
+    return p
+
+
+def wait(what, condition, timeout=DEADLINE_S):
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.1).until(lambda d: condition())
+    except TimeoutException:
+        fail(f"after {timeout} s: {what}")
+
+
+def row(robot_id):
+    """The robot's table row, read in one step (the page rebuilds the table twice a second)."""
+    return driver.execute_script("""
+        const tr = [...document.querySelectorAll('#robots tbody tr')].find(r => r.dataset.robot === arguments[0]);
+        return tr ? {gone: tr.dataset.gone, state: tr.dataset.state, text: tr.textContent,
+                     cls: tr.className} : null;""", robot_id)
+
+
+def live(robot_id, state=None):
+    r = row(robot_id)
+    return r is not None and r["gone"] == "false" and (state is None or r["state"] == state)
+
+
+try:
+    # The web monitor, on a port the system picks; it prints the URL.
+    web = start("web-monitor", [args.ddmr, "monitor", "--web", "127.0.0.1:0", "--domain", str(domain)],
+                stdout=subprocess.PIPE, text=True)
+    ready, _, _ = select.select([web.stdout], [], [], DEADLINE_S)
+    line = web.stdout.readline() if ready else ""
+    match = re.search(r"serving (http://127\.0\.0\.1:\d+/)", line)
+    if not match:
+        fail(f"the web monitor printed no URL: {line!r}")
+    url = match.group(1)
+    print(f"ok: {line.strip()}", flush=True)
+    roster = json.load(urllib.request.urlopen(url + "api/robots", timeout=30))
+    if roster["type"] != "roster" or roster["domain"] != domain or roster["robots"] != []:
+        fail(f"/api/robots before any robot: {roster}")
+
+    # The terminal view, on a pseudo-terminal (it draws its live view only on a terminal).
+    master, slave = pty.openpty()
+    terminal = start("terminal-monitor", [args.ddmr, "monitor", "--domain", str(domain), "--timeout", "120"],
+                     stdout=slave)
+    os.close(slave)
+    screen = {"text": ""}
+
+    def read_terminal():
+        buffer = ""
+        while True:
+            try:
+                chunk = os.read(master, 65536).decode(errors="replace")
+            except OSError:
+                return
+            if not chunk:
+                return
+            buffer += chunk
+            frames = buffer.split("\033[H\033[J")
+            if len(frames) > 2:
+                screen["text"] = frames[-2]  # the last complete frame
+                buffer = "\033[H\033[J" + frames[-1]
+
+    threading.Thread(target=read_terminal, daemon=True).start()
+
+    options = Options()
+    options.binary_location = "/usr/bin/chromium"
+    for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--no-first-run", f"--user-data-dir={work}/chromium", "--window-size=1100,1500"):
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+    driver.get(url)
+    wait("the page's WebSocket is open",
+         lambda: driver.find_element(By.ID, "conn").get_attribute("data-state") == "open")
+    print("ok: the page is connected", flush=True)
+
+    # 1. One robot: listed, its trace grows, its error changes.
+    start("alpha", [args.ddmr, "run", "--config", config(alpha), "--quiet"])
+    wait(f"{alpha} is listed as live", lambda: live(alpha))
+    wait(f"{alpha} is selected and tracking",
+         lambda: driver.find_element(By.ID, "selected").get_attribute("data-robot") == alpha
+         and driver.find_element(By.ID, "run-state").text == "tracking")
+    path = driver.find_element(By.ID, "path")
+    wait("the trace has points", lambda: int(path.get_attribute("data-points")) > 0)
+    first_points = int(path.get_attribute("data-points"))
+    wait("the trace grows by 100 points", lambda: int(path.get_attribute("data-points")) >= first_points + 100)
+    e_first = driver.find_element(By.ID, "e-mm").text
+    wait("the error field changes",
+         lambda: driver.find_element(By.ID, "e-mm").text not in (e_first, "-"))
+    print(f"ok: {alpha} listed; trace {first_points} -> {path.get_attribute('data-points')} points; "
+          f"e {e_first} -> {driver.find_element(By.ID, 'e-mm').text} mm", flush=True)
+
+    # 2. A second robot appears, then is marked gone when stopped.
+    second = start("beta", [args.ddmr, "run", "--config", config(beta), "--quiet"])
+    wait(f"{beta} appears", lambda: live(beta, "tracking"))
+    wait(f"the terminal view lists {alpha} and {beta}",
+         lambda: re.search(rf"^{alpha} +tracking ", screen["text"], re.M)
+         and re.search(rf"^{beta} +tracking ", screen["text"], re.M))
+    print(f"ok: {beta} appeared on the page and on the terminal", flush=True)
+    second.send_signal(signal.SIGINT)
+    if second.wait(timeout=DEADLINE_S) != 130:
+        fail(f"{beta} exited {second.returncode} on SIGINT, not 130")
+    wait(f"{beta} is marked gone", lambda: row(beta)["gone"] == "true" and "gone (stopped)" in row(beta)["text"]
+         and "gone" in row(beta)["cls"].split())
+    wait(f"{alpha} is still live", lambda: live(alpha, "tracking"))
+    wait(f"the terminal view marks {beta} gone",
+         lambda: re.search(rf"^{beta} +stopped .*gone \(stopped\)", screen["text"], re.M)
+         and re.search(rf"^{alpha} +tracking ", screen["text"], re.M))
+    driver.save_screenshot(os.path.join(args.out, "web-monitor.png"))
+    with open(os.path.join(args.out, "terminal-monitor.txt"), "w") as f:
+        f.write(screen["text"])
+    print(f"ok: {beta} marked gone (stopped) on the page and on the terminal; screenshot saved", flush=True)
+
+    # 3. The first run completes: gone (done), its whole path drawn.
+    wait(f"{alpha} is marked gone (done)", lambda: "gone (done)" in row(alpha)["text"], timeout=180)
+    roster = json.load(urllib.request.urlopen(url + "api/robots", timeout=30))
+    states = {r["robot"]: (r["gone"], r["gone_reason"]) for r in roster["robots"]}
+    if states.get(alpha) != (True, "done") or states.get(beta) != (True, "stopped"):
+        fail(f"/api/robots at the end: {states}")
+    driver.save_screenshot(os.path.join(args.out, "web-monitor-done.png"))
+    print(f"ok: {alpha} gone (done) with {path.get_attribute('data-points')} trace points; /api/robots agrees; "
+          f"web: {roster['web']}", flush=True)
+    print("1 passed, 0 failed")
+finally:
+    if driver is not None:
+        driver.quit()
+    for p in processes:
+        if p.poll() is None:
+            p.send_signal(signal.SIGINT)
+    for p in processes:
+        try:
+            p.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+    shutil.rmtree(work, ignore_errors=True)
