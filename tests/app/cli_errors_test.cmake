@@ -53,3 +53,11 @@ string(REPLACE "report_rate_hz: 200" "report_rate_hz: 100" sensor "${sensor}")
 file(WRITE ${WORK}/sensor.yaml "${sensor}")
 expect_failure(sensor_cycle_rate 2 "--rate-hz 200 must equal hal.simulated.report_rate_hz (100 Hz)"
                run --config ${WORK}/sensor.yaml --rate-hz 200 --no-dds)
+
+# ddmr monitor --web: a bad [ADDR:]PORT is a config error (2); an address that is not this
+# host's cannot be listened on (1). Both before any DDS is set up.
+expect_failure(web_bad_port 2 "--web: bad port in '8o80'" monitor --web 8o80)
+expect_failure(web_bad_address 2 "--web: bad address in 'robot.local:8080'"
+               monitor --web robot.local:8080)
+expect_failure(web_foreign_address 1 "--web: cannot listen on 192.0.2.1:8080: Cannot assign requested address"
+               monitor --web 192.0.2.1:8080)
