@@ -7,7 +7,9 @@ pseudo-terminal, both against `ddmr run` on the simulated robot:
   changes;
 - a second robot appears in both views when it starts, and is marked gone when it is stopped;
 - the first one is marked gone (done) when its run completes;
-- screenshots are saved to --out (web-monitor.png mid-run, web-monitor-done.png at the end).
+- screenshots are saved to --out (web-monitor.png mid-run, web-monitor-done.png at the end);
+- under DDS Security a web monitor with the monitor's identity (`ddmr keys`) lists a secured
+  robot, and one without it lists nothing (its /api/robots, the same roster as the page's).
 
 Every wait is on a condition with a generous deadline. Usage:
   web_monitor_test.py --ddmr BUILD/app/ddmr --source SRC --out DIR
@@ -67,13 +69,13 @@ def fail(message):
     sys.exit(1)
 
 
-def config(robot_id):
+def config(robot_id, security=""):
     """config/sim.yaml on this test's domain, as robot `robot_id`."""
     with open(os.path.join(args.source, "config/sim.yaml")) as f:
         text = f.read()
     if "\nrun:\n" not in text:
         fail("config/sim.yaml changed shape: no 'run:' section to put telemetry before")
-    text = text.replace("\nrun:\n", f"\ntelemetry:\n  domain_id: {domain}\n  robot_id: {robot_id}\nrun:\n", 1)
+    text = text.replace("\nrun:\n", f"\ntelemetry:\n  domain_id: {domain}\n  robot_id: {robot_id}\n{security}run:\n", 1)
     path = os.path.join(work, f"{robot_id}.yaml")
     with open(path, "w") as f:
         f.write(text)
@@ -94,6 +96,32 @@ def wait(what, condition, timeout=DEADLINE_S):
         fail(f"after {timeout} s: {what}")
 
 
+def web_monitor(name, *extra):
+    """Starts `ddmr monitor --web 127.0.0.1:0` on this test's domain; returns its URL."""
+    p = start(name, [args.ddmr, "monitor", "--web", "127.0.0.1:0", "--domain", str(domain), *extra],
+              stdout=subprocess.PIPE, text=True)
+    ready, _, _ = select.select([p.stdout], [], [], DEADLINE_S)
+    line = p.stdout.readline() if ready else ""
+    match = re.search(r"serving (http://127\.0\.0\.1:\d+/)", line)
+    if not match:
+        fail(f"{name} printed no URL: {line!r}")
+    print(f"ok: {line.strip()}", flush=True)
+    return match.group(1)
+
+
+def api_robots(url):
+    return {r["robot"]: r for r in json.load(urllib.request.urlopen(url + "api/robots", timeout=30))["robots"]}
+
+
+def poll(what, condition, timeout=DEADLINE_S):
+    """For the checks without a browser: polls `condition` every 0.1 s until `timeout`."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            fail(f"after {timeout} s: {what}")
+        time.sleep(0.1)
+
+
 def row(robot_id):
     """The robot's table row, read in one step (the page rebuilds the table twice a second)."""
     return driver.execute_script("""
@@ -109,15 +137,7 @@ def live(robot_id, state=None):
 
 try:
     # The web monitor, on a port the system picks; it prints the URL.
-    web = start("web-monitor", [args.ddmr, "monitor", "--web", "127.0.0.1:0", "--domain", str(domain)],
-                stdout=subprocess.PIPE, text=True)
-    ready, _, _ = select.select([web.stdout], [], [], DEADLINE_S)
-    line = web.stdout.readline() if ready else ""
-    match = re.search(r"serving (http://127\.0\.0\.1:\d+/)", line)
-    if not match:
-        fail(f"the web monitor printed no URL: {line!r}")
-    url = match.group(1)
-    print(f"ok: {line.strip()}", flush=True)
+    url = web_monitor("web-monitor")
     roster = json.load(urllib.request.urlopen(url + "api/robots", timeout=30))
     if roster["type"] != "roster" or roster["domain"] != domain or roster["robots"] != []:
         fail(f"/api/robots before any robot: {roster}")
@@ -204,6 +224,27 @@ try:
     driver.save_screenshot(os.path.join(args.out, "web-monitor-done.png"))
     print(f"ok: {alpha} gone (done) with {path.get_attribute('data-points')} trace points; /api/robots agrees; "
           f"web: {roster['web']}", flush=True)
+
+    # 4. Under DDS Security: the monitor's identity reads a secured robot; no identity, nothing.
+    keystore = os.path.join(work, "keys")
+    for argv in (["create"], ["enclave", "robot1", "--role", "robot"], ["enclave", "mon1", "--role", "monitor"]):
+        keys = subprocess.run([args.ddmr, "keys", *argv, "--keystore", keystore], capture_output=True, text=True)
+        if keys.returncode != 0:
+            fail(f"ddmr keys {' '.join(argv)}: {keys.stderr}")
+    secured_id = f"web-secured-{os.getpid()}"
+    start("secured", [args.ddmr, "run", "--quiet", "--config",
+                      config(secured_id, f"  security:\n    keystore: {keystore}\n    enclave: robot1\n")])
+    secured_url = web_monitor("secured-monitor", "--keystore", keystore, "--enclave", "mon1")
+    plain_url = web_monitor("plain-monitor")
+    poll(f"the secured web monitor lists {secured_id} tracking",
+         lambda: (api_robots(secured_url).get(secured_id) or {}).get("run_state") == "tracking")
+    seen = api_robots(secured_url)[secured_id]["samples"]
+    poll("the secured web monitor reads 100 more samples",
+         lambda: api_robots(secured_url)[secured_id]["samples"] >= seen + 100)
+    if secured_id in api_robots(plain_url):
+        fail(f"a web monitor without an identity listed {secured_id}: {api_robots(plain_url)[secured_id]}")
+    print(f"ok: under DDS Security the monitor's identity lists {secured_id} "
+          f"({api_robots(secured_url)[secured_id]['samples']} samples); without one, nothing", flush=True)
     print("1 passed, 0 failed")
 finally:
     if driver is not None:
