@@ -217,7 +217,8 @@ TEST(WebServer, AClientThatAnswersNothingIsClosedOneThatReadsStays) {
       ++pings;
     }
   });
-  std::thread reading([&] { (void)live.read(120s); });
+  std::optional<std::string> got;
+  std::thread reading([&] { got = live.read(120s); });
 
   {
     Client silent(server.port());  // connected, never reads: never answers a ping
@@ -232,7 +233,8 @@ TEST(WebServer, AClientThatAnswersNothingIsClosedOneThatReadsStays) {
   }
   server.broadcast("still there");
   reading.join();  // the read ends with that message
-  EXPECT_GE(server.stats().sent, 1u);
+  EXPECT_EQ(got, "still there");
+  EXPECT_TRUE(wait_until(30s, [&] { return server.stats().sent == 1; }));
 }
 
 TEST(WebServer, APortInUseOrAnAddressNotOfThisHostIsOneClearError) {
