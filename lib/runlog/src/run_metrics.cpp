@@ -106,6 +106,18 @@ void print_summary(std::ostream& out, const RunSummary& s) {
                 s.wheel_speed_max_rad_s, s.path_length_m, s.reference_length_m, s.duration_s,
                 s.steps, s.saturated_steps);
   out << buf;
+  // Saturated periods are periods in which the wheels, not the controller's law, decided the
+  // motion: the printed errors are then not the controller's to claim, and a reader of the
+  // summary should see that before the numbers are quoted.
+  if (s.steps > 0 && s.saturated_steps * 10 > s.steps) {
+    std::snprintf(buf, sizeof buf,
+                  "warning               the wheels were at their speed limit in %.0f %% of the "
+                  "periods: the controller asked for more than the motors give, so the motion was "
+                  "the limit's, not the control law's (docs/tuning.md; config/tuned/ has gains "
+                  "tuned for this robot)\n",
+                  100.0 * static_cast<double>(s.saturated_steps) / static_cast<double>(s.steps));
+    out << buf;
+  }
 }
 
 void write_summary_json(std::ostream& out, const RunSummary& s) {
