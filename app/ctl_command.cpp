@@ -12,6 +12,7 @@
 
 #include "ddmr/telemetry/dds_operator.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
+#include "dds_options.hpp"
 #include "exit_codes.hpp"
 
 namespace ddmr::app {
@@ -26,6 +27,7 @@ struct CtlOptions {
   int domain = 0;
   std::string robot = "ddmr";
   std::string profile_file;
+  std::string discovery_server;
   std::string keystore;
   std::string enclave;
   std::string action;
@@ -43,6 +45,7 @@ int run_ctl(const CtlOptions& opt) {
   telemetry::DdsConfig dc;
   dc.domain_id = opt.domain;
   dc.profile_file = opt.profile_file;
+  dc.discovery_server = opt.discovery_server;
   dc.keystore = opt.keystore;
   dc.enclave = opt.enclave;
   telemetry::DdsOperator op(dc, opt.robot);
@@ -95,6 +98,9 @@ void add_ctl_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--robot", opt->robot, "The robot id (telemetry.robot_id)");
   cmd->add_option("--domain", opt->domain, "DDS domain id")->check(CLI::Range(0, 232));
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->add_option("--discovery-server", opt->discovery_server,
+                  "Discover through this Fast DDS Discovery Server (docs/telemetry.md)")
+      ->check(discovery_server_address());
   cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
   cmd->add_option("--enclave", opt->enclave, "This operator's enclave in the keystore");
   cmd->add_option("--timeout", opt->timeout_s,

@@ -17,6 +17,7 @@
 #include "ddmr/telemetry/dds_monitor.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
+#include "dds_options.hpp"
 #include "exit_codes.hpp"
 
 namespace ddmr::app {
@@ -34,6 +35,7 @@ struct MonitorOptions {
   std::string csv_path;
   double timeout_s = 10.0;
   std::string profile_file;
+  std::string discovery_server;
   std::string keystore;
   std::string enclave;
 };
@@ -137,6 +139,7 @@ int run_monitor(const MonitorOptions& opt) {
   telemetry::DdsConfig dc;
   dc.domain_id = opt.domain;
   dc.profile_file = opt.profile_file;
+  dc.discovery_server = opt.discovery_server;
   dc.keystore = opt.keystore;
   dc.enclave = opt.enclave;
   telemetry::DdsMonitor monitor(dc, opt.robot);
@@ -238,6 +241,9 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--timeout", opt->timeout_s, "Exit != 0 if nothing arrives within S seconds")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->add_option("--discovery-server", opt->discovery_server,
+                  "Discover through this Fast DDS Discovery Server (docs/telemetry.md)")
+      ->check(discovery_server_address());
   cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
   cmd->add_option("--enclave", opt->enclave, "This monitor's enclave in the keystore");
   cmd->callback([opt, &exit_code] {

@@ -9,12 +9,14 @@
 #include <iostream>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/runtime/run_session.hpp"
 #include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
+#include "dds_options.hpp"
 #include "exit_codes.hpp"
 #include "report_runner.hpp"
 #include "scenario_overrides.hpp"
@@ -59,6 +61,9 @@ struct RunCliOptions {
   bool quiet = false;
   bool no_dds = false;
   int domain = -1;
+  std::string robot_id;
+  std::vector<double> offset_m;
+  std::string discovery_server;
   std::string report_dir;
 };
 
@@ -79,6 +84,20 @@ int run(RunCliOptions opt) {
     opt.csv_path = opt.report_dir + "/run.csv";
   }
   scenario::Scenario scenario = opt.scenario.load();
+  if (!opt.robot_id.empty()) {
+    scenario.telemetry.robot_id = opt.robot_id;
+    // Named on the command line as in the file: a duplicate is refused unless the file
+    // writes duplicate_robot_id: warn.
+    if (!scenario.telemetry.duplicate_robot_id_written) {
+      scenario.telemetry.warn_on_duplicate_robot_id = false;
+    }
+  }
+  if (!opt.offset_m.empty()) {
+    scenario.trajectory.offset_m = {opt.offset_m[0], opt.offset_m[1]};
+  }
+  if (!opt.discovery_server.empty()) {
+    scenario.telemetry.discovery_server = opt.discovery_server;
+  }
   if (opt.scenario.rate_hz > 0.0) {
     if (opt.scenario.rate_hz > 1000.0) {
       std::cerr << "ddmr run: --rate-hz must be <= 1000\n";
@@ -130,6 +149,7 @@ int run(RunCliOptions opt) {
     dc.domain_id = opt.domain >= 0 ? opt.domain : scenario.telemetry.domain_id;
     dc.robot_id = scenario.telemetry.robot_id;
     dc.profile_file = scenario.telemetry.profile_file;
+    dc.discovery_server = scenario.telemetry.discovery_server;
     dc.ros2_compat = scenario.telemetry.ros2_compat;
     dc.keystore = scenario.telemetry.keystore;
     dc.enclave = scenario.telemetry.enclave;
@@ -279,6 +299,14 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
   cmd->add_option("--domain", opt->domain, "Override telemetry.domain_id")
       ->check(CLI::Range(0, 232));
+  cmd->add_option("--robot-id", opt->robot_id, "Override telemetry.robot_id")->check(robot_id());
+  cmd->add_option("--offset-m", opt->offset_m, "Override trajectory.offset_m: X,Y in metres")
+      ->delimiter(',')
+      ->expected(2)
+      ->check(CLI::Range(-1e4, 1e4));
+  cmd->add_option("--discovery-server", opt->discovery_server,
+                  "Override telemetry.discovery_server: IPV4:PORT (docs/telemetry.md)")
+      ->check(discovery_server_address());
   cmd->callback([opt, &exit_code] { exit_code = guarded("ddmr run", [&] { return run(*opt); }); });
 }
 

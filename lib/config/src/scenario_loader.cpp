@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "ddmr/control/controller_registry.hpp"
+#include "ddmr/scenario/discovery_server.hpp"
+#include "ddmr/scenario/robot_id.hpp"
 #include "ddmr/security/keystore.hpp"
 #include "yaml_map_reader.hpp"
 
@@ -44,12 +46,6 @@ constexpr double kMaxGroundAccelMS2 = 50.0;
 /// 10:1 gearbox, gives about 1e7 counts per wheel revolution; more is a unit slip (counts per
 /// metre, a stray exponent). The HELLO's u32 counts_per_rev holds it.
 constexpr double kMaxEncoderCountsPerRev = 1e7;
-
-/// Fast DDS's generated type support (fastddsgen 2.x, lib/telemetry/idl) sizes the key buffer
-/// of every ddmr topic for an unbounded `@key string robot_id` of at most 255 bytes
-/// (getKeyMaxCdrSerializedSize: 4 + 255 + 1). A longer id overruns it when the first sample
-/// is written: Fast CDR throws from inside DDS and `ddmr run` aborts (exit 134).
-constexpr std::size_t kRobotIdMaxBytes = 255;
 
 std::string str(double v) {
   std::ostringstream out;
@@ -160,6 +156,16 @@ void read_trajectory(YamlMapReader r, scenario::TrajectoryConfig& t) {
   t.parametrization = param == "centripetal" ? trajectory::Parametrization::kCentripetal
                                              : trajectory::Parametrization::kChordLength;
   t.points = read_points(r);
+  if (r.has("offset_m")) {
+    const YAML::Node o = r.node("offset_m", true);
+    double x = 0.0;
+    double y = 0.0;
+    if (!o.IsSequence() || o.size() != 2 || !YAML::convert<double>::decode(o[0], x) ||
+        !YAML::convert<double>::decode(o[1], y) || !std::isfinite(x) || !std::isfinite(y)) {
+      r.fail(o, r.key_path("offset_m"), "expected a pair of finite numbers [x, y] in metres");
+    }
+    t.offset_m = {x, y};
+  }
   if (r.has("weights")) {
     const YAML::Node w = r.node("weights", true);
     if (!w.IsSequence() || w.size() != t.points.size()) {
@@ -419,32 +425,8 @@ void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::st
   c.dds = read_bool(r, "dds", c.dds);
   c.domain_id = static_cast<int>(r.integer("domain_id", c.domain_id, 0, 232));
   c.robot_id = read_string(r, "robot_id", c.robot_id);
-  if (c.robot_id.empty()) {
-    r.fail(r.node("robot_id", true), r.key_path("robot_id"), "must not be empty");
-  }
-  if (c.robot_id.size() > kRobotIdMaxBytes) {
-    r.fail(r.node("robot_id", true), r.key_path("robot_id"),
-           std::to_string(c.robot_id.size()) + " characters, at most " +
-               std::to_string(kRobotIdMaxBytes) +
-               ": the DDS key (an IDL string) is bounded to 255 bytes in the generated code");
-  }
-  // Letters, digits, '-', '_', '.': `ddmr monitor` writes the id unquoted into its CSV and
-  // its `robot=ID` lines, and a NUL would cut the CDR string (two ids, one key).
-  for (std::size_t i = 0; i < c.robot_id.size(); ++i) {
-    const char ch = c.robot_id[i];
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
-                    (ch >= '0' && ch <= '9') || ch == '-' || ch == '_' || ch == '.';
-    if (!ok) {
-      std::ostringstream why;
-      why << "character ";
-      if (ch > ' ' && ch < 0x7f) {
-        why << "'" << ch << "'";
-      } else {
-        why << "0x" << std::hex << static_cast<int>(static_cast<unsigned char>(ch)) << std::dec;
-      }
-      why << " at " << i << ": only letters, digits, '-', '_' and '.' are allowed";
-      r.fail(r.node("robot_id", true), r.key_path("robot_id"), why.str());
-    }
+  if (const std::string why = scenario::robot_id_problem(c.robot_id); !why.empty()) {
+    r.fail(r.node("robot_id", true), r.key_path("robot_id"), why);
   }
   c.state_rate_hz = r.number("state_rate_hz", c.state_rate_hz, {0.0, 1000.0, true});
   c.profile_file = read_string(r, "profile_file", c.profile_file);
@@ -455,6 +437,19 @@ void read_telemetry(YamlMapReader r, scenario::TelemetryConfig& c, const std::st
     }
   }
   c.ros2_compat = read_bool(r, "ros2_compat", c.ros2_compat);
+  c.discovery_server = read_string(r, "discovery_server", c.discovery_server);
+  if (!c.discovery_server.empty()) {
+    std::string why;
+    if (!scenario::parse_discovery_server(c.discovery_server, why)) {
+      r.fail(r.node("discovery_server", true), r.key_path("discovery_server"), why);
+    }
+    if (r.has("security")) {
+      r.fail(r.node("discovery_server", true), r.key_path("discovery_server"),
+             "Fast DDS 2.9's Discovery Server cannot be combined with DDS Security "
+             "(telemetry.security): use one or the other (docs/security.md)");
+    }
+  }
+  c.duplicate_robot_id_written = r.has("duplicate_robot_id");
   c.warn_on_duplicate_robot_id =
       r.choice("duplicate_robot_id", std::string(r.has("robot_id") ? "refuse" : "warn"),
                {"refuse", "warn"}) == "warn";

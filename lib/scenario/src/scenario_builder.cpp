@@ -14,11 +14,16 @@ namespace ddmr::scenario {
 
 trajectory::NurbsCurve build_curve(const TrajectoryConfig& config,
                                    std::vector<std::string>& warnings) {
+  // A NURBS curve is affine invariant: translating its points translates it exactly, in
+  // either mode, so the offset moves the path without changing its shape or its timing.
+  std::vector<Eigen::Vector2d> points = config.points;
+  for (Eigen::Vector2d& p : points) {
+    p += config.offset_m;
+  }
   trajectory::NurbsCurve curve =
       config.mode == TrajectoryConfig::Mode::kInterpolate
-          ? trajectory::interpolate_points(config.points, config.degree, config.parametrization,
-                                           warnings)
-          : trajectory::curve_from_control_points(config.points, config.degree, config.weights);
+          ? trajectory::interpolate_points(points, config.degree, config.parametrization, warnings)
+          : trajectory::curve_from_control_points(points, config.degree, config.weights);
   for (const trajectory::TangentBreak& b : trajectory::find_tangent_breaks(curve)) {
     if (std::abs(b.turn_rad) > trajectory::kTangentBreakMinTurnRad) {
       warnings.push_back("tangent break at " + trajectory::describe(b) +

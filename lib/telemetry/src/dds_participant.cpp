@@ -1,14 +1,18 @@
 #include "ddmr/telemetry/dds_participant.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <memory>
 
+#include "ddmr/scenario/discovery_server.hpp"
 #include "ddmr/security/enclave_check.hpp"
 
 namespace ddmr::telemetry {
@@ -62,12 +66,47 @@ void secure(DomainParticipantQos& qos, const security::EnclaveFiles& f, const st
   }
 }
 
+// A client of the Discovery Server with id 0 at `address`: it announces itself to the server
+// only, and learns from it the peers whose topics match (no multicast discovery).
+void use_discovery_server(DomainParticipantQos& qos, const std::string& address) {
+  std::string why;
+  const auto a = scenario::parse_discovery_server(address, why);
+  if (!a) {
+    throw DdsError("discovery server " + why);
+  }
+  namespace rtps = eprosima::fastrtps::rtps;
+  rtps::RemoteServerAttributes server;
+  if (!rtps::get_server_client_default_guidPrefix(0, server.guidPrefix)) {
+    throw DdsError("no GUID prefix for Discovery Server id 0");
+  }
+  rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(locator, a->ipv4[0], a->ipv4[1], a->ipv4[2], a->ipv4[3]);
+  rtps::IPLocator::setPhysicalPort(locator, a->port);
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
+}
+
 }  // namespace
 
 DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
                                DomainParticipantListener* listener) {
   if (config.domain_id < 0 || config.domain_id > 232) {
     throw DdsError("DDS domain id " + std::to_string(config.domain_id) + " is outside 0..232");
+  }
+  const char* env_server = std::getenv("ROS_DISCOVERY_SERVER");
+  if (config.secured() &&
+      (!config.discovery_server.empty() || (env_server != nullptr && env_server[0] != '\0'))) {
+    // Fast DDS 2.9 makes a participant a client when ROS_DISCOVERY_SERVER is set (and its
+    // discovery is simple); its Discovery Server cannot be secured. Refused, not ignored.
+    throw DdsSecurityError(std::string("Fast DDS 2.9's Discovery Server cannot be combined with "
+                                       "DDS Security: ") +
+                           (config.discovery_server.empty() ? "unset ROS_DISCOVERY_SERVER"
+                                                            : "drop the discovery server") +
+                           " or the keystore (docs/security.md)");
   }
   security::EnclaveFiles enclave;
   if (config.secured()) {
@@ -90,6 +129,9 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
     }
   }
   qos.name(config.secured() ? "ddmr" : name);
+  if (!config.discovery_server.empty()) {
+    use_discovery_server(qos, config.discovery_server);
+  }
   if (config.secured()) {
     secure(
         qos, enclave,

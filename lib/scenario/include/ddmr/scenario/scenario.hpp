@@ -29,6 +29,9 @@ struct TrajectoryConfig {
   trajectory::Parametrization parametrization = trajectory::Parametrization::kChordLength;
   std::vector<Eigen::Vector2d> points;
   std::vector<double> weights;  ///< control_points mode only; empty = all 1
+  /// `trajectory.offset_m`: added to every point, so the whole path (and the robot's start)
+  /// moves by it in the world frame; a fleet runs one path side by side (scripts/fleet-sim).
+  Eigen::Vector2d offset_m = Eigen::Vector2d::Zero();
 };
 
 struct ProfileConfig {
@@ -108,6 +111,9 @@ struct TelemetryConfig {
   double state_rate_hz = 50.0;  ///< robot-state topic rate, up to the loop rate
   std::string profile_file;     ///< Fast DDS XML profile, relative to the config file
   bool ros2_compat = false;
+  /// `telemetry.discovery_server`: "IPV4:PORT" of a Fast DDS Discovery Server (server id 0);
+  /// empty: simple discovery (multicast). Not with `keystore` (Fast DDS 2.9 cannot secure it).
+  std::string discovery_server;
   /// DDS Security (`telemetry.security`, docs/security.md): the keystore (relative to the
   /// config file) and this robot's enclave in it. Empty keystore: plain DDS.
   std::string keystore;
@@ -117,6 +123,9 @@ struct TelemetryConfig {
   /// default is refuse when `robot_id` is written, warn when it is left at "ddmr" (the id
   /// every unconfigured robot and test run shares).
   bool warn_on_duplicate_robot_id = false;
+  /// The file wrote `duplicate_robot_id` (so `ddmr run --robot-id` keeps its choice; else a
+  /// robot named on the command line refuses a duplicate, as one named in the file does).
+  bool duplicate_robot_id_written = false;
 };
 
 struct Scenario {
