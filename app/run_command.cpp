@@ -58,6 +58,7 @@ struct RunCliOptions {
   std::string csv_path;
   std::string summary_json_path;
   bool require_rt = false;
+  bool no_rt = false;
   bool quiet = false;
   bool no_dds = false;
   int domain = -1;
@@ -84,6 +85,12 @@ int run(RunCliOptions opt) {
     opt.csv_path = opt.report_dir + "/run.csv";
   }
   scenario::Scenario scenario = opt.scenario.load();
+  if (opt.no_rt && (opt.require_rt || scenario.run.require_rt)) {
+    std::cerr << "ddmr run: --no-rt contradicts "
+              << (opt.require_rt ? "--require-rt" : scenario.source + ": run.require_rt: true")
+              << "\n";
+    return kExitConfig;
+  }
   if (!opt.robot_id.empty()) {
     scenario.telemetry.robot_id = opt.robot_id;
     // Named on the command line as in the file: a duplicate is refused unless the file
@@ -193,6 +200,7 @@ int run(RunCliOptions opt) {
   ro.state_every_n = state_every_n;
   ro.csv_path = opt.csv_path;
   ro.require_rt = opt.require_rt;
+  ro.realtime = !opt.no_rt;
   ro.status_out = opt.quiet ? nullptr : stdout;
   ro.stop_signal = &g_stop;
   runtime::RunOutcome out;
@@ -294,6 +302,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
   cmd->add_flag("--require-rt", opt->require_rt,
                 "Fail instead of warning when SCHED_FIFO or mlockall is refused");
+  cmd->add_flag("--no-rt", opt->no_rt,
+                "Normal priority, no pinning, no mlockall (many simulated robots on one host)");
   cmd->add_flag("--quiet", opt->quiet, "No live status line");
   cmd->add_flag("--no-dds", opt->no_dds, "Do not publish telemetry on DDS");
   cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");

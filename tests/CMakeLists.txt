@@ -156,6 +156,10 @@ add_test(NAME telemetry.topics_doc
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/topics_doc_test.sh
                  $<TARGET_FILE:ddmr-topics-table> ${PROJECT_SOURCE_DIR}/docs/telemetry.md)
 set_tests_properties(telemetry.topics_doc PROPERTIES LABELS telemetry)
+# A fleet of 8 robots and one monitor, simple discovery and a Discovery Server (docs/fleet.md).
+add_test(NAME fleet.fleet
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(fleet.fleet PROPERTIES TIMEOUT 300 LABELS fleet)
 
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)

@@ -158,7 +158,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   const std::int64_t watchdog_ns = lc.period_ns * kWatchdogHalfPeriods / 2;
 
   // Memory is locked before the threads start, so that their stacks are locked too.
-  rt::ProcessSetup process({rc.lock_memory, rc.hold_cpu_dma_latency});
+  rt::ProcessSetup process(
+      {rc.lock_memory && options.realtime, rc.hold_cpu_dma_latency && options.realtime});
   RunOutcome outcome;
   outcome.memory_locked = process.memory_locked();
   std::string warning;
@@ -175,10 +176,12 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   std::atomic<bool> loop_stop{false};
   rt::ThreadSpec control_spec;
   control_spec.name = "ddmr-control";
-  control_spec.policy = rt::SchedPolicy::kFifo;
-  control_spec.priority = rc.control_priority;
+  control_spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
+  control_spec.priority = options.realtime ? rc.control_priority : 0;
   control_spec.cpu =
-      rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency()) ? rc.control_cpu : -1;
+      options.realtime && rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency())
+          ? rc.control_cpu
+          : -1;
   std::atomic<bool> go{false};
   rt::RtThread control_thread(
       control_spec,
@@ -208,8 +211,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   io_spec.name = "ddmr-io";
   // The I/O thread feeds the control thread: real-time too when permitted, below it. If
   // refused it runs at normal priority; the control thread's report already said why.
-  io_spec.policy = rt::SchedPolicy::kFifo;
-  io_spec.priority = std::max(1, rc.control_priority - 10);
+  io_spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
+  io_spec.priority = options.realtime ? std::max(1, rc.control_priority - 10) : 0;
   rt::RtThread io_thread(
       io_spec, [&] { io.run(io_stop); }, false);
   rt::ThreadSpec telemetry_spec;

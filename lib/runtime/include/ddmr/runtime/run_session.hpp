@@ -21,6 +21,9 @@ namespace ddmr::runtime {
 struct RunOptions {
   std::string csv_path;
   bool require_rt = false;  ///< or-ed with the config's run.require_rt
+  /// false (`ddmr run --no-rt`): no SCHED_FIFO, no pinning, no mlockall, asked for nothing
+  /// and so warned of nothing; for many simulated robots sharing one host (scripts/fleet-sim).
+  bool realtime = true;
   std::FILE* status_out = stdout;
   /// Set from a signal handler to ask for a safe stop (may be null).
   const std::atomic<bool>* stop_signal = nullptr;
