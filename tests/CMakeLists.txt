@@ -45,6 +45,8 @@ ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
 ddmr_add_test(loop state_predictor_test ddmr_loop)
 ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
 ddmr_add_test(config scenario_loader_test ddmr_config)
+ddmr_add_test(scenario scenario_builder_test ddmr_scenario)
+ddmr_add_test(scenario discovery_server_test ddmr_scenario)
 ddmr_add_test(config edited_config_test ddmr_config)
 # ddmr calibrate: the plan, the driver (real-time safe), the fit, and end to end on the plant.
 ddmr_add_test(calibration procedure_test ddmr_calibration)

@@ -357,6 +357,34 @@ TEST(ScenarioLoader, RobotIdFitsTheDdsKeyAndTheMonitorsOutput) {
             "'_' and '.' are allowed");
 }
 
+TEST(ScenarioLoader, TrajectoryOffsetIsAPairOfFiniteMetres) {
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").trajectory.offset_m, Eigen::Vector2d(0, 0));
+  EXPECT_EQ(parse_scenario(kMinimal + "  offset_m: [2.5, -1]\n", "t.yaml").trajectory.offset_m,
+            Eigen::Vector2d(2.5, -1));
+  for (const char* bad : {"[1]", "[1, 2, 3]", "[1, .nan]", "[x, 1]", "3"}) {
+    EXPECT_EQ(error_of(kMinimal + "  offset_m: " + bad + "\n"),
+              "test.yaml:6:13: trajectory.offset_m: expected a pair of finite numbers [x, y] in "
+              "metres")
+        << bad;
+  }
+}
+
+TEST(ScenarioLoader, DiscoveryServerIsAnIpv4AndPortAndNotWithSecurity) {
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").telemetry.discovery_server, "");
+  EXPECT_EQ(parse_scenario(kMinimal + "telemetry:\n  discovery_server: 10.0.0.2:11811\n", "t.yaml")
+                .telemetry.discovery_server,
+            "10.0.0.2:11811");
+  EXPECT_EQ(error_of(kMinimal + "telemetry:\n  discovery_server: server:11811\n"),
+            "test.yaml:7:21: telemetry.discovery_server: 'server:11811': the host must be a dotted "
+            "IPv4 address (e.g. 127.0.0.1:11811)");
+  EXPECT_EQ(error_of(kMinimal +
+                     "telemetry:\n  discovery_server: 127.0.0.1:11811\n  security:\n    keystore: "
+                     "keys\n    enclave: pi\n"),
+            "test.yaml:7:21: telemetry.discovery_server: Fast DDS 2.9's Discovery Server cannot be "
+            "combined with DDS Security (telemetry.security): use one or the other "
+            "(docs/security.md)");
+}
+
 TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
   EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.operator_heartbeat_s, 0.0);
   EXPECT_EQ(parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n", "t.yaml")

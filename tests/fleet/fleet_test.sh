@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# A fleet (docs/fleet.md): scripts/fleet-sim runs 8 robots (robot-01..08) on the short path,
-# each moved by its own offset, and one `ddmr monitor` for all of them; with simple discovery
-# and again through a Fast DDS Discovery Server. The monitor sees every robot, from its
+# A fleet (docs/fleet.md): scripts/fleet-sim runs robots robot-01.. on the short path, each
+# moved by its own offset, and one `ddmr monitor` for all of them: 12 with simple discovery
+# (more than the 10 instances a Fast DDS reader holds by default), 8 through a Fast DDS
+# Discovery Server. The monitor sees every robot, from its
 # offset, to its final state `done`; no reliable sample is lost (events numbered 1..k with
 # none missing and the completion among them; LoopStats increasing, no gap of two periods,
 # the last one the robot's own cycle count); every robot exits 0 with no overrun from its own
@@ -14,17 +15,17 @@ ddmr=$1
 src=$2
 source "$src/tests/support/shell_test.sh"
 domain=$((120 + $$ % 100))
-n=8
 echo "domain $domain"
 short=$src/tests/data/short-run.yaml
 rate=$(sed -n 's/^control_rate_hz: *//p' "$short")
 [ "$rate" = 100 ] || fail "tests/data/short-run.yaml changed its control rate ($rate)"
 every=2 # 100 Hz / telemetry.state_rate_hz 50 (its default)
 
-# fleet_case NAME [--discovery-server A:P]: the fleet and its monitor; asserts everything.
+# fleet_case NAME N [--discovery-server A:P]: N robots and their monitor; asserts everything.
 fleet_case() {
   local name=$1
-  shift
+  n=$2
+  shift 2
   local out=$work/$name
   mkdir -p "$out"
   "$ddmr" monitor --domain $domain "$@" --timeout 60 >"$out/monitor.txt" 2>"$work/$name-monitor.err" &
@@ -66,7 +67,7 @@ want = {f"robot-{i:02d}" for i in range(1, n + 1)}
 bad = []
 if set(stats) != want:
     bad.append(f"robots seen {sorted(stats)}, expected {sorted(want)}")
-cols = 3  # fleet-sim's grid for 8 robots, default spacing 3 m x 4 m
+cols = next(c for c in range(1, 11) if c * c >= n)  # fleet-sim's grid, spacing 3 m x 4 m
 for rid in sorted(want & set(stats)):
     r = stats[rid]
     k = int(rid[-2:]) - 1
@@ -93,7 +94,7 @@ EOF
 }
 
 # 1. Simple discovery.
-fleet_case simple
+fleet_case simple 12
 
 # 2. Through a Discovery Server (what `fastdds discovery` runs), on a free port.
 command -v fast-discovery-server >/dev/null || fail "fast-discovery-server is missing (fastdds-tools)"
@@ -109,7 +110,7 @@ for port in $((21000 + $$ % 4000)) $((25000 + $$ % 4000)) $((29000 + $$ % 4000))
 done
 server_up || fail "the Discovery Server did not start: $(cat "$work/ds.log")"
 domain=$((domain + 1))
-fleet_case server --discovery-server 127.0.0.1:$port
+fleet_case server 8 --discovery-server 127.0.0.1:$port
 kill -TERM $ds
 wait $ds
 

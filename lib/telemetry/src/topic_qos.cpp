@@ -44,6 +44,11 @@ DataWriterQos writer_qos(const TopicQos& t) {
 DataReaderQos reader_qos(const TopicQos& t) {
   DataReaderQos q = DATAREADER_QOS_DEFAULT;
   set_common(q, t, t.reader_depth);
+  // One instance per robot: Fast DDS's default caps a reader at 10 instances and rejects the
+  // samples of an 11th robot until one of the ten leaves (the fleet test found it). 0 lifts
+  // the cap; the reader's memory stays bounded by its depth per robot.
+  q.resource_limits().max_instances = 0;
+  q.resource_limits().max_samples = 0;
   return q;
 }
 
