@@ -313,7 +313,15 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--offset-m", opt->offset_m, "Override trajectory.offset_m: X,Y in metres")
       ->delimiter(',')
       ->expected(2)
-      ->check(CLI::Range(-1e4, 1e4));
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            // CLI::Range lets NaN through; the curve would then fail with a vaguer line.
+            double x = 0.0;
+            return CLI::detail::lexical_cast(v, x) && std::isfinite(x) && std::abs(x) <= 1e4
+                       ? std::string()
+                       : "'" + v + "': each of X,Y must be a finite number of metres, |v| <= 1e4";
+          },
+          "X,Y"));
   cmd->add_option("--discovery-server", opt->discovery_server,
                   "Override telemetry.discovery_server: IPV4:PORT (docs/telemetry.md)")
       ->check(discovery_server_address());

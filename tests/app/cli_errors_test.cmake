@@ -53,3 +53,12 @@ string(REPLACE "report_rate_hz: 200" "report_rate_hz: 100" sensor "${sensor}")
 file(WRITE ${WORK}/sensor.yaml "${sensor}")
 expect_failure(sensor_cycle_rate 2 "--rate-hz 200 must equal hal.simulated.report_rate_hz (100 Hz)"
                run --config ${WORK}/sensor.yaml --rate-hz 200 --no-dds)
+
+# --no-rt (a fleet on one host) asks for no real-time set-up; --require-rt demands it.
+expect_failure(no_rt_require_rt 2 "ddmr run: --no-rt contradicts --require-rt"
+               run --config ${SRC}/tests/data/short-run.yaml --no-rt --require-rt --no-dds)
+# A Discovery Server cannot be combined with DDS Security (Fast DDS 2.9): refused at load.
+string(REPLACE "\nrun:\n" "\ntelemetry:\n  discovery_server: 127.0.0.1:11811\n  security:\n    keystore: keys\n    enclave: pi\nrun:\n" ds_sec "${sim}")
+file(WRITE ${WORK}/ds_sec.yaml "${ds_sec}")
+expect_failure(discovery_server_security 2 "telemetry.discovery_server: Fast DDS 2.9's Discovery Server cannot be combined with DDS Security"
+               run --config ${WORK}/ds_sec.yaml)
