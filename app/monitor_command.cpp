@@ -19,6 +19,7 @@
 #include "ddmr/telemetry/fleet_roster.hpp"
 #include "ddmr/telemetry/fleet_table.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
+#include "dds_options.hpp"
 #include "exit_codes.hpp"
 #include "web_monitor.hpp"
 
@@ -37,6 +38,7 @@ struct MonitorOptions {
   std::string csv_path;
   double timeout_s = 10.0;
   std::string profile_file;
+  std::string discovery_server;
   std::string keystore;
   std::string enclave;
   std::string web;  ///< --web [ADDR:]PORT
@@ -159,13 +161,19 @@ void draw_live(const telemetry::FleetRoster& roster, std::int64_t now_ns,
   std::fflush(stdout);
 }
 
-int run_monitor(const MonitorOptions& opt) {
+// The one place the monitor's options become its DDS participant's, for both views.
+telemetry::DdsConfig dds_config(const MonitorOptions& opt) {
   telemetry::DdsConfig dc;
   dc.domain_id = opt.domain;
   dc.profile_file = opt.profile_file;
+  dc.discovery_server = opt.discovery_server;
   dc.keystore = opt.keystore;
   dc.enclave = opt.enclave;
-  telemetry::DdsMonitor monitor(dc, opt.robot);
+  return dc;
+}
+
+int run_monitor(const MonitorOptions& opt) {
+  telemetry::DdsMonitor monitor(dds_config(opt), opt.robot);
   std::signal(SIGINT, on_monitor_signal);
   std::signal(SIGTERM, on_monitor_signal);
   std::ofstream csv;
@@ -269,6 +277,9 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--timeout", opt->timeout_s, "Exit != 0 if nothing arrives within S seconds")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
+  cmd->add_option("--discovery-server", opt->discovery_server,
+                  "Discover through this Fast DDS Discovery Server (docs/telemetry.md)")
+      ->check(discovery_server_address());
   cmd->add_option("--keystore", opt->keystore, "DDS Security keystore (docs/security.md)");
   cmd->add_option("--enclave", opt->enclave, "This monitor's enclave in the keystore");
   auto* web = cmd->add_option("--web", opt->web,
@@ -284,10 +295,7 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
       try {
         if (!opt->web.empty()) {
           WebMonitorOptions w;
-          w.dds.domain_id = opt->domain;
-          w.dds.profile_file = opt->profile_file;
-          w.dds.keystore = opt->keystore;
-          w.dds.enclave = opt->enclave;
+          w.dds = dds_config(*opt);
           w.robot = opt->robot;
           w.listen = opt->web;
           return run_web_monitor(w);

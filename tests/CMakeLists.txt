@@ -46,6 +46,8 @@ ddmr_add_test(loop state_predictor_test ddmr_loop)
 ddmr_add_test(runlog run_metrics_test ddmr_runlog)
 ddmr_add_test(sim simulation_test ddmr_sim ddmr_config)
 ddmr_add_test(config scenario_loader_test ddmr_config)
+ddmr_add_test(scenario scenario_builder_test ddmr_scenario)
+ddmr_add_test(scenario discovery_server_test ddmr_scenario)
 ddmr_add_test(config edited_config_test ddmr_config)
 # ddmr calibrate: the plan, the driver (real-time safe), the fit, and end to end on the plant.
 ddmr_add_test(calibration procedure_test ddmr_calibration)
@@ -174,6 +176,12 @@ add_test(NAME web.browser
                  --ddmr $<TARGET_FILE:ddmr> --source ${PROJECT_SOURCE_DIR}
                  --out ${CMAKE_CURRENT_BINARY_DIR}/web_monitor)
 set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS web)
+
+# A fleet of 8 robots and one monitor, simple discovery and a Discovery Server (docs/fleet.md).
+add_test(NAME fleet.fleet
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+# Alone: twelve robots on two cores beside other tests would starve their simulated boards.
+set_tests_properties(fleet.fleet PROPERTIES TIMEOUT 300 LABELS fleet RUN_SERIAL TRUE)
 
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)

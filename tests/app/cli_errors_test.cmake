@@ -61,3 +61,11 @@ expect_failure(web_bad_address 2 "--web: bad address in 'robot.local:8080'"
                monitor --web robot.local:8080)
 expect_failure(web_foreign_address 1 "--web: cannot listen on 192.0.2.1:8080: Cannot assign requested address"
                monitor --web 192.0.2.1:8080)
+# --no-rt (a fleet on one host) asks for no real-time set-up; --require-rt demands it.
+expect_failure(no_rt_require_rt 2 "ddmr run: --no-rt contradicts --require-rt"
+               run --config ${SRC}/tests/data/short-run.yaml --no-rt --require-rt --no-dds)
+# A Discovery Server cannot be combined with DDS Security (Fast DDS 2.9): refused at load.
+string(REPLACE "\nrun:\n" "\ntelemetry:\n  discovery_server: 127.0.0.1:11811\n  security:\n    keystore: keys\n    enclave: pi\nrun:\n" ds_sec "${sim}")
+file(WRITE ${WORK}/ds_sec.yaml "${ds_sec}")
+expect_failure(discovery_server_security 2 "telemetry.discovery_server: Fast DDS 2.9's Discovery Server cannot be combined with DDS Security"
+               run --config ${WORK}/ds_sec.yaml)
