@@ -170,6 +170,7 @@ ddmr_add_test(web outgoing_queue_test ddmr_web)
 ddmr_add_test(web trace_history_test ddmr_web)
 ddmr_add_test(web json_messages_test ddmr_web)
 ddmr_add_test(web web_server_test ddmr_web)
+ddmr_add_test(web same_origin_test ddmr_web)
 target_compile_definitions(web_server_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME web.browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
@@ -177,7 +178,8 @@ add_test(NAME web.browser
                  --out ${CMAKE_CURRENT_BINARY_DIR}/web_monitor)
 set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS web)
 
-# A fleet of 8 robots and one monitor, simple discovery and a Discovery Server (docs/fleet.md).
+# A fleet: 12 robots with simple discovery, 8 through a Discovery Server, one monitor each
+# (docs/fleet.md).
 add_test(NAME fleet.fleet
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 # Alone: twelve robots on two cores beside other tests would starve their simulated boards.

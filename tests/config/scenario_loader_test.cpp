@@ -361,10 +361,14 @@ TEST(ScenarioLoader, TrajectoryOffsetIsAPairOfFiniteMetres) {
   EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").trajectory.offset_m, Eigen::Vector2d(0, 0));
   EXPECT_EQ(parse_scenario(kMinimal + "  offset_m: [2.5, -1]\n", "t.yaml").trajectory.offset_m,
             Eigen::Vector2d(2.5, -1));
-  for (const char* bad : {"[1]", "[1, 2, 3]", "[1, .nan]", "[x, 1]", "3"}) {
+  // The same bound as `ddmr run --offset-m`: one rule for the key and its override.
+  EXPECT_EQ(
+      parse_scenario(kMinimal + "  offset_m: [10000, -10000]\n", "t.yaml").trajectory.offset_m,
+      Eigen::Vector2d(1e4, -1e4));
+  for (const char* bad : {"[1]", "[1, 2, 3]", "[1, .nan]", "[x, 1]", "3", "[10000.5, 0]"}) {
     EXPECT_EQ(error_of(kMinimal + "  offset_m: " + bad + "\n"),
               "test.yaml:6:13: trajectory.offset_m: expected a pair of finite numbers [x, y] in "
-              "metres")
+              "metres, each |v| <= 1e4")
         << bad;
   }
 }

@@ -31,6 +31,14 @@ fleet_case() {
   "$ddmr" monitor --domain $domain "$@" --timeout 60 >"$out/monitor.txt" 2>"$work/$name-monitor.err" &
   local mon=$!
   bg_pids+=($mon)
+  # Through a server, a monitor that does not use it must see nothing: else the robots were
+  # found by simple discovery's multicast and the server case would prove nothing.
+  local blind=""
+  if [ $# -gt 0 ]; then
+    "$ddmr" monitor --domain $domain --timeout 600 >"$out/blind.txt" 2>&1 &
+    blind=$!
+    bg_pids+=($blind)
+  fi
   "$src/scripts/fleet-sim" $n --ddmr "$ddmr" --config "$short" --domain $domain --out "$out" "$@" \
     >"$work/$name-fleet.log" 2>&1 &
   local fs=$!
@@ -46,6 +54,12 @@ fleet_case() {
     fail "$name: the monitor saw $(grep -c 'state=done$' "$out/monitor.txt") of $n final states"
   kill -INT $mon
   wait $mon
+  if [ -n "$blind" ]; then
+    kill -INT $blind
+    wait $blind
+    ! grep -q '^state robot=' "$out/blind.txt" ||
+      fail "$name: a monitor without --discovery-server saw the fleet: the server was not what found it"
+  fi
   local cycles=()
   for i in $(seq -f %02g 1 $n); do
     c=$(sed -n 's/^control loop *\([0-9]*\) cycles.*/\1/p' "$out/robot-$i.log")
@@ -73,8 +87,10 @@ for rid in sorted(want & set(stats)):
     k = int(rid[-2:]) - 1
     ox, oy = (k % cols) * 3.0, (k // cols) * 4.0
     x, y = first[rid]
-    if r["state_first_cycle"] < 20 and (abs(x - ox) > 0.01 or abs(y - oy) > 0.01):
-        bad.append(f"{rid} started at ({x}, {y}), not at its offset ({ox}, {oy})")
+    # Within what the robot can have driven (0.3 m/s at 100 Hz) by the first state seen.
+    tol = 0.01 + 0.3 * r["state_first_cycle"] / 100.0
+    if abs(x - ox) > tol or abs(y - oy) > tol:
+        bad.append(f"{rid} at ({x}, {y}) at cycle {r['state_first_cycle']}, not near its offset ({ox}, {oy})")
     if r["final_state"] != "done":
         bad.append(f"{rid}: final state {r['final_state']}")
     if r["events_missing"] or r["events_duplicated"] or "completed" not in r["event_kinds"] or "start" not in r["event_kinds"]:

@@ -51,5 +51,21 @@ TEST(FleetTable, OneLinePerRobotWithStateErrorLinkP99AndLastSeen) {
   EXPECT_NE(out[3].find("0.5 s ago"), std::string::npos) << out[3];
 }
 
+// An id from the network is printed, never obeyed: no byte of it reaches the terminal as a
+// control character (an escape sequence could clear the screen or rewrite other lines).
+TEST(FleetTable, AnIdWithControlCharactersIsPrintedHarmlessly) {
+  FleetRoster roster(3'000'000'000);
+  RobotState a;
+  a.robot_id("evil\x1b[2J\x07id");
+  roster.on_state(a, 1'000'000'000);
+  const std::string out = format_fleet_table(roster, 1'000'000'000);
+  for (const char c : out) {
+    EXPECT_TRUE(c == '\n' ||
+                (static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f))
+        << "control byte " << static_cast<int>(c);
+  }
+  EXPECT_NE(out.find("evil?[2J?id"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace ddmr::telemetry

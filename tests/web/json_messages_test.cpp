@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <string>
+
 namespace ddmr::web {
 namespace {
 
@@ -40,6 +43,19 @@ TEST(JsonMessages, RoundsToSevenSignificantDigits) {
   EXPECT_DOUBLE_EQ(round_significant(-98765432.1), -98765430.0);
   EXPECT_DOUBLE_EQ(round_significant(1.5e-9), 1.5e-9);
   EXPECT_EQ(round_significant(0.0), 0.0);
+}
+
+// JSON has no NaN or infinity: an unknown value must reach the page as null (which the page
+// shows as "-"), and the message must still parse.
+TEST(JsonMessages, AnUnknownValueIsNullNotInvalidJson) {
+  telemetry::RobotState s = sample();
+  s.e_m(std::numeric_limits<double>::quiet_NaN());
+  s.x_m(std::numeric_limits<double>::infinity());
+  const std::string text = state_message(s);
+  const json j = json::parse(text);  // throws on invalid JSON
+  EXPECT_TRUE(j["e_m"].is_null()) << text;
+  EXPECT_TRUE(j["x_m"].is_null()) << text;
+  EXPECT_DOUBLE_EQ(j["y_m"].get<double>(), -1.5);
 }
 
 TEST(JsonMessages, AStateCarriesEveryFieldTheViewDraws) {

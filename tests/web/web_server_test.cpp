@@ -12,7 +12,10 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace ddmr::web {
 namespace {
@@ -52,13 +55,17 @@ struct Reply {
   std::string body;
 };
 
-Reply request(std::uint16_t port, http::verb verb, const std::string& target) {
+Reply request(std::uint16_t port, http::verb verb, const std::string& target,
+              const std::vector<std::pair<std::string, std::string>>& headers = {}) {
   net::io_context ioc;
   tcp::socket s(ioc);
   s.connect({net::ip::make_address("127.0.0.1"), port});
   http::request<http::string_body> req{verb, target, 11};
-  req.set(http::field::host, "127.0.0.1");
-  req.keep_alive(false);
+  req.set(http::field::host, "127.0.0.1:" + std::to_string(port));
+  req.keep_alive(false);  // before the headers: a handshake's "Connection: Upgrade" stays
+  for (const auto& [name, value] : headers) {
+    req.set(name, value);
+  }
   http::write(s, req);
   beast::flat_buffer b;
   http::response<http::string_body> res;
@@ -78,7 +85,7 @@ class Client {
  public:
   explicit Client(std::uint16_t port) {
     ws_.next_layer().connect({net::ip::make_address("127.0.0.1"), port});
-    ws_.handshake("127.0.0.1", "/ws");
+    ws_.handshake("127.0.0.1:" + std::to_string(port), "/ws");
   }
   /// The next message, or nothing after `limit` or on an error.
   std::optional<std::string> read(std::chrono::seconds limit = 30s) {
@@ -203,7 +210,49 @@ TEST(WebServer, AClientThatNeverReadsNeverBlocksTheBroadcasterItsDropsAreCounted
   const std::uint64_t total = 2 * (kMessages + 1);
   EXPECT_GT(st.dropped, static_cast<std::uint64_t>(kMessages / 2)) << "the stalled client's";
   EXPECT_LE(st.sent + st.dropped, total);
-  EXPECT_GE(st.sent + st.dropped + kDepth + 1, total);
+  // The last write to the reader may be counted as sent just after the reader has it.
+  EXPECT_TRUE(wait_until(60s,
+                         [&] {
+                           const WebServerStats now = server.stats();
+                           return now.sent + now.dropped + kDepth + 1 >= total;
+                         }))
+      << "sent " << server.stats().sent << ", dropped " << server.stats().dropped;
+}
+
+// Any web site can make a browser open ws://127.0.0.1:PORT/ws, or reach this server under a
+// name of its own that it rebinds to 127.0.0.1: neither may read the telemetry.
+TEST(WebServer, APageOfAnotherSiteOrAnotherHostNameIsRefused) {
+  WebServer server(loopback(), monitor_assets());
+  const std::string here = "127.0.0.1:" + std::to_string(server.port());
+  EXPECT_EQ(request(server.port(), http::verb::get, "/").status, 200u);
+  EXPECT_EQ(request(server.port(), http::verb::get, "/",
+                    {{"Host", "localhost:" + std::to_string(server.port())}})
+                .status,
+            200u);
+  const Reply rebound = request(server.port(), http::verb::get, "/api/robots",
+                                {{"Host", "attacker.example:" + std::to_string(server.port())}});
+  EXPECT_EQ(rebound.status, 403u);
+  EXPECT_NE(rebound.body.find("does not name this server"), std::string::npos) << rebound.body;
+
+  // A browser's WebSocket handshake, as raw HTTP, so that a refusal's status and reason show.
+  const auto handshake = [&](const std::string& origin) {
+    return request(server.port(), http::verb::get, "/ws",
+                   {{"Connection", "Upgrade"},
+                    {"Upgrade", "websocket"},
+                    {"Sec-WebSocket-Version", "13"},
+                    {"Sec-WebSocket-Key", "dGhlIHNhbXBsZSBub25jZQ=="},
+                    {"Origin", origin}});
+  };
+  const Reply own = handshake("http://" + here);
+  EXPECT_EQ(own.status, 101u) << own.body;
+  const Reply foreign = handshake("http://attacker.example");
+  EXPECT_EQ(foreign.status, 403u);
+  EXPECT_NE(foreign.body.find("a page of http://attacker.example may not read"), std::string::npos)
+      << foreign.body;
+  EXPECT_EQ(handshake("http://127.0.0.1:1").status, 403u) << "another port is another site";
+  EXPECT_TRUE(wait_until(30s, [&] { return server.take_new_clients().size() == 1; }))
+      << "only the page's own handshake became a client";
+  EXPECT_TRUE(server.take_new_clients().empty());
 }
 
 TEST(WebServer, AClientThatAnswersNothingIsClosedOneThatReadsStays) {

@@ -161,8 +161,10 @@ void read_trajectory(YamlMapReader r, scenario::TrajectoryConfig& t) {
     double x = 0.0;
     double y = 0.0;
     if (!o.IsSequence() || o.size() != 2 || !YAML::convert<double>::decode(o[0], x) ||
-        !YAML::convert<double>::decode(o[1], y) || !std::isfinite(x) || !std::isfinite(y)) {
-      r.fail(o, r.key_path("offset_m"), "expected a pair of finite numbers [x, y] in metres");
+        !YAML::convert<double>::decode(o[1], y) || !std::isfinite(x) || !std::isfinite(y) ||
+        std::abs(x) > 1e4 || std::abs(y) > 1e4) {
+      r.fail(o, r.key_path("offset_m"),
+             "expected a pair of finite numbers [x, y] in metres, each |v| <= 1e4");
     }
     t.offset_m = {x, y};
   }

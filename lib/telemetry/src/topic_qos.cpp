@@ -1,5 +1,7 @@
 #include "ddmr/telemetry/topic_qos.hpp"
 
+#include <algorithm>
+
 namespace ddmr::telemetry {
 
 using namespace eprosima::fastdds::dds;
@@ -45,10 +47,15 @@ DataReaderQos reader_qos(const TopicQos& t) {
   DataReaderQos q = DATAREADER_QOS_DEFAULT;
   set_common(q, t, t.reader_depth);
   // One instance per robot: Fast DDS's default caps a reader at 10 instances and rejects the
-  // samples of an 11th robot until one of the ten leaves (the fleet test found it). 0 lifts
-  // the cap; the reader's memory stays bounded by its depth per robot.
-  q.resource_limits().max_instances = 0;
-  q.resource_limits().max_samples = 0;
+  // samples of an 11th robot until one of the ten leaves (the fleet test found it). The cap
+  // is kReaderMaxRobots instead, far above a fleet a monitor can show, and finite: on an
+  // unsecured domain any participant can invent robot ids, and each costs memory.
+  // KEEP_LAST holds at most the depth per robot; Fast DDS checks max_samples against
+  // max_instances x max_samples_per_instance.
+  const int per_robot = std::max(1, t.reader_depth);
+  q.resource_limits().max_instances = kReaderMaxRobots;
+  q.resource_limits().max_samples_per_instance = per_robot;
+  q.resource_limits().max_samples = kReaderMaxRobots * per_robot;
   return q;
 }
 

@@ -109,7 +109,10 @@ function niceStep(span, count) {
 
 function range(arrays) {
   let lo = Infinity, hi = -Infinity;
-  for (const a of arrays) for (const v of a) { if (v < lo) lo = v; if (v > hi) hi = v; }
+  for (const a of arrays) for (const v of a) {
+    if (v === null || !Number.isFinite(v)) continue;  // a NaN arrives as null: not a 0
+    if (v < lo) lo = v; if (v > hi) hi = v;
+  }
   if (!Number.isFinite(lo)) return [0, 1];
   if (hi - lo < 1e-12) { lo -= 0.5; hi += 0.5; }
   return [lo, hi];
@@ -143,16 +146,24 @@ function axes(g, box, xr, yr, sx, sy, yLog) {
   g.strokeRect(box.x0, box.y0, box.x1 - box.x0, box.y1 - box.y0);
 }
 
+// A point with an unknown (null) coordinate breaks the line rather than drawing it to 0.
 function polyline(g, xs, ys, sx, sy, stride) {
   g.beginPath();
-  for (let i = 0; i < xs.length; i += stride) {
+  let pen = false;
+  const point = (i) => {
+    if (xs[i] === null || ys[i] === null) { pen = false; return; }
     const px = sx(xs[i]), py = sy(ys[i]);
-    if (i === 0) g.moveTo(px, py); else g.lineTo(px, py);
-  }
+    if (pen) g.lineTo(px, py); else g.moveTo(px, py);
+    pen = true;
+  };
+  for (let i = 0; i < xs.length; i += stride) point(i);
   const last = xs.length - 1;
-  if (last > 0 && last % stride !== 0) g.lineTo(sx(xs[last]), sy(ys[last]));
+  if (last > 0 && last % stride !== 0) point(last);
   g.stroke();
 }
+
+// v * k, or null if v is unknown (a NaN on the wire).
+function scaled(v, k) { return v === null || v === undefined ? null : v * k; }
 
 function legend(g, box, series) {
   let x = box.x0 + 6;
@@ -259,9 +270,9 @@ function renderDetail() {
   set('run-state', s ? s.run_state : '-');
   set('link-health', s ? s.link_health : '-');
   set('t-s', s ? fmt(s.t_s, 2) : '-');
-  set('progress', s ? fmt(100 * s.progress, 1) : '-');
-  set('e-mm', s ? fmt(s.e_m * 1e3, 3) : '-');
-  set('e-theta-deg', s ? fmt(s.e_theta_rad * DEG, 3) : '-');
+  set('progress', s ? fmt(scaled(s.progress, 100), 1) : '-');
+  set('e-mm', s ? fmt(scaled(s.e_m, 1e3), 3) : '-');
+  set('e-theta-deg', s ? fmt(scaled(s.e_theta_rad, DEG), 3) : '-');
   set('kp', s ? fmt(s.kp, 3) : '-');
   set('ki', s ? fmt(s.ki, 3) : '-');
   set('kd', s ? fmt(s.kd, 3) : '-');
@@ -271,11 +282,11 @@ function renderDetail() {
   const path = document.getElementById('path');
   path.dataset.points = String(tr.x_m.length);
   pathChart(path, tr);
-  const mm = a => a.map(v => v * 1e3);
+  const mm = a => a.map(v => scaled(v, 1e3));
   timeChart(document.getElementById('errors'), tr.t_s, [
     { ys: mm(tr.e_x_m), color: '#1565c0', label: 'e_x mm' },
     { ys: mm(tr.e_y_m), color: '#2e7d32', label: 'e_y mm' },
-    { ys: tr.e_theta_rad.map(v => v * DEG), color: '#c62828', label: 'e_θ deg' }]);
+    { ys: tr.e_theta_rad.map(v => scaled(v, DEG)), color: '#c62828', label: 'e_θ deg' }]);
   timeChart(document.getElementById('gains'), tr.t_s, [
     { ys: tr.kp, color: '#1565c0', label: 'K_P' },
     { ys: tr.ki, color: '#2e7d32', label: 'K_I' },

@@ -4,6 +4,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
@@ -12,6 +13,8 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+
+#include "ddmr/web/same_origin.hpp"
 
 namespace ddmr::web {
 
@@ -29,7 +32,9 @@ struct WebServer::Impl {
   // Declared first, destroyed last: the sockets and pending handlers below belong to it.
   net::io_context ioc{1};
   tcp::acceptor acceptor{ioc};
+  net::steady_timer accept_retry{ioc};
   WebServerConfig config;
+  std::vector<std::string> host_names;  // this machine's, for the Host check (same_origin.hpp)
   std::span<const Asset> assets;
   std::uint16_t port = 0;
 
@@ -46,8 +51,10 @@ struct WebServer::Impl {
 
   void do_accept();
   http::response<http::string_body> respond(const http::request<http::string_body>& req) const;
+  http::response<http::string_body> forbidden(const http::request<http::string_body>& req,
+                                              std::string why) const;
   std::uint64_t add(std::shared_ptr<WsSession> s);
-  void remove(std::uint64_t id, std::uint64_t dropped);
+  void remove(std::uint64_t id, const OutgoingQueue& queue);
 };
 
 namespace {
@@ -63,6 +70,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, "ddmr"); }));
     ws_.text(true);
+    ws_.read_message_max(4096);  // the page sends nothing; a client's message is discarded
     ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
   }
 
@@ -76,6 +84,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void activate() noexcept { active_.store(true); }
   [[nodiscard]] bool active() const noexcept { return active_.load(); }
   [[nodiscard]] std::uint64_t dropped() const { return queue_.dropped(); }
+  [[nodiscard]] const OutgoingQueue& queue() const { return queue_; }
 
  private:
   void on_accept(beast::error_code ec) {
@@ -135,7 +144,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     failed_ = true;
     beast::get_lowest_layer(ws_).close();  // the other pending operation ends too
     if (id_ != 0) {
-      server_.remove(id_, queue_.dropped());
+      server_.remove(id_, queue_);
     }
   }
 
@@ -171,12 +180,26 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       stream_.socket().shutdown(tcp::socket::shutdown_send, ec);
       return;
     }
-    if (websocket::is_upgrade(parser_->get()) && parser_->get().target() == "/ws") {
-      stream_.expires_never();
-      std::make_shared<WsSession>(stream_.release_socket(), server_)->start(parser_->get());
-      return;
+    const auto& req = parser_->get();
+    const std::string_view host(req[http::field::host].data(), req[http::field::host].size());
+    const std::string_view origin(req[http::field::origin].data(), req[http::field::origin].size());
+    if (!host_is_ours(host, server_.port, server_.host_names)) {
+      res_.emplace(server_.forbidden(
+          req, "Host '" + std::string(host) +
+                   "' does not name this server: use its address, localhost or its own "
+                   "name (docs/telemetry.md, \"The web view\")\n"));
+    } else if (websocket::is_upgrade(req) && req.target() == "/ws") {
+      if (!origin_is_ours(origin, host)) {
+        res_.emplace(server_.forbidden(
+            req, "a page of " + std::string(origin) + " may not read this server's telemetry\n"));
+      } else {
+        stream_.expires_never();
+        std::make_shared<WsSession>(stream_.release_socket(), server_)->start(req);
+        return;
+      }
+    } else {
+      res_.emplace(server_.respond(req));
     }
-    res_.emplace(server_.respond(parser_->get()));
     http::async_write(stream_, *res_,
                       beast::bind_front_handler(&HttpSession::on_write, shared_from_this()));
   }
@@ -208,10 +231,12 @@ std::uint64_t WebServer::Impl::add(std::shared_ptr<WsSession> s) {
   return id;
 }
 
-void WebServer::Impl::remove(std::uint64_t id, std::uint64_t dropped) {
+void WebServer::Impl::remove(std::uint64_t id, const OutgoingQueue& queue) {
   std::lock_guard lock(mutex);
   if (sessions.erase(id) > 0) {
-    dropped_by_closed += dropped;
+    // Read under the lock, after the erase: no broadcast can reach this queue any more, so
+    // no drop is lost between the count and the removal.
+    dropped_by_closed += queue.dropped();
     ++closed;
   }
 }
@@ -221,11 +246,32 @@ void WebServer::Impl::do_accept() {
     if (ec == net::error::operation_aborted) {
       return;
     }
-    if (!ec) {
-      std::make_shared<HttpSession>(std::move(socket), *this)->run();
+    if (ec) {
+      // Out of descriptors (EMFILE) or the like: try again shortly rather than spin.
+      accept_retry.expires_after(std::chrono::milliseconds(100));
+      accept_retry.async_wait([this](beast::error_code wait_ec) {
+        if (!wait_ec) {
+          do_accept();
+        }
+      });
+      return;
     }
+    std::make_shared<HttpSession>(std::move(socket), *this)->run();
     do_accept();
   });
+}
+
+http::response<http::string_body> WebServer::Impl::forbidden(
+    const http::request<http::string_body>& req, std::string why) const {
+  http::response<http::string_body> res;
+  res.version(req.version());
+  res.keep_alive(false);
+  res.result(http::status::forbidden);
+  res.set(http::field::server, "ddmr");
+  res.set(http::field::content_type, "text/plain; charset=utf-8");
+  res.body() = std::move(why);
+  res.prepare_payload();
+  return res;
 }
 
 http::response<http::string_body> WebServer::Impl::respond(
@@ -288,6 +334,7 @@ WebServer::WebServer(const WebServerConfig& config, std::span<const Asset> asset
   Impl& s = *impl_;
   s.config = config;
   s.assets = assets;
+  s.host_names = own_host_names();
   const std::string where =
       (config.listen.address.find(':') != std::string::npos ? "[" + config.listen.address + "]"
                                                             : config.listen.address) +

@@ -14,6 +14,9 @@ namespace ddmr::telemetry {
 /// write fails and the sample is counted as dropped: the telemetry thread never stalls.
 inline constexpr std::int64_t kWriterMaxBlockingNs = 1'000'000;
 
+/// The robots (instances) a reader holds at once: docs/fleet.md measured 32 on one host.
+inline constexpr int kReaderMaxRobots = 1024;
+
 [[nodiscard]] eprosima::fastdds::dds::DataWriterQos writer_qos(const TopicQos& qos);
 /// With the row's reader depth.
 [[nodiscard]] eprosima::fastdds::dds::DataReaderQos reader_qos(const TopicQos& qos);
