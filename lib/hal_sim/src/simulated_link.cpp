@@ -101,6 +101,7 @@ bool SimulatedLink::read_sensor(hal::SensorFrame& frame, std::int64_t timeout_ns
   truth_.sequence = frame.sequence;
   truth_.pose = plant_->true_pose();
   truth_.wheels = plant_->wheel_speeds();
+  truth_.taken_ns = taken;
   frames_.store(frames_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   return true;
 }

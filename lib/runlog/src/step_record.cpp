@@ -8,15 +8,18 @@
 namespace ddmr::runlog {
 
 StepRecord make_record(double t_s, const loop::TrackingResult& r, const kinematics::Pose2& truth,
-                       const kinematics::WheelSpeeds& wheel_measured) noexcept {
+                       const kinematics::WheelSpeeds& wheel_measured,
+                       const trajectory::ReferenceSample* reference_at_truth) noexcept {
   StepRecord rec;
   rec.t_s = t_s;
   rec.reference = r.reference;
   rec.estimate = r.estimate.pose;
   rec.truth = truth;
   rec.error = r.control.error;
-  rec.position_error_m = std::hypot(r.reference.x_m - truth.x_m, r.reference.y_m - truth.y_m);
-  rec.heading_error_rad = kinematics::wrap_angle(r.reference.theta_rad - truth.theta_rad);
+  const trajectory::ReferenceSample& then =
+      reference_at_truth != nullptr ? *reference_at_truth : r.reference;
+  rec.position_error_m = std::hypot(then.x_m - truth.x_m, then.y_m - truth.y_m);
+  rec.heading_error_rad = kinematics::wrap_angle(then.theta_rad - truth.theta_rad);
   rec.gains = r.control.gains;
   rec.command = r.control.command;
   rec.wheel_command = r.wheel_command;

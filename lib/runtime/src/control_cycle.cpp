@@ -1,5 +1,7 @@
 #include "ddmr/runtime/control_cycle.hpp"
 
+#include <algorithm>
+
 namespace ddmr::runtime {
 namespace {
 
@@ -187,8 +189,16 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   // without it the log's "true" columns are the estimate (as `ddmr sim` has no other).
   const hal::GroundTruth& truth = sample_.truth;
   const bool has_truth = truth.valid && truth.sequence == frame.sequence;
-  sample.record = runlog::make_record(t, r, has_truth ? truth.pose : r.estimate.pose,
-                                      has_truth ? truth.wheels : r.estimate.wheel_speeds);
+  // The truth is the pose when the report was taken: compare it with the reference of that
+  // instant (a table lookup, no allocation), not of this cycle's.
+  trajectory::ReferenceSample reference_then = r.reference;
+  if (has_truth && truth.taken_ns > 0) {
+    const double t_then = t - static_cast<double>(now - truth.taken_ns) * 1e-9;
+    reference_then = tracking_.reference().sample(std::max(0.0, t_then));
+  }
+  sample.record =
+      runlog::make_record(t, r, has_truth ? truth.pose : r.estimate.pose,
+                          has_truth ? truth.wheels : r.estimate.wheel_speeds, &reference_then);
   sample.saturated = r.saturated;
   sample.has_truth = has_truth;
   sample.link = link;

@@ -18,6 +18,9 @@ struct GroundTruth {
   std::uint32_t sequence = 0;      ///< the SensorFrame::sequence it belongs to
   kinematics::Pose2 pose;          ///< true pose when the report was taken
   kinematics::WheelSpeeds wheels;  ///< true wheel speeds then
+  /// CLOCK_MONOTONIC when the report was taken: the instant of `pose`, which is older than
+  /// the control cycle that uses the frame by the link's latency and the frame's wait.
+  std::int64_t taken_ns = 0;
 };
 
 }  // namespace ddmr::hal

@@ -24,10 +24,16 @@ struct StepRecord {
   kinematics::WheelSpeeds wheel_measured;
 };
 
-/// Fills a record from one tracking step and the plant's ground truth.
-[[nodiscard]] StepRecord make_record(double t_s, const loop::TrackingResult& r,
-                                     const kinematics::Pose2& truth,
-                                     const kinematics::WheelSpeeds& wheel_measured) noexcept;
+/// Fills a record from one tracking step and the plant's ground truth. The truth errors
+/// (position_error_m, heading_error_rad) compare the truth with the reference at the truth's
+/// own instant: `reference_at_truth`, when the truth is older than the step (`ddmr run`: a
+/// report's pose reaches the cycle a link latency and a wait later, and comparing it with the
+/// cycle's reference would add v x that age along the path); null: the step's reference (the
+/// simulator's truth is of the step's instant).
+[[nodiscard]] StepRecord make_record(
+    double t_s, const loop::TrackingResult& r, const kinematics::Pose2& truth,
+    const kinematics::WheelSpeeds& wheel_measured,
+    const trajectory::ReferenceSample* reference_at_truth = nullptr) noexcept;
 
 /// The CSV header line (no newline) and one row (no newline).
 [[nodiscard]] std::string_view csv_header() noexcept;
