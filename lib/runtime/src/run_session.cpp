@@ -157,8 +157,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   // health is judged and the command ramped down as the timer cycle would. Releases are at
   // least half a period apart: the reports buffered while the host was held up come out of
   // the port together, and one cycle each, a few microseconds apart, would feed the
-  // controller a burst of stale frames at dt ~ 0 (a derivative kick per frame, measured:
-  // docs/benchmarks.md, section 5).
+  // controller a burst of stale frames at dt ~ 0 (a derivative kick per frame, seen with
+  // SIGSTOP; docs/benchmarks.md, section 5, measures the hold-up case with this rule).
   const std::int64_t watchdog_ns = lc.period_ns * kWatchdogHalfPeriods / 2;
 
   // Memory is locked before the threads start, so that their stacks are locked too.
