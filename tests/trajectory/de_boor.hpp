@@ -78,6 +78,11 @@ inline Jet de_boor_jet(const NurbsCurve& c, double u, int side) {
   return jet;
 }
 
+/// |C'(u)| from the given side.
+inline double parametric_speed(const NurbsCurve& c, double u, int side) {
+  return de_boor_jet(c, u, side).d1.norm();
+}
+
 /// Signed curvature from the given side.
 inline double curvature(const NurbsCurve& c, double u, int side) {
   const Jet j = de_boor_jet(c, u, side);

@@ -94,7 +94,15 @@ Worst expect_within_limits(const NurbsCurve& c, const ReferenceTable& table, con
     const double v_lo = 0.5 * (a.v_m_s + b.v_m_s - lim.a_max_m_s2 * dt);
     if (v_lo > 0.0) {
       for (int j = 1; j < 8; ++j) {
-        const double kappa = test::abs_curvature(c, a.u + (b.u - a.u) * j / 8.0);
+        const double u = a.u + (b.u - a.u) * j / 8.0;
+        // Where the curve stands still (a repeated control point makes a span of zero
+        // length), its curvature is 0/0 and rounding decides what the formula gives; the
+        // profile stops there. (Curve 45 failed here under aarch64 only, whose compiler fuses
+        // multiply-adds.)
+        if (test::parametric_speed(c, u, +1) < 1e-9 && test::parametric_speed(c, u, -1) < 1e-9) {
+          continue;
+        }
+        const double kappa = test::abs_curvature(c, u);
         check(v_lo * kappa <= lim.omega_max_rad_s * (1 + kTol), "v kappa above omega_max between",
               k);
         check(v_lo * v_lo * kappa <= lim.a_lat_max_m_s2 * (1 + kTol),
