@@ -12,6 +12,7 @@
 
 #include "ddmr/telemetry/dds_operator.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
+#include "dds_command.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
 
@@ -110,19 +111,8 @@ void add_ctl_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.001, 60.0));
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr ctl", [&] {
-      if (opt->keystore.empty() != opt->enclave.empty()) {
-        std::cerr << "ddmr ctl: --keystore and --enclave go together\n";
-        return kExitConfig;
-      }
-      try {
-        return run_ctl(*opt);
-      } catch (const telemetry::DdsSecurityError& e) {
-        std::cerr << "ddmr ctl: DDS Security: " << e.what() << "\n";
-        return kExitConfig;
-      } catch (const telemetry::DdsError& e) {
-        std::cerr << "ddmr ctl: " << e.what() << "\n";
-        return kExitRuntime;
-      }
+      return run_dds_command("ddmr ctl", opt->keystore, opt->enclave,
+                             [&] { return run_ctl(*opt); });
     });
   });
 }

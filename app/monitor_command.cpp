@@ -19,6 +19,7 @@
 #include "ddmr/telemetry/fleet_roster.hpp"
 #include "ddmr/telemetry/fleet_table.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
+#include "dds_command.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
 #include "web_monitor.hpp"
@@ -288,11 +289,7 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   web->excludes(cmd->get_option("--count"))->excludes(cmd->get_option("--csv"));
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr monitor", [&] {
-      if (opt->keystore.empty() != opt->enclave.empty()) {
-        std::cerr << "ddmr monitor: --keystore and --enclave go together\n";
-        return kExitConfig;
-      }
-      try {
+      return run_dds_command("ddmr monitor", opt->keystore, opt->enclave, [&] {
         if (!opt->web.empty()) {
           WebMonitorOptions w;
           w.dds = dds_config(*opt);
@@ -301,13 +298,7 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
           return run_web_monitor(w);
         }
         return run_monitor(*opt);
-      } catch (const telemetry::DdsSecurityError& e) {
-        std::cerr << "ddmr monitor: DDS Security: " << e.what() << "\n";
-        return kExitConfig;
-      } catch (const telemetry::DdsError& e) {
-        std::cerr << "ddmr monitor: " << e.what() << "\n";
-        return kExitRuntime;
-      }
+      });
     });
   });
 }
