@@ -106,6 +106,7 @@ bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
   const auto start = Clock::now();
   auto last_change = start;
   int matched = 0;
+  std::size_t peers = 0;
   bool taken = false;
   while (!taken) {
     RobotState s;
@@ -123,9 +124,14 @@ bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
       r->get_subscription_matched_status(m);
       now_matched += m.total_count;
     }
+    // Quiet means no new match and no new participant: on a loaded host another robot's
+    // participant can be discovered well before its writers match these readers, and the
+    // look must not end in between.
+    const std::size_t now_peers = impl_->peers.discovered();
     const auto now = Clock::now();
-    if (now_matched != matched) {
+    if (now_matched != matched || now_peers != peers) {
       matched = now_matched;
+      peers = now_peers;
       last_change = now;
     }
     if (now - last_change > std::chrono::milliseconds(settle_ms) ||

@@ -35,4 +35,9 @@ std::string PeerIdentities::of(const eprosima::fastrtps::rtps::GuidPrefix_t& pre
   return it == names_.end() ? "unknown participant" : it->second;
 }
 
+std::size_t PeerIdentities::discovered() const {
+  std::lock_guard lock(mutex_);
+  return names_.size();
+}
+
 }  // namespace ddmr::telemetry

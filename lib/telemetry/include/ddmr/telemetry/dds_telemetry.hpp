@@ -37,9 +37,10 @@ class DdsTelemetry final : public runtime::TelemetrySink {
 
   /// Whether another participant on the domain publishes robot states or events keyed with
   /// this robot id (a second robot configured with the same id). Listens until discovery
-  /// settles: `settle_ms` without a new matched writer, at most `max_wait_ms`. Call before
-  /// the run. Not real-time safe.
-  [[nodiscard]] bool robot_id_taken(int settle_ms = 1000, int max_wait_ms = 4000);
+  /// settles: `settle_ms` without a new matched writer or a new participant, at most
+  /// `max_wait_ms` (2 s: with 1 s, a loaded host, stress-ng on both cores, missed the other
+  /// robot in 2 of 5 tries). Call before the run. Not real-time safe.
+  [[nodiscard]] bool robot_id_taken(int settle_ms = 2000, int max_wait_ms = 5000);
 
   void on_state(const runtime::StateSample& sample, double progress) override;
   void on_loop_stats(const runtime::LoopReport& report) override;

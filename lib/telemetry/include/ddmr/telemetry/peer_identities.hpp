@@ -21,6 +21,8 @@ class PeerIdentities final : public eprosima::fastdds::dds::DomainParticipantLis
 
   /// The identity of the participant with `prefix`; "unknown participant" if not discovered.
   [[nodiscard]] std::string of(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) const;
+  /// The participants discovered and not gone.
+  [[nodiscard]] std::size_t discovered() const;
 
  private:
   mutable std::mutex mutex_;
