@@ -93,7 +93,9 @@ mon_pid=$!
 bg_pids+=($mon_pid)
 cp "$work/matrix.yaml" "$work/matrix.plain.yaml"
 cp "$work/dds.yaml" "$work/matrix.yaml"
-run_case "watchdog reset, moving" 1 --watchdog-reset-at 2.5 --boot-s 0.2
+# 3.5 s after the emulator starts: ddmr run looks for a duplicate robot id on DDS for 2 s
+# before it opens the port, so the board is up and driving by then.
+run_case "watchdog reset, moving" 1 --watchdog-reset-at 3.5 --boot-s 0.2
 cp "$work/matrix.plain.yaml" "$work/matrix.yaml"
 for _ in $(seq 100); do grep -q "kind=estimate lost" "$work/monitor.txt" && break; sleep 0.1; done
 kill -INT $mon_pid
