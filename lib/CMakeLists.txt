@@ -1,3 +1,6 @@
+# Untrusted text made printable (the standard library only): every layer that prints
+# what came from outside uses it.
+ddmr_add_library(ddmr_text text)
 # Control math: Eigen only.
 ddmr_add_library(ddmr_kinematics kinematics Eigen3::Eigen)
 ddmr_add_library(ddmr_trajectory trajectory ddmr_kinematics Eigen3::Eigen)
@@ -7,7 +10,7 @@ ddmr_add_library(ddmr_estimation estimation ddmr_kinematics)
 ddmr_add_library(ddmr_loop loop ddmr_control ddmr_estimation ddmr_trajectory)
 # What a run is (robot, trajectory, profile, controller, plant, estimator, HAL, telemetry,
 # one control rate) and its builders; shared by the simulator and the real-time app.
-ddmr_add_library(ddmr_scenario scenario ddmr_loop ddmr_plant)
+ddmr_add_library(ddmr_scenario scenario ddmr_loop ddmr_plant ddmr_text)
 # The run log: one step record, its CSV, the run metrics; shared by sim and runtime.
 ddmr_add_library(ddmr_runlog runlog ddmr_loop)
 # The offline simulator.
@@ -24,7 +27,7 @@ add_library(ddmr_protocol_host STATIC ${CMAKE_CURRENT_SOURCE_DIR}/protocol/host/
 target_link_libraries(ddmr_protocol_host PUBLIC ddmr_protocol PRIVATE ddmr_warnings)
 # Edge: the hardware abstraction layer: the RobotLink interface, the backend registry's shape
 # and the serial backend (the real board). It does not link the physics.
-ddmr_add_library(ddmr_hal hal ddmr_kinematics ddmr_rt ddmr_protocol ddmr_protocol_host)
+ddmr_add_library(ddmr_hal hal ddmr_kinematics ddmr_rt ddmr_protocol ddmr_protocol_host ddmr_text)
 # The simulated board, a sibling backend of the HAL (as ArduPilot's SITL board is of its HAL):
 # the realistic plant in wall-clock time.
 ddmr_add_library(ddmr_hal_sim hal_sim ddmr_hal ddmr_plant ddmr_kinematics ddmr_rt)

@@ -19,6 +19,8 @@ const char* to_string(OperatorCommandKind k) noexcept {
       return "reset";
     case OperatorCommandKind::kHeartbeat:
       return "heartbeat";
+    case OperatorCommandKind::kUnknown:
+      return "unknown";
   }
   return "?";
 }

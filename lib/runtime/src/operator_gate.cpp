@@ -62,6 +62,8 @@ bool OperatorGate::apply(const OperatorCommand& c, std::int64_t now_ns,
     case OperatorCommandKind::kStop:
       stop_ = true;
       return answer(true, "accepted: the run ends (safe stop)");
+    case OperatorCommandKind::kUnknown:
+      return answer(false, "refused: unknown command kind (not in this robot's protocol)");
   }
   return answer(false, "refused: unknown command");
 }

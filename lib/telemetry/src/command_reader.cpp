@@ -50,6 +50,7 @@ CommandKind to_wire(OperatorCommandKind k) noexcept {
     case OperatorCommandKind::kReset:
       return COMMAND_KIND_RESET;
     case OperatorCommandKind::kHeartbeat:
+    case OperatorCommandKind::kUnknown:  // never sent: ddmr ctl has no such action
       return COMMAND_KIND_HEARTBEAT;
   }
   return COMMAND_KIND_HEARTBEAT;

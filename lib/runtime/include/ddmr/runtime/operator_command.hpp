@@ -4,22 +4,26 @@
 // DDS side hands it to the control thread through an SPSC queue, and what the control
 // thread answers. Both trivially copyable: the hand-over allocates nothing.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
 namespace ddmr::runtime {
 
-/// kHeartbeat: the operator is present (the deadman, run.operator_heartbeat_s).
+/// kHeartbeat: the operator is present (the deadman, run.operator_heartbeat_s). kUnknown: a
+/// kind outside the wire's enum (another version's, or forged): never acted on, always
+/// refused in an acknowledgement, so that its sender learns it instead of timing out.
 enum class OperatorCommandKind : std::uint8_t {
   kPause,
   kResume,
   kStop,
   kEStop,
   kReset,
-  kHeartbeat
+  kHeartbeat,
+  kUnknown
 };
 
-/// "pause", "resume", "stop", "estop", "reset", "heartbeat".
+/// "pause", "resume", "stop", "estop", "reset", "heartbeat", "unknown".
 [[nodiscard]] const char* to_string(OperatorCommandKind k) noexcept;
 
 struct OperatorCommand {
@@ -29,8 +33,14 @@ struct OperatorCommand {
   std::int64_t arrival_ns = 0;        ///< CLOCK_MONOTONIC when the DDS reader took it
   std::uint64_t arrival_wall_ns = 0;  ///< CLOCK_REALTIME at the same moment (for the ack)
   /// Who sent it: the certificate's subject when secured, else the unauthenticated
-  /// participant name. NUL-terminated.
+  /// participant name; already escaped (ddmr/text/untrusted_text.hpp). NUL-terminated.
   char sender[kSenderBytes] = {};
+  /// Whether `sender` was authenticated by DDS Security (a secured domain). On an unsecured
+  /// domain anyone can send anything: run.unsecured_commands says what is taken from anyone.
+  bool authenticated = false;
+  /// The GUID of the DDS writer that sent it: the acknowledgement names it with `sequence`,
+  /// so that the sender matches its answer by (writer, number), never by text.
+  std::array<std::uint8_t, 16> writer_guid{};
 };
 
 /// kPaused: zero command and the reference clock held, until resume (also after a deadman
