@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/common/InstanceHandle.h>
 
+#include <algorithm>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -68,8 +69,12 @@ void CommandReader::on_data_available(DataReader* reader) {
     c.arrival_ns = rt::monotonic_ns();
     c.arrival_wall_ns = wall_clock_ns();
     c.sequence = sample.number();
+    c.authenticated = secured_;
+    const auto& guid = info.sample_identity.writer_guid();
+    std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, c.writer_guid.begin());
+    std::copy(guid.entityId.value, guid.entityId.value + 4, c.writer_guid.begin() + 12);
     if (!from_wire(sample.kind(), c.kind)) {
-      continue;  // another version's command: never guess what it meant
+      c.kind = OperatorCommandKind::kUnknown;  // never guessed at: refused in its answer
     }
     const std::string who = peers_.of(info.sample_identity.writer_guid().guidPrefix);
     const std::size_t n = std::min(who.size(), sizeof c.sender - 1);

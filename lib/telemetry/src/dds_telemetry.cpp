@@ -58,7 +58,7 @@ struct DdsTelemetry::Impl {
     }
     state_msg.robot_id(c.robot_id);
     if (commands != nullptr) {
-      command_listener.emplace(c.robot_id, peers, *commands);
+      command_listener.emplace(c.robot_id, peers, *commands, c.secured());
       Subscriber* subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
       if (subscriber == nullptr) {
         throw DdsError("cannot create a DDS subscriber");

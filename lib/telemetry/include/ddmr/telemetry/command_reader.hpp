@@ -24,9 +24,11 @@ namespace ddmr::telemetry {
 
 class CommandReader final : public eprosima::fastdds::dds::DataReaderListener {
  public:
+  /// `secured`: the participant is on a DDS Security domain that admits only authenticated
+  /// participants, so every command's sender is authenticated.
   CommandReader(std::string robot_id, const PeerIdentities& peers,
-                rt::SpscQueue<runtime::OperatorCommand>& queue)
-      : robot_id_(std::move(robot_id)), peers_(peers), queue_(queue) {}
+                rt::SpscQueue<runtime::OperatorCommand>& queue, bool secured)
+      : robot_id_(std::move(robot_id)), peers_(peers), queue_(queue), secured_(secured) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
 
@@ -35,6 +37,7 @@ class CommandReader final : public eprosima::fastdds::dds::DataReaderListener {
   const PeerIdentities& peers_;
   rt::SpscQueue<runtime::OperatorCommand>& queue_;
   std::mutex producer_;
+  bool secured_;
 };
 
 }  // namespace ddmr::telemetry
