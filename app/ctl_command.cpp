@@ -12,6 +12,8 @@
 
 #include "ddmr/telemetry/dds_operator.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/sample_check.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 #include "dds_command.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
@@ -49,7 +51,9 @@ int run_ctl(const CtlOptions& opt) {
   dc.discovery_server = opt.discovery_server;
   dc.keystore = opt.keystore;
   dc.enclave = opt.enclave;
-  telemetry::DdsOperator op(dc, opt.robot);
+  telemetry::DdsOperator op(dc, opt.robot, [](const std::string& line) {
+    std::fprintf(stderr, "ddmr ctl: %s\n", line.c_str());  // escaped by the boundary
+  });
   const int timeout_ms = static_cast<int>(std::lround(opt.timeout_s * 1e3));
   if (!op.wait_for_robot(timeout_ms)) {
     std::cerr << "ddmr ctl: no robot '" << opt.robot << "' on DDS domain " << opt.domain
@@ -83,7 +87,7 @@ int run_ctl(const CtlOptions& opt) {
   }
   const bool accepted = ack->kind() == telemetry::EVENT_KIND_COMMAND;
   std::printf("%s %s: %s\n", opt.robot.c_str(), accepted ? "accepted" : "refused",
-              ack->text().c_str());
+              text::escaped(ack->text(), telemetry::kEventTextMaxBytes * 4).c_str());
   return accepted ? kExitOk : kExitRuntime;
 }
 
@@ -96,7 +100,7 @@ void add_ctl_command(CLI::App& app, int& exit_code) {
   cmd->add_option("action", opt->action, "pause|resume|stop|estop|reset|heartbeat")
       ->required()
       ->check(CLI::IsMember({"pause", "resume", "stop", "estop", "reset", "heartbeat"}));
-  cmd->add_option("--robot", opt->robot, "The robot id (telemetry.robot_id)");
+  cmd->add_option("--robot", opt->robot, "The robot id (telemetry.robot_id)")->check(robot_id());
   cmd->add_option("--domain", opt->domain, "DDS domain id")->check(CLI::Range(0, 232));
   cmd->add_option("--profile", opt->profile_file, "Fast DDS XML profile (config/dds/*.xml)");
   cmd->add_option("--discovery-server", opt->discovery_server,

@@ -8,6 +8,7 @@
 
 #include "ddmr/scenario/discovery_server.hpp"
 #include "ddmr/scenario/robot_id.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::app {
 
@@ -26,7 +27,7 @@ inline CLI::Validator robot_id() {
   return CLI::Validator(
       [](std::string& value) {
         const std::string why = scenario::robot_id_problem(value);
-        return why.empty() ? why : "'" + value + "': " + why;
+        return why.empty() ? why : "'" + text::escaped(value, 64) + "': " + why;
       },
       "ID");
 }

@@ -174,7 +174,9 @@ telemetry::DdsConfig dds_config(const MonitorOptions& opt) {
 }
 
 int run_monitor(const MonitorOptions& opt) {
-  telemetry::DdsMonitor monitor(dds_config(opt), opt.robot);
+  telemetry::DdsMonitor monitor(dds_config(opt), opt.robot, [](const std::string& line) {
+    std::fprintf(stderr, "ddmr monitor: %s\n", line.c_str());  // escaped by the boundary
+  });
   std::signal(SIGINT, on_monitor_signal);
   std::signal(SIGTERM, on_monitor_signal);
   std::ofstream csv;

@@ -48,7 +48,9 @@ int run_web_monitor(const WebMonitorOptions& opt) {
     std::cerr << "ddmr monitor: --web: " << e.what() << "\n";
     return kExitRuntime;
   }
-  telemetry::DdsMonitor monitor(opt.dds, opt.robot);
+  telemetry::DdsMonitor monitor(opt.dds, opt.robot, [](const std::string& line) {
+    std::fprintf(stderr, "ddmr monitor: %s\n", line.c_str());  // escaped by the boundary
+  });
   std::signal(SIGINT, on_web_monitor_signal);
   std::signal(SIGTERM, on_web_monitor_signal);
   std::printf("ddmr monitor: serving %s (DDS domain %d%s%s)\n", server->url().c_str(),

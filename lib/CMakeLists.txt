@@ -69,7 +69,11 @@ add_custom_command(
 add_library(ddmr_telemetry_types STATIC ${ddmr_gen_sources})
 target_include_directories(ddmr_telemetry_types SYSTEM PUBLIC ${ddmr_gen_root} ${ddmr_gen_dir})
 target_link_libraries(ddmr_telemetry_types PUBLIC fastrtps fastcdr)
-ddmr_add_library(ddmr_telemetry telemetry ddmr_telemetry_types ddmr_runtime ddmr_security)
+# OpenSSL's libcrypto: a discovered participant's declared certificate subject is checked against
+# its GUID (peer_identities.cpp).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+ddmr_add_library(ddmr_telemetry telemetry ddmr_telemetry_types ddmr_runtime ddmr_security
+                 OpenSSL::Crypto)
 
 # `ddmr tune`: NLopt over the simulator.
 find_package(NLopt REQUIRED)

@@ -146,6 +146,16 @@ add_test(NAME telemetry.deployment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/deployment_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(telemetry.deployment PROPERTIES TIMEOUT 240 LABELS telemetry)
+# The receive boundary (issue 23): a hostile peer on every topic while a robot runs and
+# monitors listen; a second robot starts under the flood.
+add_executable(ddmr-hostile-peer tools/hostile_peer.cpp)
+target_link_libraries(ddmr-hostile-peer PRIVATE ddmr_telemetry CLI11::CLI11)
+add_test(NAME telemetry.hostile_peer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/hostile_peer_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-hostile-peer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(telemetry.hostile_peer PROPERTIES TIMEOUT 240 LABELS telemetry)
+ddmr_add_test(telemetry sample_check_test ddmr_telemetry)
+ddmr_add_test(telemetry peer_identities_test ddmr_telemetry)
 # DDS Security (docs/security.md).
 ddmr_add_test(security keystore_test ddmr_security ddmr_telemetry)
 add_test(NAME security.dds_security

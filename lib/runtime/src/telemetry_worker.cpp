@@ -11,6 +11,7 @@
 
 #include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/runtime/run_state.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::runtime {
 
@@ -20,6 +21,7 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::
     : queue_(samples),
       loop_(loop),
       config_(config),
+      sink_(config.sink),
       metrics_(curve, config.reference_duration_s, config.reference_length_m) {
   if (!config_.csv_path.empty()) {
     csv_.open(config_.csv_path);
@@ -31,9 +33,32 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::
   status_is_tty_ = config_.status_out != nullptr && isatty(fileno(config_.status_out)) == 1;
 }
 
+template <typename Send>
+void TelemetryWorker::to_sink(Send&& send) noexcept {
+  if (sink_ == nullptr) {
+    return;
+  }
+  const char* why = "an unknown exception";
+  try {
+    send(*sink_);
+    return;
+  } catch (const std::exception& e) {
+    why = e.what();
+  } catch (...) {
+  }
+  sink_ = nullptr;
+  try {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.2f", last_.record.t_s);
+    sink_error_ = std::string("telemetry stopped at t = ") + t + " s: " + text::escaped(why);
+  } catch (...) {
+    sink_error_ = "telemetry stopped";
+  }
+  std::fprintf(stderr, "ddmr run: %s; the run goes on without it\n", sink_error_.c_str());
+}
+
 void TelemetryWorker::derive_events(const StateSample& s) {
-  TelemetrySink* sink = config_.sink;
-  if (sink == nullptr) {
+  if (sink_ == nullptr) {
     return;
   }
   char text[160];
@@ -41,45 +66,45 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     started_ = true;
     std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m",
                   config_.reference_duration_s, config_.reference_length_m);
-    sink->on_event(EventKind::kStart, text);
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kStart, text); });
   }
   const auto holding = static_cast<std::uint8_t>(RunState::kHolding);
   const auto tracking = static_cast<std::uint8_t>(RunState::kTracking);
   if (s.run_state == holding && last_run_state_ != holding) {
     std::snprintf(text, sizeof text, "link lost at t = %.2f s: wheels commanded to zero",
                   s.record.t_s);
-    sink->on_event(EventKind::kLinkLost, text);
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kLinkLost, text); });
   } else if (s.run_state == tracking && last_run_state_ == holding) {
     std::snprintf(text, sizeof text, "link restored at t = %.2f s: tracking resumed", s.record.t_s);
-    sink->on_event(EventKind::kLinkRestored, text);
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kLinkRestored, text); });
   }
   if (s.final) {
     if (s.run_state == static_cast<std::uint8_t>(RunState::kFault)) {
       std::snprintf(text, sizeof text, "fault at t = %.2f s: %s; motors stopped", s.record.t_s,
                     describe(static_cast<Fault>(s.fault)));
-      sink->on_event(s.fault == static_cast<std::uint8_t>(Fault::kEstimateLost)
-                         ? EventKind::kEstimateLost
-                         : EventKind::kFault,
-                     text);
+      to_sink([&](TelemetrySink& k) {
+        k.on_event(s.fault == static_cast<std::uint8_t>(Fault::kEstimateLost)
+                       ? EventKind::kEstimateLost
+                       : EventKind::kFault,
+                   text);
+      });
     } else if (s.stop_requested) {
       std::snprintf(text, sizeof text, "stopped on request at t = %.2f s", s.record.t_s);
-      sink->on_event(EventKind::kStopped, text);
+      to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kStopped, text); });
     } else {
       std::snprintf(text, sizeof text, "trajectory completed at t = %.2f s", s.record.t_s);
-      sink->on_event(EventKind::kCompleted, text);
+      to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kCompleted, text); });
     }
   }
   last_run_state_ = s.run_state;
 }
 
 void TelemetryWorker::take_link_status(const hal::LinkStatus& s) {
-  if (config_.sink != nullptr) {
-    if (s.last_event[0] != '\0' && std::strcmp(s.last_event, link_.last_event) != 0) {
-      config_.sink->on_event(EventKind::kBoardEvent, s.last_event);
-    }
-    if (s.last_error[0] != '\0' && std::strcmp(s.last_error, link_.last_error) != 0) {
-      config_.sink->on_event(EventKind::kLinkError, s.last_error);
-    }
+  if (s.last_event[0] != '\0' && std::strcmp(s.last_event, link_.last_event) != 0) {
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kBoardEvent, s.last_event); });
+  }
+  if (s.last_error[0] != '\0' && std::strcmp(s.last_error, link_.last_error) != 0) {
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kLinkError, s.last_error); });
   }
   link_ = s;
   have_link_ = true;
@@ -89,12 +114,10 @@ void TelemetryWorker::take_outcome(const CommandOutcome& o) {
   char text[2 * OperatorCommand::kSenderBytes + 160];
   format_outcome(o, text, sizeof text);
   std::fprintf(stderr, "ddmr run: operator: %s\n", text);
-  if (config_.sink != nullptr) {
-    config_.sink->on_event(o.deadman    ? EventKind::kDeadman
-                           : o.accepted ? EventKind::kCommand
-                                        : EventKind::kCommandRefused,
-                           text);
-  }
+  const EventKind kind = o.deadman    ? EventKind::kDeadman
+                         : o.accepted ? EventKind::kCommand
+                                      : EventKind::kCommandRefused;
+  to_sink([&](TelemetrySink& k) { k.on_command_outcome(o, kind, text); });
 }
 
 const char* TelemetryWorker::link_state_text() {
@@ -108,19 +131,21 @@ void TelemetryWorker::consume(const StateSample& s) {
   if (s.final) {
     // A copy of the last sample: its events, and the final state (done, fault, stopped) on
     // the state stream, never decimated away. Not logged: the CSV has the sample already.
-    if (config_.sink != nullptr) {
-      const double total = config_.reference_duration_s;
-      config_.sink->on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
-    }
+    const double total = config_.reference_duration_s;
+    to_sink([&](TelemetrySink& k) {
+      k.on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
+    });
     return;
   }
   ++samples_;
   last_ = s;
   had_truth_ = had_truth_ || s.has_truth;
-  if (config_.sink != nullptr &&
+  if (sink_ != nullptr &&
       state_counter_++ % static_cast<std::uint64_t>(std::max(1, config_.state_every_n)) == 0) {
     const double total = config_.reference_duration_s;
-    config_.sink->on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
+    to_sink([&](TelemetrySink& k) {
+      k.on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
+    });
   }
   metrics_.add(s.record, s.saturated);
   if (csv_.is_open()) {
@@ -180,10 +205,10 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
       print_status(false);
       next_status = now + period_ns;
     }
-    if (now >= next_stats && config_.sink != nullptr && config_.loop_stats) {
+    if (now >= next_stats && sink_ != nullptr && config_.loop_stats) {
       LoopReport r = config_.loop_stats();
       r.link_status = link_;
-      config_.sink->on_loop_stats(r);
+      to_sink([&](TelemetrySink& k) { k.on_loop_stats(r); });
       next_stats = now + 1'000'000'000;
     }
     if (control_done.load(std::memory_order_acquire) && !any && queue_.size_approx() == 0) {
@@ -202,10 +227,10 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   while (config_.operator_outcomes != nullptr && config_.operator_outcomes->try_pop(outcome)) {
     take_outcome(outcome);
   }
-  if (config_.sink != nullptr && config_.loop_stats) {
+  if (sink_ != nullptr && config_.loop_stats) {
     LoopReport r = config_.loop_stats();
     r.link_status = link_;
-    config_.sink->on_loop_stats(r);
+    to_sink([&](TelemetrySink& k) { k.on_loop_stats(r); });
   }
   if (csv_.is_open()) {
     csv_.flush();

@@ -57,30 +57,35 @@ CommandKind to_wire(OperatorCommandKind k) noexcept {
   return COMMAND_KIND_HEARTBEAT;
 }
 
-void CommandReader::on_data_available(DataReader* reader) {
-  std::lock_guard lock(producer_);
-  Command sample;
-  SampleInfo info;
-  while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data || sample.robot_id() != robot_id_) {
-      continue;
+void CommandReader::on_data_available(DataReader* reader) noexcept {
+  try {
+    std::lock_guard lock(producer_);
+    Command sample;
+    SampleInfo info;
+    while (boundary_.take(reader, sample, info)) {
+      if (sample.robot_id() != robot_id_) {
+        continue;
+      }
+      runtime::OperatorCommand c;
+      c.arrival_ns = rt::monotonic_ns();
+      c.arrival_wall_ns = wall_clock_ns();
+      c.sequence = sample.number();
+      c.authenticated = secured_;
+      const auto& guid = info.sample_identity.writer_guid();
+      std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, c.writer_guid.begin());
+      std::copy(guid.entityId.value, guid.entityId.value + 4, c.writer_guid.begin() + 12);
+      if (!from_wire(sample.kind(), c.kind)) {
+        c.kind = OperatorCommandKind::kUnknown;  // never guessed at: refused in its answer
+      }
+      const std::string who = peers_.of(guid.guidPrefix);  // escaped
+      const std::size_t n = std::min(who.size(), sizeof c.sender - 1);
+      who.copy(c.sender, n);
+      c.sender[n] = '\0';
+      (void)queue_.try_push(c);
     }
-    runtime::OperatorCommand c;
-    c.arrival_ns = rt::monotonic_ns();
-    c.arrival_wall_ns = wall_clock_ns();
-    c.sequence = sample.number();
-    c.authenticated = secured_;
-    const auto& guid = info.sample_identity.writer_guid();
-    std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, c.writer_guid.begin());
-    std::copy(guid.entityId.value, guid.entityId.value + 4, c.writer_guid.begin() + 12);
-    if (!from_wire(sample.kind(), c.kind)) {
-      c.kind = OperatorCommandKind::kUnknown;  // never guessed at: refused in its answer
-    }
-    const std::string who = peers_.of(info.sample_identity.writer_guid().guidPrefix);
-    const std::size_t n = std::min(who.size(), sizeof c.sender - 1);
-    who.copy(c.sender, n);
-    c.sender[n] = '\0';
-    (void)queue_.try_push(c);
+  } catch (...) {
+    // Out of memory or a failed lock on Fast DDS's thread: the commands still queued in the
+    // reader are taken at the next notification; nothing escapes into Fast DDS.
   }
 }
 

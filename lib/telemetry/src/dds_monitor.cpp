@@ -9,12 +9,17 @@
 
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
+#include "ddmr/telemetry/peer_identities.hpp"
+#include "ddmr/telemetry/receive_boundary.hpp"
 
 namespace ddmr::telemetry {
 
 using namespace eprosima::fastdds::dds;
 
 struct DdsMonitor::Impl {
+  // Before the participant: they outlive its callbacks.
+  PeerIdentities peers;
+  ReceiveBoundary boundary;
   DdsParticipant participant;
   std::string filter;
   Subscriber* subscriber = nullptr;
@@ -23,7 +28,11 @@ struct DdsMonitor::Impl {
   DataReader* events = nullptr;
   WaitSet waitset;
 
-  Impl(const DdsConfig& c, std::string f) : participant(c, "ddmr monitor"), filter(std::move(f)) {
+  Impl(const DdsConfig& c, std::string f, std::function<void(const std::string&)> report)
+      : peers(c.secured()),
+        boundary(&peers, std::move(report)),
+        participant(c, "ddmr monitor", &peers),
+        filter(std::move(f)) {
     DomainParticipant* p = participant.get();
     subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
     if (subscriber == nullptr) {
@@ -42,8 +51,8 @@ struct DdsMonitor::Impl {
   std::optional<T> take(DataReader* reader) {
     T sample;
     SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && (filter.empty() || sample.robot_id() == filter)) {
+    while (boundary.take(reader, sample, info)) {
+      if (filter.empty() || sample.robot_id() == filter) {
         return sample;
       }
     }
@@ -51,8 +60,17 @@ struct DdsMonitor::Impl {
   }
 };
 
-DdsMonitor::DdsMonitor(const DdsConfig& config, std::string robot_filter)
-    : impl_(std::make_unique<Impl>(config, std::move(robot_filter))) {}
+DdsMonitor::DdsMonitor(const DdsConfig& config, std::string robot_filter,
+                       std::function<void(const std::string&)> on_rejected)
+    : impl_(std::make_unique<Impl>(config, std::move(robot_filter), std::move(on_rejected))) {}
+
+std::uint64_t DdsMonitor::rejected() const noexcept {
+  return impl_->boundary.rejected();
+}
+
+std::string DdsMonitor::last_rejection() const {
+  return impl_->boundary.last_report();
+}
 
 DdsMonitor::~DdsMonitor() = default;
 

@@ -1,7 +1,10 @@
 #include "ddmr/telemetry/dds_operator.hpp"
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -15,6 +18,8 @@
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
+#include "ddmr/telemetry/peer_identities.hpp"
+#include "ddmr/telemetry/receive_boundary.hpp"
 
 namespace ddmr::telemetry {
 
@@ -22,6 +27,9 @@ using namespace eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 struct DdsOperator::Impl {
+  // Before the participant: they outlive its callbacks.
+  PeerIdentities peers;
+  ReceiveBoundary boundary;
   DdsParticipant participant;
   std::string robot;
   Publisher* publisher = nullptr;
@@ -31,8 +39,12 @@ struct DdsOperator::Impl {
   DataReader* events = nullptr;
   std::uint32_t next_sequence;
 
-  Impl(const DdsConfig& c, std::string r)
-      : participant(c, "ddmr ctl"), robot(std::move(r)), next_sequence(std::random_device{}()) {
+  Impl(const DdsConfig& c, std::string r, std::function<void(const std::string&)> report)
+      : peers(c.secured()),
+        boundary(&peers, std::move(report)),
+        participant(c, "ddmr ctl", &peers),
+        robot(std::move(r)),
+        next_sequence(std::random_device{}()) {
     DomainParticipant* p = participant.get();
     publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
     subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
@@ -56,15 +68,24 @@ struct DdsOperator::Impl {
     RobotState s;
     SampleInfo info;
     bool seen = false;
-    while (state->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      seen = seen || (info.valid_data && s.robot_id() == robot);
+    while (boundary.take(state, s, info)) {
+      seen = seen || s.robot_id() == robot;
     }
     return seen;
   }
+
+  // The robot's events reader matched the robot's writer: an acknowledgement sent after this
+  // point reaches this process (events are reliable).
+  [[nodiscard]] bool events_matched() const {
+    SubscriptionMatchedStatus m;
+    events->get_subscription_matched_status(m);
+    return m.current_count > 0;
+  }
 };
 
-DdsOperator::DdsOperator(const DdsConfig& config, std::string robot_id)
-    : impl_(std::make_unique<Impl>(config, std::move(robot_id))) {}
+DdsOperator::DdsOperator(const DdsConfig& config, std::string robot_id,
+                         std::function<void(const std::string&)> on_rejected)
+    : impl_(std::make_unique<Impl>(config, std::move(robot_id), std::move(on_rejected))) {}
 
 DdsOperator::~DdsOperator() = default;
 
@@ -75,7 +96,7 @@ bool DdsOperator::wait_for_robot(int timeout_ms) {
     seen = seen || impl_->robot_seen();
     PublicationMatchedStatus matched;
     impl_->commands->get_publication_matched_status(matched);
-    if (seen && matched.current_count > 0) {
+    if (seen && matched.current_count > 0 && impl_->events_matched()) {
       return true;
     }
     if (Clock::now() > deadline) {
@@ -99,14 +120,19 @@ std::uint32_t DdsOperator::send(runtime::OperatorCommandKind kind) {
 
 std::optional<Event> DdsOperator::wait_ack(std::uint32_t sequence, int timeout_ms) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(timeout_ms);
-  const std::string tag = " seq=" + std::to_string(sequence) + " ";
+  // The answer names the command by this process's writer and the number: an event whose
+  // text merely contains "seq=N" (anyone's, on an unsecured domain) is not it.
+  const auto& guid = impl_->commands->guid();
+  std::array<std::uint8_t, 16> writer{};
+  std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, writer.begin());
+  std::copy(guid.entityId.value, guid.entityId.value + 4, writer.begin() + 12);
   Event e;
   SampleInfo info;
   for (;;) {
-    while (impl_->events->take_next_sample(&e, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && e.robot_id() == impl_->robot &&
+    while (impl_->boundary.take(impl_->events, e, info)) {
+      if (e.robot_id() == impl_->robot &&
           (e.kind() == EVENT_KIND_COMMAND || e.kind() == EVENT_KIND_COMMAND_REFUSED) &&
-          e.text().find(tag) != std::string::npos) {
+          e.command_writer() == writer && e.command_number() == sequence) {
         return e;
       }
     }
@@ -115,6 +141,10 @@ std::optional<Event> DdsOperator::wait_ack(std::uint32_t sequence, int timeout_m
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+}
+
+std::uint64_t DdsOperator::rejected() const noexcept {
+  return impl_->boundary.rejected();
 }
 
 }  // namespace ddmr::telemetry

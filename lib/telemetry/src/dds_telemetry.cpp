@@ -3,7 +3,9 @@
 #include <time.h>
 
 #include <array>
+#include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -12,12 +14,14 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <optional>
+#include <string_view>
 #include <thread>
 
 #include "ddmr/telemetry/command_reader.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetry.h"
+#include "ddmr/telemetry/receive_boundary.hpp"
 #include "ddmr/telemetry/ros2_messages.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
@@ -33,19 +37,33 @@ std::uint64_t wall_clock_ns() noexcept {
          static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
+namespace {
+
+// The prefix of the event a robot publishes during its start-up look for a duplicate id: two
+// robots that start at the same moment see each other's claim before either publishes a state.
+constexpr std::string_view kClaimPrefix = "start-up: claiming robot id ";
+
+void report_to_stderr(const std::string& line) {
+  std::fprintf(stderr, "ddmr run: DDS: %s\n", line.c_str());
+}
+
+}  // namespace
+
 struct DdsTelemetry::Impl {
   DdsConfig config;
-  PeerIdentities peers;  // before the participant: it outlives the participant's callbacks
+  // Before the participant: they outlive the participant's callbacks.
+  PeerIdentities peers;
+  ReceiveBoundary boundary{&peers, report_to_stderr};
   std::optional<CommandReader> command_listener;
   DdsParticipant participant;
   Publisher* publisher = nullptr;
   /// By TopicId; null for a topic not published (the ROS 2 ones without ros2_compat).
   std::array<DataWriter*, kTopicCount> writers{};
-  std::uint32_t event_number = 0;
+  std::atomic<std::uint32_t> event_number{0};  // the look may run beside the telemetry thread
   ddmr::telemetry::RobotState state_msg;
 
   Impl(const DdsConfig& c, rt::SpscQueue<runtime::OperatorCommand>* commands)
-      : config(c), participant(c, "ddmr/" + c.robot_id, &peers) {
+      : config(c), peers(c.secured()), participant(c, "ddmr/" + c.robot_id, &peers) {
     DomainParticipant* p = participant.get();
     publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
     if (publisher == nullptr) {
@@ -58,7 +76,7 @@ struct DdsTelemetry::Impl {
     }
     state_msg.robot_id(c.robot_id);
     if (commands != nullptr) {
-      command_listener.emplace(c.robot_id, peers, *commands, c.secured());
+      command_listener.emplace(c.robot_id, peers, boundary, *commands, c.secured());
       Subscriber* subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
       if (subscriber == nullptr) {
         throw DdsError("cannot create a DDS subscriber");
@@ -100,23 +118,36 @@ bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
   DataReader* events = reader_of(TopicId::kEvents);
   const auto own = p->guid().guidPrefix;
   const std::string& id = impl_->config.robot_id;
-  auto ours = [&](const std::string& robot, const SampleInfo& info) {
-    return info.valid_data && robot == id && info.sample_identity.writer_guid().guidPrefix != own;
+  // This robot's claim, for a robot that starts at the same moment (it publishes no state
+  // before its own look ends either).
+  on_event(runtime::EventKind::kStart,
+           std::string(kClaimPrefix) + id + " (looking for a robot with the same id)");
+  auto other = [&](const std::string& robot, const SampleInfo& info) {
+    return robot == id && info.sample_identity.writer_guid().guidPrefix != own;
   };
   const auto start = Clock::now();
   auto last_change = start;
   int matched = 0;
   std::size_t peers = 0;
   bool taken = false;
+  std::optional<eprosima::fastrtps::rtps::GuidPrefix_t> rival;  // claiming at the same moment
   while (!taken) {
     RobotState s;
     Event e;
     SampleInfo info;
-    while (!taken && states->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      taken = ours(s.robot_id(), info);
+    while (!taken && impl_->boundary.take(states, s, info)) {
+      taken = other(s.robot_id(), info);  // a robot past its look: it owns the id
     }
-    while (!taken && events->take_next_sample(&e, &info) == ReturnCode_t::RETCODE_OK) {
-      taken = ours(e.robot_id(), info);
+    while (!taken && impl_->boundary.take(events, e, info)) {
+      if (!other(e.robot_id(), info)) {
+        continue;
+      }
+      const bool claim = e.kind() == EVENT_KIND_START && e.text().rfind(kClaimPrefix, 0) == 0;
+      if (!claim) {
+        taken = true;  // the events of a robot that runs
+      } else if (!rival || info.sample_identity.writer_guid().guidPrefix < *rival) {
+        rival = info.sample_identity.writer_guid().guidPrefix;
+      }
     }
     int now_matched = 0;
     for (DataReader* r : {states, events}) {
@@ -142,6 +173,17 @@ bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
   }
   sub->delete_contained_entities();
   p->delete_subscriber(sub);
+  if (!taken && rival) {
+    // Two robots claimed the id at the same moment: the lower GUID prefix keeps it, and both
+    // say so, each naming the other.
+    const bool lost = *rival < own;
+    const std::string who = impl_->peers.of(*rival);
+    report_to_stderr("robot id '" + id + "' was claimed at the same moment by " + who +
+                     (lost ? ", whose GUID is lower: it keeps the id and this robot refuses"
+                           : ", whose GUID is higher: this robot keeps the id and that one "
+                             "refuses"));
+    taken = lost;
+  }
   return taken;
 }
 
@@ -154,7 +196,22 @@ DdsTelemetry::~DdsTelemetry() {
   }
 }
 
+// Every publishing call below runs inside `guard`: whatever Fast DDS or the generated code
+// throws is a dropped sample, never an exception into the telemetry thread.
+template <typename Body>
+void DdsTelemetry::guard(Body&& body) noexcept {
+  try {
+    body();
+  } catch (...) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
 void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
+  guard([&] { write_state(s, progress); });
+}
+
+void DdsTelemetry::write_state(const runtime::StateSample& s, double progress) {
   RobotState& m = impl_->state_msg;
   const std::uint64_t stamp = wall_clock_ns();
   m.stamp_ns(stamp);
@@ -199,6 +256,10 @@ void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
 }
 
 void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
+  guard([&] { write_loop_stats(r); });
+}
+
+void DdsTelemetry::write_loop_stats(const runtime::LoopReport& r) {
   LoopStats m;
   m.robot_id(impl_->config.robot_id);
   m.stamp_ns(wall_clock_ns());
@@ -229,17 +290,36 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
   m.dropped_reports(r.link.dropped_reports);
   m.link_error(ls.last_error);
   m.link_event(ls.last_event);
+  m.rejected_samples(impl_->boundary.rejected());
   (impl_->writer(TopicId::kLoopStats)->write(&m) ? written_ : dropped_)
       .fetch_add(1, std::memory_order_relaxed);
 }
 
 void DdsTelemetry::on_event(runtime::EventKind kind, const std::string& text) {
+  guard([&] { write_event(kind, text, nullptr); });
+}
+
+void DdsTelemetry::on_command_outcome(const runtime::CommandOutcome& o, runtime::EventKind kind,
+                                      const std::string& text) {
+  guard([&] { write_event(kind, text, &o); });
+}
+
+std::uint64_t DdsTelemetry::rejected() const noexcept {
+  return impl_->boundary.rejected();
+}
+
+void DdsTelemetry::write_event(runtime::EventKind kind, const std::string& text,
+                               const runtime::CommandOutcome* answered) {
   Event m;
   m.robot_id(impl_->config.robot_id);
   m.stamp_ns(wall_clock_ns());
   m.number(++impl_->event_number);
   m.kind(to_wire(kind));
   m.text(text);
+  if (answered != nullptr) {
+    m.command_writer(answered->command.writer_guid);
+    m.command_number(answered->command.sequence);
+  }
   (impl_->writer(TopicId::kEvents)->write(&m) ? written_ : dropped_)
       .fetch_add(1, std::memory_order_relaxed);
 }

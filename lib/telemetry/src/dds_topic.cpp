@@ -6,6 +6,7 @@
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetryPubSubTypes.h"
 #include "ddmr/telemetry/gen/ros2_msgsPubSubTypes.h"
+#include "ddmr/telemetry/guarded_type.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 
 namespace ddmr::telemetry {
@@ -15,17 +16,17 @@ using namespace eprosima::fastdds::dds;
 TypeSupport type_support(TopicId id) {
   switch (id) {
     case TopicId::kRobotState:
-      return TypeSupport(new RobotStatePubSubType());
+      return TypeSupport(new GuardedType<RobotStatePubSubType>());
     case TopicId::kLoopStats:
-      return TypeSupport(new LoopStatsPubSubType());
+      return TypeSupport(new GuardedType<LoopStatsPubSubType>());
     case TopicId::kEvents:
-      return TypeSupport(new EventPubSubType());
+      return TypeSupport(new GuardedType<EventPubSubType>());
     case TopicId::kRos2Odometry:
-      return TypeSupport(new nav_msgs::msg::dds_::Odometry_PubSubType());
+      return TypeSupport(new GuardedType<nav_msgs::msg::dds_::Odometry_PubSubType>());
     case TopicId::kRos2ReferencePose:
-      return TypeSupport(new geometry_msgs::msg::dds_::PoseStamped_PubSubType());
+      return TypeSupport(new GuardedType<geometry_msgs::msg::dds_::PoseStamped_PubSubType>());
     case TopicId::kCommands:
-      return TypeSupport(new CommandPubSubType());
+      return TypeSupport(new GuardedType<CommandPubSubType>());
   }
   throw DdsError("no IDL type for topic id " + std::to_string(static_cast<int>(id)));
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ddmr/runtime/loop_report.hpp"
+#include "ddmr/runtime/operator_command.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 
 namespace ddmr::runtime {
@@ -38,6 +39,12 @@ class TelemetrySink {
   /// Loop statistics, about once a second.
   virtual void on_loop_stats(const LoopReport& report) = 0;
   virtual void on_event(EventKind kind, const std::string& text) = 0;
+  /// An operator command's answer (kCommand, kCommandRefused, kDeadman): by default an event;
+  /// a sink that can name the command (its writer and number) overrides it.
+  virtual void on_command_outcome(const CommandOutcome& /*outcome*/, EventKind kind,
+                                  const std::string& text) {
+    on_event(kind, text);
+  }
   /// Samples the sink could not send (a slow transport), for the loop statistics.
   [[nodiscard]] virtual std::uint64_t dropped() const noexcept = 0;
 };

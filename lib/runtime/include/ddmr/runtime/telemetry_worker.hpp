@@ -58,6 +58,9 @@ class TelemetryWorker {
   [[nodiscard]] bool status_output_failed() const noexcept {
     return status_failed_.load(std::memory_order_relaxed);
   }
+  /// Why the sink (DDS) was given up during the run: it threw, and the run went on with
+  /// the CSV, the metrics and the status line only. Empty while it works. After run().
+  [[nodiscard]] const std::string& sink_error() const noexcept { return sink_error_; }
 
  private:
   void consume(const StateSample& s);
@@ -65,12 +68,18 @@ class TelemetryWorker {
   void print_status(bool final_line);
   void take_link_status(const hal::LinkStatus& s);
   void take_outcome(const CommandOutcome& o);
+  /// Calls `send(sink)` unless the sink was given up; an exception gives it up for the rest
+  /// of the run (said on stderr once, and by sink_error()): telemetry never ends a run.
+  template <typename Send>
+  void to_sink(Send&& send) noexcept;
   /// "awaiting HELLO: <last error>)" for the status line.
   const char* link_state_text();
 
   rt::SpscQueue<StateSample>& queue_;
   const rt::PeriodicLoop& loop_;
   TelemetryWorkerConfig config_;
+  TelemetrySink* sink_;  ///< config_.sink until it throws, then null
+  std::string sink_error_;
   runlog::RunMetrics metrics_;
   std::ofstream csv_;
   std::uint64_t samples_ = 0;

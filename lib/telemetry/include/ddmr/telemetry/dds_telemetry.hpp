@@ -39,12 +39,20 @@ class DdsTelemetry final : public runtime::TelemetrySink {
   /// this robot id (a second robot configured with the same id). Listens until discovery
   /// settles: `settle_ms` without a new matched writer or a new participant, at most
   /// `max_wait_ms` (2 s: with 1 s, a loaded host, stress-ng on both cores, missed the other
-  /// robot in 2 of 5 tries). Call before the run. Not real-time safe.
+  /// robot in 2 of 5 tries). It publishes a claim event first, so that two robots starting
+  /// at the same moment see each other: then the lower GUID prefix keeps the id (false here)
+  /// and the other gets true, both saying so on stderr. Call before the run. Not real-time
+  /// safe.
   [[nodiscard]] bool robot_id_taken(int settle_ms = 2000, int max_wait_ms = 5000);
 
   void on_state(const runtime::StateSample& sample, double progress) override;
   void on_loop_stats(const runtime::LoopReport& report) override;
   void on_event(runtime::EventKind kind, const std::string& text) override;
+  /// The acknowledgement names the command by its writer and number (Event.command_writer).
+  void on_command_outcome(const runtime::CommandOutcome& outcome, runtime::EventKind kind,
+                          const std::string& text) override;
+  /// Samples received and refused at the boundary (receive_boundary.hpp).
+  [[nodiscard]] std::uint64_t rejected() const noexcept;
   [[nodiscard]] std::uint64_t dropped() const noexcept override {
     return dropped_.load(std::memory_order_relaxed);
   }
@@ -53,6 +61,13 @@ class DdsTelemetry final : public runtime::TelemetrySink {
   }
 
  private:
+  template <typename Body>
+  void guard(Body&& body) noexcept;
+  void write_state(const runtime::StateSample& s, double progress);
+  void write_loop_stats(const runtime::LoopReport& r);
+  void write_event(runtime::EventKind kind, const std::string& text,
+                   const runtime::CommandOutcome* answered);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::atomic<std::uint64_t> dropped_{0};

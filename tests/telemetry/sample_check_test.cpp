@@ -1,0 +1,106 @@
+#include "ddmr/telemetry/sample_check.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <string>
+
+namespace ddmr::telemetry {
+namespace {
+
+constexpr std::uint64_t kNow = 1'766'300'000'000'000'000ull;  // 2025-12-21, in ns
+
+RobotState good_state() {
+  RobotState s;
+  s.robot_id("robot-01");
+  s.stamp_ns(kNow);
+  s.run_state(RUN_STATE_TRACKING);
+  s.link_health(LINK_HEALTH_OK);
+  return s;
+}
+
+TEST(SampleCheck, AGoodSampleOfEachTypePasses) {
+  EXPECT_EQ(sample_problem(good_state(), kNow), "");
+  LoopStats l;
+  l.robot_id("robot-01");
+  l.stamp_ns(kNow);
+  EXPECT_EQ(sample_problem(l, kNow), "");
+  Event e;
+  e.robot_id("robot-01");
+  e.text("trajectory completed at t = 66.00 s");
+  e.kind(EVENT_KIND_DEADMAN);  // the last enumerator is inside the enum
+  EXPECT_EQ(sample_problem(e, kNow), "");
+  Command c;
+  c.robot_id("robot-01");
+  EXPECT_EQ(sample_problem(c, kNow), "");
+}
+
+TEST(SampleCheck, IdsFollowTheConfiguredIdRule) {
+  for (const std::string& id :
+       {std::string(256, 'a'), std::string(4096, 'a'), std::string(), std::string("a b"),
+        std::string("a\nb"), std::string("\x1b[2K"), std::string("a\0b", 3)}) {
+    RobotState s = good_state();
+    s.robot_id(id);
+    const std::string why = sample_problem(s, kNow);
+    EXPECT_EQ(why.rfind("robot_id: ", 0), 0u) << why;
+    Command c;
+    c.robot_id(id);
+    EXPECT_NE(sample_problem(c, kNow), "");
+  }
+  RobotState s = good_state();
+  s.robot_id(std::string(255, 'a'));  // the longest id the rule allows
+  EXPECT_EQ(sample_problem(s, kNow), "");
+}
+
+TEST(SampleCheck, EnumsOutsideTheIdlAreRejected) {
+  RobotState s = good_state();
+  s.run_state(static_cast<RunState>(RUN_STATE_STOPPED + 1));
+  EXPECT_EQ(sample_problem(s, kNow), "run_state: 8 is outside the IDL enum (0..7)");
+  s = good_state();
+  s.link_health(static_cast<LinkHealth>(77));
+  EXPECT_EQ(sample_problem(s, kNow), "link_health: 77 is outside the IDL enum (0..2)");
+  Event e;
+  e.robot_id("r");
+  e.kind(static_cast<EventKind>(EVENT_KIND_DEADMAN + 1));
+  EXPECT_EQ(sample_problem(e, kNow), "kind: 12 is outside the IDL enum (0..11)");
+  LoopStats l;
+  l.robot_id("r");
+  l.link_state(static_cast<LinkState>(4));
+  EXPECT_EQ(sample_problem(l, kNow), "link_state: 4 is outside the IDL enum (0..3)");
+}
+
+TEST(SampleCheck, NumbersMustBeFinite) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
+    RobotState s = good_state();
+    s.wheel_right_rad_s(bad);
+    EXPECT_EQ(sample_problem(s, kNow), "wheel_right_rad_s: not a finite number");
+    LoopStats l;
+    l.robot_id("r");
+    l.exec_max_us(bad);
+    EXPECT_EQ(sample_problem(l, kNow), "exec_max_us: not a finite number");
+  }
+}
+
+TEST(SampleCheck, StampsMayLagButNotLeadByADay) {
+  RobotState s = good_state();
+  s.stamp_ns(kNow + kStampAheadMaxNs);  // exactly a day ahead: a clock error
+  EXPECT_EQ(sample_problem(s, kNow), "");
+  s.stamp_ns(kNow + kStampAheadMaxNs + 1);
+  EXPECT_NE(sample_problem(s, kNow), "");
+  s.stamp_ns(0);  // a robot that booted without a clock
+  EXPECT_EQ(sample_problem(s, kNow), "");
+}
+
+TEST(SampleCheck, EventTextsAreBounded) {
+  Event e;
+  e.robot_id("r");
+  e.text(std::string(kEventTextMaxBytes, 'x'));
+  EXPECT_EQ(sample_problem(e, kNow), "");
+  e.text(std::string(kEventTextMaxBytes + 1, 'x'));
+  EXPECT_EQ(sample_problem(e, kNow), "text: 1025 bytes, at most 1024");
+}
+
+}  // namespace
+}  // namespace ddmr::telemetry
