@@ -104,6 +104,17 @@ target_link_libraries(frame_decoder_corpus_replay PRIVATE ddmr_protocol)
 add_test(NAME fuzz.frame_decoder_corpus
          COMMAND frame_decoder_corpus_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/frame_decoder)
 set_tests_properties(fuzz.frame_decoder_corpus PROPERTIES LABELS protocol)
+# The DDS sample targets' corpora (scripts/fuzz): one replay per received type.
+foreach(type RobotState LoopStats Event Command)
+  string(REGEX REPLACE "([a-z])([A-Z])" "\\1_\\2" snake ${type})
+  string(TOLOWER "dds_${snake}" target)
+  add_executable(${target}_corpus_replay fuzz/dds_sample_fuzz.cpp fuzz/corpus_replay_main.cpp)
+  target_compile_definitions(${target}_corpus_replay PRIVATE DDMR_FUZZ_SAMPLE=${type})
+  target_link_libraries(${target}_corpus_replay PRIVATE ddmr_telemetry)
+  add_test(NAME fuzz.${target}_corpus
+           COMMAND ${target}_corpus_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  set_tests_properties(fuzz.${target}_corpus PROPERTIES LABELS telemetry)
+endforeach()
 
 # The firmware's portable parts, on the host.
 add_library(ddmr_firmware_portable STATIC ${PROJECT_SOURCE_DIR}/firmware/src/wt61_parser.cpp)

@@ -100,6 +100,9 @@ TEST(SampleCheck, EventTextsAreBounded) {
   EXPECT_EQ(sample_problem(e, kNow), "");
   e.text(std::string(kEventTextMaxBytes + 1, 'x'));
   EXPECT_EQ(sample_problem(e, kNow), "text: 1025 bytes, at most 1024");
+  // Found by the fuzzer: a text with a NUL inside decodes, but is not one string.
+  e.text(std::string("ok\0forged", 9));
+  EXPECT_EQ(sample_problem(e, kNow), "text: a NUL byte at 2");
 }
 
 }  // namespace

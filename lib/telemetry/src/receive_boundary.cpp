@@ -9,18 +9,6 @@
 
 namespace ddmr::telemetry {
 
-namespace {
-std::atomic<std::uint64_t> g_undecodable{0};
-}  // namespace
-
-std::uint64_t undecodable_samples() noexcept {
-  return g_undecodable.load(std::memory_order_relaxed);
-}
-
-void count_undecodable_sample() noexcept {
-  g_undecodable.fetch_add(1, std::memory_order_relaxed);
-}
-
 std::uint64_t receiver_wall_clock_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_REALTIME, &ts);

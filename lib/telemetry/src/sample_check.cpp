@@ -38,10 +38,15 @@ std::string enum_problem(const char* name, std::uint32_t value, std::uint32_t la
   return {};
 }
 
+// A text must be one C string of at most `max` bytes: a NUL inside it would be cut by every
+// C-string path (and by Fast CDR when the text is serialised again).
 std::string length_problem(const char* name, const std::string& s, std::size_t max) {
   if (s.size() > max) {
     return std::string(name) + ": " + std::to_string(s.size()) + " bytes, at most " +
            std::to_string(max);
+  }
+  if (s.find('\0') != std::string::npos) {
+    return std::string(name) + ": a NUL byte at " + std::to_string(s.find('\0'));
   }
   return {};
 }
