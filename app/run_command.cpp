@@ -239,9 +239,25 @@ int run(RunCliOptions opt) {
   std::fprintf(out_file, "scheduling            %s, memory %s\n",
                out.realtime ? "SCHED_FIFO" : "normal (not real-time)",
                out.memory_locked ? "locked" : "not locked");
+  if (!out.telemetry_stopped.empty()) {
+    // The robot went on without telemetry: the figures above end where it stopped.
+    std::fprintf(out_file, "telemetry             %s (the run went on without it)\n",
+                 out.telemetry_stopped.c_str());
+    std::fprintf(stderr, "ddmr run: warning: %s; the run went on without telemetry\n",
+                 out.telemetry_stopped.c_str());
+  }
   if (!opt.summary_json_path.empty()) {
     std::ofstream json(opt.summary_json_path);
     runlog::write_summary_json(json, out.summary);
+  }
+  if (!out.io_failure.empty()) {
+    // Whatever the control thread's state: without the I/O thread it had no link.
+    std::fprintf(stderr,
+                 "ddmr run: fault: %s; the link was lost: a zero command was tried on it and "
+                 "the run stopped\n",
+                 out.io_failure.c_str());
+    std::fprintf(out_file, "result                fault: %s\n", out.io_failure.c_str());
+    return finish_run(opt, kExitRuntime);
   }
   if (out.state == runtime::RunState::kFault) {
     if (out.fault == runtime::Fault::kEstimateLost) {

@@ -79,10 +79,15 @@ ddmr_add_test(rt latency_histogram_test ddmr_rt)
 ddmr_add_test(rt periodic_loop_test ddmr_rt)
 ddmr_add_test(rt wake_signal_test ddmr_rt)
 ddmr_add_test(rt rt_thread_test ddmr_rt)
+ddmr_add_test(rt last_word_test ddmr_rt)
 ddmr_add_test(runtime control_cycle_test ddmr_runtime)
 ddmr_add_test(runtime io_worker_test ddmr_runtime)
 ddmr_add_test(runtime operator_gate_test ddmr_runtime)
 ddmr_add_test(runtime control_cycle_operator_test ddmr_runtime)
+ddmr_add_test(runtime thread_failure_test ddmr_runtime)
+# run_session end to end on the simulated board: a thread that throws never aborts the run.
+ddmr_add_test(runtime run_session_test ddmr_runtime ddmr_config)
+target_compile_definitions(run_session_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_LIBS})
 target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -121,6 +126,11 @@ add_test(NAME hal.serial_link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
+# A fatal signal mid-trajectory: the handler's zero command reaches the emulated board.
+add_test(NAME hal.last_word
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/last_word_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hal.last_word PROPERTIES TIMEOUT 120 LABELS hal)
 add_test(NAME hal.fault_matrix
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/fault_matrix_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})

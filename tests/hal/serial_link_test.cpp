@@ -7,8 +7,10 @@
 
 #include <atomic>
 #include <thread>
+#include <vector>
 
 #include "ddmr/protocol/messages.hpp"
+#include "ddmr/rt/last_word.hpp"
 
 namespace ddmr::hal {
 namespace {
@@ -103,6 +105,54 @@ TEST(SerialLink, HandshakesThenDeliversReportsWithWrapsUndone) {
   // The link's health is judged from this, by the control thread (link_health_test.cpp).
   EXPECT_GE(f3.host_receive_ns, f2.host_receive_ns);
   EXPECT_GT(f1.host_receive_ns, 0);
+}
+
+// What a fatal signal's handler would write now, decoded: its frames and its descriptor.
+std::vector<Frame> last_word_frames(int& fd) {
+  std::uint8_t bytes[rt::LastWord::kMaxBytes];
+  const std::size_t n = rt::LastWord::snapshot(fd, bytes);
+  FrameDecoder d;
+  std::vector<Frame> frames;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (d.feed(bytes[i]) == kDecodeFrame) {
+      frames.push_back(d.frame());
+    }
+  }
+  return frames;
+}
+
+TEST(SerialLink, KeepsTheNextZeroCommandReadyAsTheLastWordUntilThePortCloses) {
+  Board board;
+  SerialLink link(config_for(board));
+  std::atomic<bool> stop{false};
+  std::thread t([&] { board.answer_hello_requests(kProtocolVersion, stop); });
+  std::string error;
+  ASSERT_TRUE(link.open(error)) << error;
+  t.join();  // the link sent one HELLO_REQUEST: sequence 0
+  int fd = -1;
+  std::vector<Frame> frames = last_word_frames(fd);
+  ASSERT_EQ(frames.size(), 1u);
+  EXPECT_GE(fd, 0);
+  EXPECT_EQ(frames[0].type, kMsgWheelCommand);
+  EXPECT_EQ(frames[0].sequence, 1u);
+  for (std::uint16_t seq = 1; seq <= 3; ++seq) {
+    WheelCommand c;
+    c.left_rad_s = 1.5;
+    c.right_rad_s = -2.0;
+    ASSERT_TRUE(link.write_command(c));
+    frames = last_word_frames(fd);
+    ASSERT_EQ(frames.size(), 1u);
+    // The zero the board would take after the command just sent: the next sequence number.
+    EXPECT_EQ(frames[0].sequence, seq + 1);
+    WheelCommandMsg m{1, 1};
+    ASSERT_TRUE(unpack_wheel_command(frames[0].payload, frames[0].length, &m));
+    EXPECT_EQ(m.left_mrad_s, 0);
+    EXPECT_EQ(m.right_mrad_s, 0);
+  }
+  link.close();
+  frames = last_word_frames(fd);
+  EXPECT_TRUE(frames.empty());
+  EXPECT_EQ(fd, -1);
 }
 
 TEST(SerialLink, RefusesAnotherProtocolVersion) {

@@ -200,6 +200,37 @@ TEST(HostSession, OneSequenceCounterPerDirectionFromTheBoardsBootAndThePortsOpen
   EXPECT_EQ(host_frames(out, n).at(0).sequence, 0u);
 }
 
+TEST(HostSession, APreviewedCommandIsTheNextOneAndUsesUpNoSequenceNumber) {
+  HostSession s(expecting());
+  ScriptedBoard b;
+  s.on_port_opened(0);
+  std::uint8_t out[kMaxWireFrame];
+  // In the bootloader's quiet time nothing may go out, a previewed command neither.
+  EXPECT_EQ(s.preview_command(0, 0, out, sizeof out), 0u);
+  (void)feed(s, b.hello(), 1 * kMs);
+  (void)s.encode_command(100, 200, out, sizeof out);  // sequence 0
+  std::uint8_t preview[kMaxWireFrame];
+  const std::size_t pn = s.preview_command(0, 0, preview, sizeof preview);
+  ASSERT_EQ(host_frames(preview, pn).size(), 1u);
+  const Frame f = host_frames(preview, pn)[0];
+  EXPECT_EQ(f.type, kMsgWheelCommand);
+  EXPECT_EQ(f.sequence, 1u);
+  WheelCommandMsg c{1, 1};
+  ASSERT_TRUE(unpack_wheel_command(f.payload, f.length, &c));
+  EXPECT_EQ(c.left_mrad_s, 0);
+  EXPECT_EQ(c.right_mrad_s, 0);
+  // The next real command is the same frame: the preview took nothing from the count.
+  const std::size_t n = s.encode_command(0, 0, out, sizeof out);
+  EXPECT_EQ(std::vector<std::uint8_t>(out, out + n),
+            std::vector<std::uint8_t>(preview, preview + pn));
+  // A refused board gets no command, previewed or not.
+  b.restart(kResetExternal, true, false);
+  b.counts_per_rev = 14000;
+  (void)feed(s, b.hello(), 2 * kMs);
+  ASSERT_EQ(s.state(), SessionState::kRefused);
+  EXPECT_EQ(s.preview_command(0, 0, out, sizeof out), 0u);
+}
+
 TEST(HostSession, ASilentBoardsReportsAreTrustedAgainWithoutAnotherHandshake) {
   // The stall: the board lives, its reports stop for 1 s, the counts go on. With
   // 5 % of bytes corrupted any HELLO would be a lottery; a report of the known boot is not.

@@ -161,7 +161,7 @@ class Emulator {
         hellos_(o.hello_at) {
     if (!opt_.command_log.empty()) {
       log_.open(opt_.command_log);
-      log_ << "t,seq,left_rad_s,right_rad_s\n";
+      log_ << "t,seq,left_rad_s,right_rad_s,since_previous_ms,board_timed_out\n";
     }
     if (!opt_.latency_log.empty()) {
       latency_.open(opt_.latency_log);
@@ -249,6 +249,13 @@ class Emulator {
       if (connected && !connected_) {
         connected_ = true;
         on_open(now, t);
+      }
+      if (!connected && connected_) {
+        // The host closed its end (it exited, or died): what it sent is in the log now.
+        std::fprintf(stderr, "ddmr-arduino-emulator: %.3f s: host closed the port\n", t);
+        if (log_.is_open()) {
+          log_.flush();
+        }
       }
       connected_ = connected;
       if (connected_) {
@@ -512,6 +519,17 @@ class Emulator {
     } else if (f.type == kMsgWheelCommand) {
       WheelCommandMsg c{};
       if (unpack_wheel_command(f.payload, f.length, &c)) {
+        // Since the previous command, and whether the command watchdog had zeroed the motors
+        // by the time this one landed: a zero command from the host that the board's own
+        // timeout did not beat says so with 0.
+        const double since_ms =
+            have_command_ ? static_cast<double>(at - last_command_ns_) * 1e-6 : -1.0;
+        const bool had_timed_out = timed_out(at);
+        if (!moved_ && (c.left_mrad_s != 0 || c.right_mrad_s != 0)) {
+          moved_ = true;
+          std::fprintf(stderr, "ddmr-arduino-emulator: %.3f s: first non-zero command (seq %u)\n",
+                       t, static_cast<unsigned>(f.sequence));
+        }
         command_ = {c.left_mrad_s * 1e-3, c.right_mrad_s * 1e-3};
         last_command_seq_ = f.sequence;
         last_command_ns_ = at;
@@ -524,7 +542,8 @@ class Emulator {
         }
         if (log_.is_open()) {
           log_ << t << ',' << f.sequence << ',' << command_.left_rad_s << ','
-               << command_.right_rad_s << '\n';
+               << command_.right_rad_s << ',' << since_ms << ',' << (had_timed_out ? 1 : 0)
+               << '\n';
         }
       }
     }
@@ -746,6 +765,7 @@ class Emulator {
   std::int64_t last_command_ns_ = 0;
   std::int64_t last_report_sent_ns_ = 0;
   bool have_command_ = false;
+  bool moved_ = false;  ///< a non-zero command has arrived (said once on stderr)
   kinematics::WheelSpeeds command_;
   kinematics::WheelSpeeds applied_;  ///< what the motors get (zero while the board is down)
   std::uint16_t last_command_seq_ = 0;
@@ -825,7 +845,10 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--no-imu", o.no_imu, "No IMU: HELLO without kCapImu, reports without ImuValid");
   app.add_option("--duration-s", o.duration_s, "Exit after this long (0: on SIGTERM/SIGINT)");
-  app.add_option("--command-log", o.command_log, "CSV of every command received");
+  app.add_option("--command-log", o.command_log,
+                 "CSV of every command received: t, seq, left_rad_s, right_rad_s, "
+                 "since_previous_ms, board_timed_out (the command watchdog had zeroed the "
+                 "motors when it landed); flushed when the host closes the port");
   app.add_option("--truth-out", o.truth_out, "Write the final true pose here on exit");
   app.add_option("--summary-out", o.summary_out,
                  "Write the board-side measurements here on exit (key value lines)");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "ddmr/rt/last_word.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 
 namespace ddmr::hal {
@@ -53,7 +54,7 @@ bool SerialLink::connect(std::string& error) {
     const ssize_t n = port_.read_some(buf, sizeof buf, 20'000'000);
     if (n < 0) {
       error = config_.device + ": the device went away during the handshake";
-      port_.close();
+      close_port();
       return false;
     }
     const std::int64_t now = rt::monotonic_ns();
@@ -65,7 +66,7 @@ bool SerialLink::connect(std::string& error) {
         error = config_.device + ": " + session_.refusal();
         refused_ = true;
         publish_counters();
-        port_.close();
+        close_port();
         return false;
       }
       if (e == protocol::SessionEvent::kHello) {
@@ -79,6 +80,7 @@ bool SerialLink::connect(std::string& error) {
         }
         ever_connected_ = true;
         publish_counters();
+        arm_last_word();
         return true;
       }
     }
@@ -86,20 +88,49 @@ bool SerialLink::connect(std::string& error) {
   error = config_.device + ": no HELLO from the board within " +
           std::to_string(config_.hello_timeout_ns / 1'000'000) +
           " ms (wrong port, or no ddmr firmware?)";
-  port_.close();
+  close_port();
   return false;
 }
 
 void SerialLink::disconnect(const std::string& why) {
   last_error_ = why;
+  close_port();
+}
+
+void SerialLink::arm_last_word() noexcept {
+  // A delimiter first: if the crash cut a frame of ours short on the line, the zero
+  // command is not glued to its remains (COBS resyncs at the 0x00) and still decodes.
+  std::uint8_t word[1 + protocol::kMaxWireFrame];
+  word[0] = 0;
+  const std::size_t n =
+      port_.is_open() ? session_.preview_command(0, 0, word + 1, sizeof word - 1) : 0;
+  if (n == 0) {
+    if (last_word_armed_) {
+      rt::LastWord::clear();
+      last_word_armed_ = false;
+    }
+    return;
+  }
+  last_word_armed_ = rt::LastWord::publish(port_.fd(), word, n + 1);
+}
+
+void SerialLink::close_port() noexcept {
+  // Before the descriptor goes: its number may be reused by the next file opened.
+  if (last_word_armed_) {
+    rt::LastWord::clear();
+    last_word_armed_ = false;
+  }
   port_.close();
 }
 
 void SerialLink::flush_session_output(std::int64_t now_ns) {
   std::uint8_t wire[protocol::kMaxWireFrame];
   const std::size_t n = session_.poll(now_ns, wire, sizeof wire);
-  if (n > 0) {
+  if (n > 0 && !rt::LastWord::fired()) {
     (void)port_.write_all(wire, n, config_.write_timeout_ns);
+  }
+  if (n > 0) {
+    arm_last_word();  // the request used up a sequence number
   }
 }
 
@@ -125,6 +156,10 @@ bool SerialLink::drain(SensorFrame& frame) {
     const protocol::SessionEvent e = session_.feed(rx_[rx_pos_++], now);
     if (e == protocol::SessionEvent::kRefused) {
       last_error_ = session_.refusal();
+    }
+    if (e == protocol::SessionEvent::kRefused || e == protocol::SessionEvent::kHello ||
+        e == protocol::SessionEvent::kDropped) {
+      arm_last_word();  // whether a command may go out can have changed
     }
     if (e != protocol::SessionEvent::kReport) {
       continue;
@@ -191,13 +226,18 @@ bool SerialLink::read_sensor(SensorFrame& frame, std::int64_t timeout_ns) {
 }
 
 bool SerialLink::write_command(const WheelCommand& command) {
-  if (!port_.is_open()) {
+  // After a fatal signal's last word nothing more goes out: a command written meanwhile by
+  // this thread would land after the zero.
+  if (!port_.is_open() || rt::LastWord::fired()) {
     return false;
   }
   std::uint8_t wire[protocol::kMaxWireFrame];
   const std::size_t n = session_.encode_command(to_mrad(command.left_rad_s),
                                                 to_mrad(command.right_rad_s), wire, sizeof wire);
-  if (n == 0 || !port_.write_all(wire, n, config_.write_timeout_ns)) {
+  if (n > 0) {
+    arm_last_word();  // the next sequence number, whether or not this write goes through
+  }
+  if (n == 0 || rt::LastWord::fired() || !port_.write_all(wire, n, config_.write_timeout_ns)) {
     return false;
   }
   commands_.fetch_add(1, std::memory_order_relaxed);
@@ -264,7 +304,7 @@ void SerialLink::close() {
     WheelCommand zero;
     (void)write_command(zero);
   }
-  port_.close();
+  close_port();
 }
 
 }  // namespace ddmr::hal

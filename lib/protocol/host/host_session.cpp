@@ -51,16 +51,30 @@ std::size_t HostSession::poll(std::int64_t now_ns, std::uint8_t* out, std::size_
   return encode(kMsgHelloRequest, nullptr, 0, out, cap);
 }
 
-std::size_t HostSession::encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
-                                        std::uint8_t* out, std::size_t cap) noexcept {
+bool HostSession::may_command() const noexcept {
   const bool known_board_awaited =
       state_ == SessionState::kAwaitingHello && has_board_ && !opened_quiet_;
-  if (state_ != SessionState::kActive && !known_board_awaited) {
+  return state_ == SessionState::kActive || known_board_awaited;
+}
+
+std::size_t HostSession::encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
+                                        std::uint8_t* out, std::size_t cap) noexcept {
+  if (!may_command()) {
     return 0;
   }
   std::uint8_t payload[kWheelCommandBytes];
   const std::uint8_t n = pack_wheel_command({left_mrad_s, right_mrad_s}, payload);
   return encode(kMsgWheelCommand, payload, n, out, cap);
+}
+
+std::size_t HostSession::preview_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
+                                         std::uint8_t* out, std::size_t cap) const noexcept {
+  if (!may_command()) {
+    return 0;
+  }
+  std::uint8_t payload[kWheelCommandBytes];
+  const std::uint8_t n = pack_wheel_command({left_mrad_s, right_mrad_s}, payload);
+  return encode_frame(kMsgWheelCommand, tx_sequence_, payload, n, out, cap);
 }
 
 std::size_t HostSession::encode(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length,

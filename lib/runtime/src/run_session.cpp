@@ -7,6 +7,7 @@
 #include "ddmr/control/controller_factory.hpp"
 #include "ddmr/estimation/odometry_estimator.hpp"
 #include "ddmr/loop/tracking_step.hpp"
+#include "ddmr/rt/last_word.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/rt/periodic_loop.hpp"
 #include "ddmr/rt/process_setup.hpp"
@@ -15,6 +16,7 @@
 #include "ddmr/runtime/hal_backends.hpp"
 #include "ddmr/runtime/io_worker.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
+#include "ddmr/runtime/thread_failure.hpp"
 #include "ddmr/scenario/control_stack.hpp"
 #include "ddmr/scenario/scenario_builder.hpp"
 
@@ -26,6 +28,13 @@ namespace {
 /// that a missing report delays the link-health rule by half a period more than the timer
 /// cycle would.
 constexpr std::int64_t kWatchdogHalfPeriods = 3;
+
+/// "telemetry stopped at t = 3.20 s: <what>", for the summary.
+std::string failure_line(const char* who, const ThreadFailure& f) {
+  char line[64 + ThreadFailure::kTextBytes];
+  std::snprintf(line, sizeof line, "%s stopped at t = %.2f s: %s", who, f.at_s(), f.what());
+  return line;
+}
 
 }  // namespace
 
@@ -102,6 +111,11 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   tc.reference_length_m = reference.length_m();
   tc.status_out = options.status_out;
   std::unique_ptr<hal::RobotLink> link_holder;
+  // Whatever happens to the DDS side or the port, the last word is ready before anything
+  // moves: a fatal signal (a crash in any thread, an abort) writes the serial link's zero
+  // command to the port before the process dies of it (rt/include/ddmr/rt/last_word.hpp).
+  std::string last_word_error;
+  const bool last_word = rt::LastWord::install(last_word_error);
   auto report = [&]() {
     LoopReport lr;
     lr.cycles = loop.cycles();
@@ -142,7 +156,8 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   tc.operator_outcomes = &outcome_queue;
   TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
 
-  link_holder = make_link({scenario, start});
+  link_holder = options.make_link != nullptr ? options.make_link({scenario, start})
+                                             : make_link({scenario, start});
   hal::RobotLink* link = link_holder.get();
   std::string link_error;
   if (!link->open(link_error)) {
@@ -170,6 +185,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   for (const auto& w : process.warnings()) {
     warning += (warning.empty() ? "" : "; ") + w;
   }
+  if (!last_word) {
+    warning += (warning.empty() ? "" : "; ") + last_word_error;
+  }
   if (require_rt && rc.lock_memory && !process.memory_locked()) {
     throw RunError("real-time set-up required (--require-rt) but refused: " + warning);
   }
@@ -190,6 +208,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   rt::RtThread control_thread(
       control_spec,
       [&] {
+        const rt::LastWord::ThreadStack signal_stack;  // a stack overflow still says its word
         while (!go.load(std::memory_order_acquire)) {
           std::this_thread::yield();
         }
@@ -217,18 +236,44 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   // refused it runs at normal priority; the control thread's report already said why.
   io_spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
   io_spec.priority = options.realtime ? std::max(1, rc.control_priority - 10) : 0;
+  // Neither body lets an exception escape: std::terminate would abort the process with the
+  // wheels at their last command. The time of a failure is the trajectory's.
+  const auto trajectory_s = [&cycle] { return cycle.trajectory_time_s(); };
+  ThreadFailure io_failure;
+  ThreadFailure telemetry_failure;
   rt::RtThread io_thread(
-      io_spec, [&] { io.run(io_stop); }, false);
+      io_spec,
+      [&] {
+        const rt::LastWord::ThreadStack signal_stack;
+        if (!io_failure.guard([&] { io.run(io_stop); }, trajectory_s)) {
+          // The link is in a state nobody knows: one zero command if it takes it (the
+          // control thread's zeros have no way out any more); the main thread stops the run.
+          (void)io_failure.guard(
+              [&] {
+                hal::WheelCommand zero;
+                (void)link->write_command(zero);
+              },
+              trajectory_s);
+        }
+      },
+      false);
   rt::ThreadSpec telemetry_spec;
   telemetry_spec.name = "ddmr-telemetry";
+  // A failed telemetry thread just ends: the control loop goes on, its samples, link
+  // statuses and operator answers counted as queue drops, never waited for.
   rt::RtThread telemetry_thread(
-      telemetry_spec, [&] { telemetry.run(control_done); }, false);
+      telemetry_spec,
+      [&] {
+        const rt::LastWord::ThreadStack signal_stack;
+        (void)telemetry_failure.guard([&] { telemetry.run(control_done); }, trajectory_s);
+      },
+      false);
   go.store(true, std::memory_order_release);
 
-  // The main thread watches for a stop signal.
+  // The main thread watches for a stop signal, and for an I/O thread that is gone.
   while (!control_done.load(std::memory_order_acquire)) {
     if ((options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) ||
-        telemetry.status_output_failed()) {
+        telemetry.status_output_failed() || io_failure.failed()) {
       cycle.request_stop();
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -255,6 +300,12 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   outcome.loop = report();
   outcome.estimate_lost_at_s = cycle.estimate_lost_at_s();
   outcome.loop.link_status = outcome.link_status;
+  if (telemetry_failure.failed()) {
+    outcome.telemetry_stopped = failure_line("telemetry", telemetry_failure);
+  }
+  if (io_failure.failed()) {
+    outcome.io_failure = failure_line("the I/O thread", io_failure);
+  }
   if (!options.csv_path.empty()) {
     // The loop's histograms beside the log, for the report's latency figure.
     std::string path = options.csv_path;

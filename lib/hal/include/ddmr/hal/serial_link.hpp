@@ -7,6 +7,11 @@
 // away it closes the port and reopens the same path (a /dev/serial/by-id/ link) every
 // reconnect interval. A board that is present but silent is not reset by the host (opening
 // the port again would reset it through DTR); its own watchdogs stop the motors.
+//
+// Its last word (rt::LastWord): while a command may go out, the zero WHEEL_COMMAND with the
+// session's next sequence number is kept pre-encoded, with the port's descriptor, for the
+// fatal-signal handler to write; re-encoded after every frame the link sends, cleared
+// before the port closes. Once the handler has run, the link writes nothing more.
 // I/O thread only.
 
 #include <array>
@@ -65,6 +70,11 @@ class SerialLink final : public RobotLink {
   /// Feeds buffered bytes until a trusted report (true, `frame` filled) or the buffer ends.
   bool drain(SensorFrame& frame);
   void publish_counters() noexcept;
+  /// Publishes the zero command a crash would send now (or none, when no command may go
+  /// out). Allocation-free.
+  void arm_last_word() noexcept;
+  /// Clears the last word, then closes the port.
+  void close_port() noexcept;
 
   SerialLinkConfig config_;
   SerialPort port_;
@@ -76,6 +86,7 @@ class SerialLink final : public RobotLink {
   std::string last_error_;
   bool ever_connected_ = false;
   bool refused_ = false;  ///< the last handshake refused the board
+  bool last_word_armed_ = false;  ///< this link's zero command is rt::LastWord's
   std::atomic<std::int64_t> last_report_ns_{0};
   std::atomic<std::uint64_t> frames_ok_{0}, crc_{0}, cobs_{0}, gaps_{0}, oversize_{0},
       bad_length_{0}, reconnects_{0}, commands_{0}, dropped_{0}, restarts_{0}, requests_{0},

@@ -103,6 +103,12 @@ class HostSession {
   /// zero commands reach it.
   std::size_t encode_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s, std::uint8_t* out,
                              std::size_t cap) noexcept;
+  /// The frame encode_command would build now, without using up its sequence number: the
+  /// command kept ready to be sent later by someone else (the serial link's last word on a
+  /// crash, rt::LastWord), valid until the next frame the session builds. 0 when
+  /// encode_command would refuse.
+  std::size_t preview_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
+                              std::uint8_t* out, std::size_t cap) const noexcept;
 
   [[nodiscard]] SessionState state() const noexcept { return state_; }
   [[nodiscard]] const BoardReport& report() const noexcept { return report_; }
@@ -131,6 +137,7 @@ class HostSession {
   void refuse(const char* fmt, unsigned long long board, unsigned long long host) noexcept;
   void refuse_version(std::uint8_t board_version) noexcept;
   void await_hello(std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool may_command() const noexcept;
   std::size_t encode(std::uint8_t type, const std::uint8_t* payload, std::uint8_t length,
                      std::uint8_t* out, std::size_t cap) noexcept;
 

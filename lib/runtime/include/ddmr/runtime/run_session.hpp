@@ -6,11 +6,13 @@
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
+#include "ddmr/runtime/hal_backends.hpp"
 #include "ddmr/runtime/loop_report.hpp"
 #include "ddmr/runtime/operator_command.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
@@ -34,6 +36,8 @@ struct RunOptions {
   /// Operator commands (`ddmr ctl`) from the DDS side, popped by the control thread; null:
   /// none. Owned by the caller.
   rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
+  /// Tests: builds the link instead of the hal.backend registry (null: the registry's).
+  std::unique_ptr<hal::RobotLink> (*make_link)(const LinkSettings& settings) = nullptr;
 };
 
 struct RunOutcome {
@@ -51,6 +55,14 @@ struct RunOutcome {
   double estimate_lost_at_s = -1.0;
   hal::LinkStatus link_status;        ///< the link's last status (why it was held or refused)
   bool status_output_failed = false;  ///< the status stream closed: the run was stopped
+  /// "telemetry stopped at t = 3.20 s: <what>" when an exception ended the telemetry thread:
+  /// the run went on without it (no more CSV rows, status lines or DDS samples; the summary
+  /// covers the samples before). Empty otherwise.
+  std::string telemetry_stopped;
+  /// "the I/O thread stopped at t = 3.20 s: <what>" when an exception ended the I/O thread:
+  /// the link was lost, one zero command was tried on it and the run stopped (a fault:
+  /// `ddmr run` exits 1). Empty otherwise.
+  std::string io_failure;
 };
 
 /// Thrown for a start-up failure (the link cannot open, --require-rt refused, ...).

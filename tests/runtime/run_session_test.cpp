@@ -1,0 +1,139 @@
+#include "ddmr/runtime/run_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ddmr/config/scenario_loader.hpp"
+#include "ddmr/runtime/hal_backends.hpp"
+
+namespace ddmr::runtime {
+namespace {
+
+scenario::Scenario short_run() {
+  scenario::Scenario s = config::load_scenario(DDMR_SOURCE_DIR "/tests/data/short-run.yaml");
+  s.run.telemetry_queue = 16;  // a dead consumer fills it within a fraction of a second
+  return s;
+}
+
+RunOptions quiet_options() {
+  RunOptions o;
+  o.realtime = false;
+  o.status_out = nullptr;
+  return o;
+}
+
+// A DDS stand-in that throws on its Nth robot-state sample.
+class ThrowingSink final : public TelemetrySink {
+ public:
+  explicit ThrowingSink(int throw_at) : throw_at_(throw_at) {}
+  void on_state(const StateSample&, double) override {
+    if (++states_ == throw_at_) {
+      throw std::runtime_error("participant lost: the DDS domain went away");
+    }
+  }
+  void on_loop_stats(const LoopReport&) override {}
+  void on_event(EventKind, const std::string&) override {}
+  [[nodiscard]] std::uint64_t dropped() const noexcept override { return 0; }
+
+ private:
+  int throw_at_;
+  int states_ = 0;
+};
+
+TEST(RunSession, TheControlLoopOutlivesATelemetryThreadThatThrows) {
+  // Without the guard, the exception escapes the telemetry thread's body: std::terminate,
+  // and this test dies of SIGABRT with the robot mid-trajectory.
+  ThrowingSink sink(50);  // 0.5 s into the run
+  RunOptions o = quiet_options();
+  o.sink = &sink;
+  const RunOutcome out = run_session(short_run(), o, nullptr);
+  EXPECT_EQ(out.state, RunState::kDone);  // the trajectory was tracked to its end
+  EXPECT_FALSE(out.stopped_by_request);
+  EXPECT_TRUE(out.io_failure.empty()) << out.io_failure;
+  // Where the thread body itself caught it (telemetry_worker.cpp may absorb a sink's
+  // exceptions first), the summary says when telemetry stopped, and the control loop's
+  // samples from then on were dropped, never waited for.
+  if (!out.telemetry_stopped.empty()) {
+    EXPECT_EQ(out.telemetry_stopped.rfind("telemetry stopped at t = ", 0), 0u)
+        << out.telemetry_stopped;
+    EXPECT_NE(out.telemetry_stopped.find("participant lost: the DDS domain went away"),
+              std::string::npos)
+        << out.telemetry_stopped;
+    EXPECT_GT(out.loop.telemetry_drops, 100u);
+  }
+}
+
+// The simulated board, whose read throws after a number of frames (a driver bug, a
+// std::bad_alloc); what is written to it after that is kept for the test.
+struct AfterTheThrow {
+  std::atomic<bool> threw{false};
+  std::mutex mutex;
+  std::vector<hal::WheelCommand> commands;
+};
+AfterTheThrow g_after;
+
+class ThrowingLink final : public hal::RobotLink {
+ public:
+  ThrowingLink(std::unique_ptr<hal::RobotLink> inner, int frames)
+      : inner_(std::move(inner)), frames_left_(frames) {}
+  bool open(std::string& error) override { return inner_->open(error); }
+  bool read_sensor(hal::SensorFrame& frame, std::int64_t timeout_ns) override {
+    if (!inner_->read_sensor(frame, timeout_ns)) {
+      return false;
+    }
+    if (--frames_left_ == 0) {
+      g_after.threw = true;
+      throw std::runtime_error("the port driver failed");
+    }
+    return true;
+  }
+  bool read_ground_truth(hal::GroundTruth& truth) const noexcept override {
+    return inner_->read_ground_truth(truth);
+  }
+  bool write_command(const hal::WheelCommand& command) override {
+    if (g_after.threw) {
+      const std::lock_guard<std::mutex> lock(g_after.mutex);
+      g_after.commands.push_back(command);
+    }
+    return inner_->write_command(command);
+  }
+  [[nodiscard]] hal::LinkCounters counters() const noexcept override {
+    return inner_->counters();
+  }
+  [[nodiscard]] hal::LinkStatus status(std::int64_t now_ns) const noexcept override {
+    return inner_->status(now_ns);
+  }
+  void close() override { inner_->close(); }
+  [[nodiscard]] std::string_view name() const noexcept override { return inner_->name(); }
+
+ private:
+  std::unique_ptr<hal::RobotLink> inner_;
+  int frames_left_;
+};
+
+TEST(RunSession, AnIoThreadThatThrowsStopsTheRunSafely) {
+  RunOptions o = quiet_options();
+  o.make_link = [](const LinkSettings& s) -> std::unique_ptr<hal::RobotLink> {
+    return std::make_unique<ThrowingLink>(make_link(s), 100);  // 1 s into the run, moving
+  };
+  const RunOutcome out = run_session(short_run(), o, nullptr);
+  ASSERT_TRUE(g_after.threw);
+  EXPECT_EQ(out.io_failure.rfind("the I/O thread stopped at t = ", 0), 0u) << out.io_failure;
+  EXPECT_NE(out.io_failure.find("the port driver failed"), std::string::npos) << out.io_failure;
+  // The run stopped (not 5 s of tracking blind) and the wheels were commanded to zero
+  // first thing: by the failed thread itself, before the link was closed.
+  EXPECT_NE(out.state, RunState::kTracking);
+  EXPECT_LT(out.loop.cycles, 400u);
+  const std::lock_guard<std::mutex> lock(g_after.mutex);
+  ASSERT_FALSE(g_after.commands.empty());
+  EXPECT_EQ(g_after.commands.front().left_rad_s, 0.0);
+  EXPECT_EQ(g_after.commands.front().right_rad_s, 0.0);
+}
+
+}  // namespace
+}  // namespace ddmr::runtime
