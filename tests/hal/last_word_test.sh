@@ -17,6 +17,11 @@ dev=$work/ttyACM0
 sed "s|DEVICE|$dev|" "$src/tests/data/pty-short.yaml" >"$work/short.yaml"
 ulimit -c 0 # the kills below would leave core files
 
+# trajectory_past S LOG: the run's last status line says t >= S ("[   1.0 s / 5.2 s ...").
+trajectory_past() {
+  sed -nE 's/^\[ *([0-9.]+) s \/.*/\1/p' "$2" | tail -1 | awk -v s="$1" '{ ok = $1 >= s } END { exit !ok }'
+}
+
 # kill_while_driving NAME SIGNAL EXIT: one case.
 kill_while_driving() {
   local name=$1 sig=$2 expected=$3
@@ -25,13 +30,16 @@ kill_while_driving() {
   local emu=$!
   bg_pids+=($emu)
   wait_until 10 test -L "$dev" || fail "$name: the emulator did not create $dev"
-  "$ddmr" run --config "$work/short.yaml" --quiet --no-dds >"$work/run_$name.log" \
+  "$ddmr" run --config "$work/short.yaml" --no-dds >"$work/run_$name.log" \
     2>"$work/run_$name.err" &
   local pid=$!
   bg_pids+=($pid)
-  # The board takes ~1 s to boot after the port opens; then the S-bend starts at once.
+  # The board takes ~1 s to boot after the port opens; then the S-bend starts at once. The
+  # kill comes 1 s into the trajectory (its status line, every 0.5 s), at speed.
   wait_until 30 grep -q "first non-zero command" "$emu_log" ||
     fail "$name: the wheels were never commanded"
+  wait_until 30 trajectory_past 1.0 "$work/run_$name.log" ||
+    fail "$name: the trajectory never got 1 s in"
   kill -"$sig" "$pid"
   wait "$pid"
   local rc=$?

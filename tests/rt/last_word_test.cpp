@@ -220,7 +220,8 @@ TEST(LastWord, ASnapshotIsNeverTornWhilePublishingGoesOn) {
     std::size_t length;
     std::uint8_t byte;
   };
-  constexpr std::array<Word, 3> kWords{{{3, LastWord::kMaxBytes, 0x11}, {4, 40, 0x22}, {5, 70, 0x33}}};
+  constexpr std::array<Word, 3> kWords{
+      {{3, LastWord::kMaxBytes, 0x11}, {4, 40, 0x22}, {5, 70, 0x33}}};
   std::array<std::array<std::uint8_t, LastWord::kMaxBytes>, 3> bytes{};
   for (std::size_t i = 0; i < 3; ++i) {
     bytes[i].fill(kWords[i].byte);

@@ -102,9 +102,7 @@ class ThrowingLink final : public hal::RobotLink {
     }
     return inner_->write_command(command);
   }
-  [[nodiscard]] hal::LinkCounters counters() const noexcept override {
-    return inner_->counters();
-  }
+  [[nodiscard]] hal::LinkCounters counters() const noexcept override { return inner_->counters(); }
   [[nodiscard]] hal::LinkStatus status(std::int64_t now_ns) const noexcept override {
     return inner_->status(now_ns);
   }

@@ -542,8 +542,7 @@ class Emulator {
         }
         if (log_.is_open()) {
           log_ << t << ',' << f.sequence << ',' << command_.left_rad_s << ','
-               << command_.right_rad_s << ',' << since_ms << ',' << (had_timed_out ? 1 : 0)
-               << '\n';
+               << command_.right_rad_s << ',' << since_ms << ',' << (had_timed_out ? 1 : 0) << '\n';
         }
       }
     }

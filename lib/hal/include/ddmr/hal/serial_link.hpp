@@ -85,7 +85,7 @@ class SerialLink final : public RobotLink {
   std::int64_t last_attempt_ns_ = 0;
   std::string last_error_;
   bool ever_connected_ = false;
-  bool refused_ = false;  ///< the last handshake refused the board
+  bool refused_ = false;          ///< the last handshake refused the board
   bool last_word_armed_ = false;  ///< this link's zero command is rt::LastWord's
   std::atomic<std::int64_t> last_report_ns_{0};
   std::atomic<std::uint64_t> frames_ok_{0}, crc_{0}, cobs_{0}, gaps_{0}, oversize_{0},
