@@ -73,7 +73,18 @@ void install_and_publish(int fd) {
   }
 }
 
-TEST(LastWord, EachFatalSignalWritesTheBytesThenKillsWithThatSignal) {
+// The tests that fork a child to die. ThreadSanitizer defers signals to its own safe points
+// and reports on the handler's way out; the release and ASan passes run these.
+class LastWordDeath : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_THREAD__)
+    GTEST_SKIP() << "signal deaths are not run under ThreadSanitizer";
+#endif
+  }
+};
+
+TEST_F(LastWordDeath, EachFatalSignalWritesTheBytesThenKillsWithThatSignal) {
   for (const int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) {
     const Death d = in_child([sig](int fd) {
       install_and_publish(fd);
@@ -85,7 +96,7 @@ TEST(LastWord, EachFatalSignalWritesTheBytesThenKillsWithThatSignal) {
   }
 }
 
-TEST(LastWord, AbortWritesTheBytesAndStillAborts) {
+TEST_F(LastWordDeath, AbortWritesTheBytesAndStillAborts) {
   const Death d = in_child([](int fd) {
     install_and_publish(fd);
     std::abort();
@@ -95,7 +106,7 @@ TEST(LastWord, AbortWritesTheBytesAndStillAborts) {
   EXPECT_EQ(d.signal, SIGABRT);
 }
 
-TEST(LastWord, WithoutTheHandlerNothingIsWritten) {
+TEST_F(LastWordDeath, WithoutTheHandlerNothingIsWritten) {
   // The control for the tests above: the bytes come from the handler, not from the pipe.
   const Death d = in_child([](int fd) {
     (void)LastWord::publish(fd, reinterpret_cast<const std::uint8_t*>(kWordBytes.data()),
@@ -106,7 +117,7 @@ TEST(LastWord, WithoutTheHandlerNothingIsWritten) {
   EXPECT_EQ(d.signal, SIGSEGV);
 }
 
-TEST(LastWord, ClearedMeansNothingIsWrittenAndTheSignalStillKills) {
+TEST_F(LastWordDeath, ClearedMeansNothingIsWrittenAndTheSignalStillKills) {
   const Death d = in_child([](int fd) {
     install_and_publish(fd);
     LastWord::clear();
@@ -116,7 +127,7 @@ TEST(LastWord, ClearedMeansNothingIsWrittenAndTheSignalStillKills) {
   EXPECT_EQ(d.signal, SIGBUS);
 }
 
-TEST(LastWord, TheLastPublishedWordIsTheOneWritten) {
+TEST_F(LastWordDeath, TheLastPublishedWordIsTheOneWritten) {
   const Death d = in_child([](int fd) {
     install_and_publish(fd);
     const std::uint8_t second[] = {'s', 'e', 'c', 'o', 'n', 'd'};
@@ -130,7 +141,7 @@ TEST(LastWord, TheLastPublishedWordIsTheOneWritten) {
 #if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 // Real faults (a sanitizer takes SIGSEGV and stack overflows over for its own report).
 
-TEST(LastWord, ANullDereferenceWritesTheBytes) {
+TEST_F(LastWordDeath, ANullDereferenceWritesTheBytes) {
   const Death d = in_child([](int fd) {
     install_and_publish(fd);
     // Volatile twice: the compiler can neither see that it is null nor drop the store.
@@ -175,7 +186,7 @@ void overflow_on_a_thread(bool alt_stack) {
   pthread_join(t, nullptr);
 }
 
-TEST(LastWord, AStackOverflowRunsTheHandlerOnTheThreadsAlternateStack) {
+TEST_F(LastWordDeath, AStackOverflowRunsTheHandlerOnTheThreadsAlternateStack) {
   const Death d = in_child([](int fd) {
     install_and_publish(fd);
     overflow_on_a_thread(true);
@@ -184,7 +195,7 @@ TEST(LastWord, AStackOverflowRunsTheHandlerOnTheThreadsAlternateStack) {
   EXPECT_EQ(d.signal, SIGSEGV);
 }
 
-TEST(LastWord, AStackOverflowWithoutAnAlternateStackSaysNothing) {
+TEST_F(LastWordDeath, AStackOverflowWithoutAnAlternateStackSaysNothing) {
   // The control: without the thread's own alternate stack the kernel cannot run the
   // handler and kills the process outright.
   const Death d = in_child([](int fd) {
