@@ -108,13 +108,14 @@ TEST_F(LastWordDeath, AbortWritesTheBytesAndStillAborts) {
 
 TEST_F(LastWordDeath, WithoutTheHandlerNothingIsWritten) {
   // The control for the tests above: the bytes come from the handler, not from the pipe.
+  // (SIGABRT: a sanitizer's own handler would take SIGSEGV and exit instead.)
   const Death d = in_child([](int fd) {
     (void)LastWord::publish(fd, reinterpret_cast<const std::uint8_t*>(kWordBytes.data()),
                             kWordBytes.size());
-    raise(SIGSEGV);
+    raise(SIGABRT);
   });
   EXPECT_EQ(d.bytes, "");
-  EXPECT_EQ(d.signal, SIGSEGV);
+  EXPECT_EQ(d.signal, SIGABRT);
 }
 
 TEST_F(LastWordDeath, ClearedMeansNothingIsWrittenAndTheSignalStillKills) {
