@@ -391,14 +391,57 @@ TEST(ScenarioLoader, DiscoveryServerIsAnIpv4AndPortAndNotWithSecurity) {
 
 TEST(ScenarioLoader, OperatorHeartbeatIsOffByDefaultAndBounded) {
   EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.operator_heartbeat_s, 0.0);
-  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n", "t.yaml")
-                .run.operator_heartbeat_s,
-            0.5);
+  EXPECT_EQ(
+      parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n  unsecured_commands: all\n",
+                     "t.yaml")
+          .run.operator_heartbeat_s,
+      0.5);
   const std::string e = error_of(kMinimal + "run:\n  operator_heartbeat_s: 61\n");
   EXPECT_EQ(e.rfind("test.yaml:7:25: run.operator_heartbeat_s: value 61 is out of range", 0), 0u)
       << e;
   EXPECT_NE(error_of(kMinimal + "run:\n  operator_heartbeat_s: -1\n").find("out of range"),
             std::string::npos);
+}
+
+TEST(ScenarioLoader, UnsecuredCommandsAreStopOnlyByDefault) {
+  using U = scenario::RunConfig::UnsecuredCommands;
+  EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").run.unsecured_commands, U::kStopOnly);
+  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  unsecured_commands: stop_only\n", "t.yaml")
+                .run.unsecured_commands,
+            U::kStopOnly);
+  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  unsecured_commands: all\n", "t.yaml")
+                .run.unsecured_commands,
+            U::kAll);
+  EXPECT_EQ(error_of(kMinimal + "run:\n  unsecured_commands: everything\n"),
+            "test.yaml:7:23: run.unsecured_commands: 'everything' is not one of: stop_only, all");
+  EXPECT_NE(
+      error_of(kMinimal + "run:\n  unsecured_commands: [all]\n").find("run.unsecured_commands"),
+      std::string::npos);
+}
+
+// The deadman counts only heartbeats the robot takes; stop_only takes none from an unsecured
+// domain's senders, so such a run would never start: refused at the deadman's key, naming
+// both, unless the domain is secured or the file says all.
+TEST(ScenarioLoader, TheDeadmanOnAnUnsecuredDomainNeedsUnsecuredCommandsAll) {
+  EXPECT_EQ(error_of(kMinimal + "run:\n  settle_s: 1\n  operator_heartbeat_s: 0.5\n"),
+            "test.yaml:8:25: run.operator_heartbeat_s: the deadman would wait for ever: on an "
+            "unsecured domain run.unsecured_commands: stop_only (the default) ignores every "
+            "heartbeat; set telemetry.security, or run.unsecured_commands: all "
+            "(docs/security.md)");
+  EXPECT_EQ(
+      error_of(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n  unsecured_commands: stop_only\n")
+          .rfind("test.yaml:7:25: run.operator_heartbeat_s: the deadman would wait", 0),
+      0u);
+  EXPECT_EQ(
+      parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\n  unsecured_commands: all\n",
+                     "t.yaml")
+          .run.operator_heartbeat_s,
+      0.5);
+  EXPECT_EQ(parse_scenario(kMinimal + "run:\n  operator_heartbeat_s: 0.5\ntelemetry:\n  security:\n"
+                                      "    keystore: keys\n    enclave: pi\n",
+                           "t.yaml")
+                .run.operator_heartbeat_s,
+            0.5);
 }
 
 TEST(ScenarioLoader, DuplicateRobotIdRefusesByDefault) {

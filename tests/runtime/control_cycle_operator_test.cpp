@@ -1,7 +1,9 @@
 // The control cycle under operator commands (control_cycle_operator.cpp): an e-stop zeroes
 // the wheel command in the very period that takes it and holds it, latched, with the
 // reference clock stopped; reset then resume continues the trajectory where it stopped; the
-// deadman holds a run whose heartbeats stop; stop ends the run. The trajectory is a straight
+// deadman holds a run whose heartbeats stop; stop ends the run; on an unsecured domain anyone's
+// e-stop is taken but not anyone's reset; a kind outside the protocol is answered, refused.
+// The trajectory is a straight
 // 1 m at 0.2 m/s (5 s) with 0.5 s of settling: completion comes 5.5 s plus the time held
 // after the start.
 
@@ -36,7 +38,7 @@ struct Fixture {
   StateSample sample{};
 
   static ControlCycleConfig config(Fixture& f, std::int64_t heartbeat_ns) {
-    ControlCycleConfig cc;
+    ControlCycleConfig cc;  // run.unsecured_commands at its default, stop_only
     cc.operator_commands = &f.operator_commands;
     cc.operator_outcomes = &f.outcomes;
     cc.operator_heartbeat_ns = heartbeat_ns;
@@ -56,10 +58,12 @@ struct Fixture {
     telemetry.pop_latest(sample);
     return running;
   }
-  void send(K kind, std::int64_t arrival_ms) {
+  /// From an authenticated sender (a secured domain) unless `authenticated` is false.
+  void send(K kind, std::int64_t arrival_ms, bool authenticated = true) {
     OperatorCommand c;
     c.kind = kind;
     c.arrival_ns = t0 + arrival_ms * kMs;
+    c.authenticated = authenticated;
     ASSERT_TRUE(operator_commands.try_push(c));
   }
   CommandOutcome outcome() {
@@ -180,6 +184,76 @@ TEST(ControlCycleOperator, StopEndsTheRunWithZero) {
   EXPECT_TRUE(f.cycle.stopped_by_request());
   EXPECT_EQ(f.cycle.state(), RunState::kDone);
   EXPECT_TRUE(f.outcome().accepted);
+}
+
+// The found attack: on an unsecured domain a forged reset then resume restarted a latched
+// robot. With the default (stop_only) the e-stop from anyone is taken, the reset and resume
+// from anyone are refused with the reason, and the wheels stay at zero until the end.
+TEST(ControlCycleOperator, OnAnUnsecuredDomainAnyonesEStopHoldsButAnyonesResetDoesNot) {
+  Fixture f;
+  std::int64_t ms = 0;
+  for (; ms < 1'000; ms += 10) {
+    ASSERT_TRUE(f.period(ms));
+  }
+  ASSERT_TRUE(f.moving());
+  f.send(K::kEStop, ms, false);
+  ASSERT_TRUE(f.period(ms));
+  EXPECT_TRUE(f.outcome().accepted);
+  EXPECT_FALSE(f.moving());
+  f.send(K::kReset, ms, false);
+  f.send(K::kResume, ms + 1, false);
+  f.send(K::kHeartbeat, ms + 2, false);
+  ASSERT_TRUE(f.period(ms += 10));
+  CommandOutcome o = f.outcome();
+  EXPECT_FALSE(o.accepted);
+  EXPECT_STREQ(o.text,
+               "refused: reset from an unauthenticated sender on an unsecured domain "
+               "(run.unsecured_commands: stop_only)");
+  o = f.outcome();
+  EXPECT_FALSE(o.accepted);
+  EXPECT_EQ(o.command.kind, K::kResume);
+  for (ms += 10; ms < 2'000; ms += 10) {
+    ASSERT_TRUE(f.period(ms));
+    EXPECT_FALSE(f.moving()) << ms;
+  }
+  EXPECT_EQ(f.cycle.operator_mode(), OperatorMode::kEStopped);
+  EXPECT_EQ(f.sample.run_state, static_cast<std::uint8_t>(RunState::kEStopped));
+  // The operator's own (authenticated) reset does release it; anyone's stop ends the run.
+  f.send(K::kReset, ms);
+  ASSERT_TRUE(f.period(ms));
+  EXPECT_TRUE(f.outcome().accepted);
+  f.send(K::kStop, ms += 10, false);
+  EXPECT_FALSE(f.period(ms));
+  EXPECT_TRUE(f.outcome().accepted);
+  EXPECT_TRUE(f.cycle.stopped_by_operator());
+}
+
+// A kind outside the wire's enum (another version's, or forged) is never acted on and never
+// silent: its refusal reaches the outcome queue, with the sender's sequence, and the robot
+// goes on tracking.
+TEST(ControlCycleOperator, AnUnknownKindIsAnsweredRefusedAndChangesNothing) {
+  Fixture f;
+  std::int64_t ms = 0;
+  for (; ms < 500; ms += 10) {
+    ASSERT_TRUE(f.period(ms));
+  }
+  OperatorCommand c;
+  c.kind = K::kUnknown;
+  c.sequence = 77;
+  c.arrival_ns = f.t0 + ms * kMs;
+  c.authenticated = true;
+  ASSERT_TRUE(f.operator_commands.try_push(c));
+  ASSERT_TRUE(f.period(ms));
+  const CommandOutcome o = f.outcome();
+  EXPECT_FALSE(o.accepted);
+  EXPECT_FALSE(o.deadman);
+  EXPECT_EQ(o.command.kind, K::kUnknown);
+  EXPECT_EQ(o.command.sequence, 77u);
+  EXPECT_EQ(std::string(o.text).rfind("refused: unknown command kind", 0), 0u) << o.text;
+  EXPECT_EQ(o.cycle, f.k - 1);
+  EXPECT_TRUE(f.moving());
+  EXPECT_EQ(f.cycle.operator_mode(), OperatorMode::kNormal);
+  EXPECT_EQ(f.sample.run_state, static_cast<std::uint8_t>(RunState::kTracking));
 }
 
 }  // namespace

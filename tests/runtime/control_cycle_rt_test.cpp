@@ -52,7 +52,8 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   cc.frame_age = &frame_age;
   cc.operator_commands = &operator_commands;
   cc.operator_outcomes = &outcomes;
-  cc.operator_heartbeat_ns = 1'000'000'000;  // the deadman on: heartbeats keep it released
+  cc.operator_heartbeat_ns = 1'000'000'000;         // the deadman on: heartbeats keep it released
+  cc.unsecured_commands = UnsecuredCommands::kAll;  // the script's resets and resumes are taken
   ControlCycle cycle(tracking, sensors, commands, telemetry, cc);
   rt::PeriodicLoop loop({50'000, rt::OverrunPolicy::kSkipKeepPhase, 10000});  // 20 kHz
   rt::ProcessSetup process({true, false});

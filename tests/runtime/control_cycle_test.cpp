@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <vector>
 
 #include "ddmr/control/kanayama_controller.hpp"
 #include "ddmr/trajectory/curve_builder.hpp"
@@ -280,6 +282,112 @@ TEST(ControlCycle, CompletesAfterTheReferenceAndSettling) {
   EXPECT_EQ(last.left_rad_s, 0.0);
   EXPECT_EQ(last.right_rad_s, 0.0);
   EXPECT_EQ(f.commands.drops(), 0u);
+}
+
+// A held period does not control, but the robot goes on being measured: its sample (the CSV
+// row) shows the newest frame's wheel speeds and pose, not the last tracking period's repeated.
+// Here the wheels turn at 178 counts per 10 ms (3.994 rad/s) until an e-stop, roll on for one
+// more frame, then stand: the held rows say 3.994, then 0, and the pose where it stopped.
+TEST(ControlCycle, AHeldPeriodLogsTheRobotAsTheNewestFrameMeasuresIt) {
+  rt::SpscQueue<OperatorCommand> operator_commands(16);
+  ControlCycleConfig cc;
+  cc.operator_commands = &operator_commands;
+  Fixture f(cc);
+  constexpr std::int64_t kStep = 178;                                     // counts per 10 ms
+  const double rad_s = kStep * 2.0 * std::numbers::pi / 28000.0 / 0.010;  // 3.994
+  std::int64_t counts = 0;
+  std::uint32_t sequence = 0;
+  std::uint64_t k = 0;
+  StateSample s;
+  auto period = [&](std::int64_t ms) {
+    SensorSample in;
+    in.frame.sequence = ++sequence;
+    in.frame.host_receive_ns = f.t0 + ms * kMs;
+    in.frame.mcu_time_us = static_cast<std::uint64_t>(ms) * 1000;
+    in.frame.left_counts = in.frame.right_counts = counts;
+    ASSERT_TRUE(f.sensors.try_push(in));
+    ASSERT_TRUE(f.at(k++, ms));
+    (void)f.last_command();
+    ASSERT_TRUE(f.telemetry.pop_latest(s) > 0);
+  };
+  std::int64_t ms = 0;
+  for (; ms < 500; ms += 10, counts += kStep) {
+    period(ms);
+  }
+  ASSERT_EQ(s.run_state, static_cast<std::uint8_t>(RunState::kTracking));
+  EXPECT_NEAR(s.record.wheel_measured.left_rad_s, rad_s, 1e-9);
+  const double t_held = s.record.t_s;
+  OperatorCommand estop;
+  estop.kind = OperatorCommandKind::kEStop;
+  estop.arrival_ns = f.t0 + ms * kMs;
+  ASSERT_TRUE(operator_commands.try_push(estop));
+  period(ms);  // the e-stop's period: the frame still shows the wheels turning
+  ASSERT_EQ(s.run_state, static_cast<std::uint8_t>(RunState::kEStopped));
+  EXPECT_NEAR(s.record.wheel_measured.left_rad_s, rad_s, 1e-9);
+  const std::int64_t stopped_at = counts;  // the robot stands from here on
+  for (ms += 10; ms < 700; ms += 10) {
+    period(ms);
+    ASSERT_EQ(s.run_state, static_cast<std::uint8_t>(RunState::kEStopped));
+    EXPECT_EQ(s.record.wheel_measured.left_rad_s, 0.0) << ms;
+    EXPECT_EQ(s.record.wheel_measured.right_rad_s, 0.0) << ms;
+    EXPECT_EQ(s.record.wheel_command.left_rad_s, 0.0);
+    EXPECT_EQ(s.sensor_sequence, sequence) << "the newest frame's";
+    EXPECT_EQ(s.record.t_s, t_held);  // the reference is held
+  }
+  // The pose is where the counts put it: straight ahead by the wheel's arc.
+  const double x = static_cast<double>(stopped_at) * 2.0 * std::numbers::pi / 28000.0 * 0.0475;
+  EXPECT_NEAR(s.record.estimate.x_m, x, 1e-9);
+  EXPECT_NEAR(s.record.truth.x_m, x, 1e-9);  // no truth: the log's fallback, the estimate
+  EXPECT_NEAR(s.record.error.x_m, s.record.reference.x_m - x, 1e-9);
+  EXPECT_FALSE(s.saturated);  // a zero command is not saturated
+}
+
+// The final sample is of the period that ended the run, with its cycle number and its
+// newest frame, not a copy of the previous period's.
+TEST(ControlCycle, TheFinalSampleIsOfThePeriodThatEndedTheRun) {
+  Fixture f;
+  StateSample s;
+  std::uint64_t k = 0;
+  for (std::int64_t ms = 0; ms < 100; ms += 10) {
+    SensorSample in;
+    in.frame.sequence = static_cast<std::uint32_t>(k + 1);
+    in.frame.host_receive_ns = f.t0 + ms * kMs;
+    in.frame.mcu_time_us = static_cast<std::uint64_t>(ms) * 1000;
+    ASSERT_TRUE(f.sensors.try_push(in));
+    ASSERT_TRUE(f.at(k++, ms));
+    ASSERT_TRUE(f.telemetry.pop_latest(s) > 0);
+    EXPECT_FALSE(s.final);
+  }
+  SensorSample in;
+  in.frame.sequence = 99;
+  in.frame.host_receive_ns = f.t0 + 100 * kMs;
+  in.frame.mcu_time_us = 100'000;
+  ASSERT_TRUE(f.sensors.try_push(in));
+  f.cycle.request_stop();
+  EXPECT_FALSE(f.at(k, 100));
+  ASSERT_TRUE(f.telemetry.pop_latest(s) > 0);
+  EXPECT_TRUE(s.final);
+  EXPECT_EQ(s.cycle, k);
+  EXPECT_EQ(s.sensor_sequence, 99u);
+  EXPECT_TRUE(s.stop_requested);
+  // A link lost for good: the final sample is the period that gave up, not the last held one.
+  ControlCycleConfig cc;
+  cc.max_outage_ns = 500 * kMs;
+  Fixture g(cc);
+  g.frame(0);
+  EXPECT_TRUE(g.at(0, 0));
+  EXPECT_TRUE(g.at(1, 300));  // lost
+  EXPECT_TRUE(g.at(2, 700));
+  EXPECT_FALSE(g.at(3, 900));
+  std::vector<StateSample> all;
+  while (g.telemetry.try_pop(s)) {
+    all.push_back(s);
+  }
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[2].cycle, 2u);
+  EXPECT_TRUE(all[3].final);
+  EXPECT_EQ(all[3].cycle, 3u);
+  EXPECT_EQ(all[3].fault, static_cast<std::uint8_t>(Fault::kLinkLost));
 }
 
 }  // namespace

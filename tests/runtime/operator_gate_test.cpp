@@ -1,5 +1,7 @@
 // The operator's state machine (operator_gate.hpp): every command from every mode against
-// the table written out here, the latch of the e-stop, and the deadman's timing.
+// the table written out here, the latch of the e-stop, the deadman's timing, and who may send
+// what on an unsecured domain (run.unsecured_commands): every kind from an authenticated and
+// an unauthenticated sender under both policies.
 
 #include "ddmr/runtime/operator_gate.hpp"
 
@@ -10,12 +12,16 @@ namespace {
 
 using K = OperatorCommandKind;
 using M = OperatorMode;
+
+using U = UnsecuredCommands;
 constexpr std::int64_t kMs = 1'000'000;
 
-OperatorCommand command(K kind, std::int64_t arrival_ns = 0) {
+/// From an authenticated sender (a secured domain) unless `authenticated` is false.
+OperatorCommand command(K kind, std::int64_t arrival_ns = 0, bool authenticated = true) {
   OperatorCommand c;
   c.kind = kind;
   c.arrival_ns = arrival_ns;
+  c.authenticated = authenticated;
   return c;
 }
 
@@ -118,6 +124,92 @@ TEST(OperatorGate, DeadmanHoldsUntilTheFirstHeartbeatThenTripsAfterTheTimeout) {
   ASSERT_TRUE(g.apply(command(K::kResume), 2'850 * kMs, o));
   EXPECT_TRUE(o.accepted);
   EXPECT_FALSE(g.holding());
+}
+
+// Each kind from the mode in which it is accepted, so that only who sent it can refuse it:
+// from anyone on an unsecured domain (stop_only) the robot takes stop, e-stop and pause, never
+// reset, resume or a heartbeat; with `all`, or from an authenticated sender, everything.
+TEST(OperatorGate, AnUnauthenticatedSenderMayStopButNotRestartUnderStopOnly) {
+  struct Row {
+    K kind;
+    M from;
+    bool accepted_restricted;  ///< unauthenticated, stop_only
+  };
+  const Row rows[] = {
+      {K::kPause, M::kNormal, true},    {K::kEStop, M::kNormal, true},
+      {K::kStop, M::kEStopped, true},   {K::kReset, M::kEStopped, false},
+      {K::kResume, M::kPaused, false},  {K::kHeartbeat, M::kNormal, false},
+      {K::kUnknown, M::kNormal, false},
+  };
+  for (const Row& r : rows) {
+    for (const bool authenticated : {true, false}) {
+      for (const U policy : {U::kStopOnly, U::kAll}) {
+        const bool restricted = !authenticated && policy == U::kStopOnly;
+        // The deadman on for a heartbeat (its first one is answered), off otherwise.
+        OperatorGate g(r.kind == K::kHeartbeat ? 500 * kMs : 0, policy);
+        CommandOutcome o;
+        if (r.from == M::kPaused) {
+          ASSERT_TRUE(g.apply(command(K::kPause), 0, o));
+        } else if (r.from == M::kEStopped) {
+          ASSERT_TRUE(g.apply(command(K::kEStop), 0, o));
+        }
+        ASSERT_EQ(g.mode(), r.from);
+        const std::string what = std::string(to_string(r.kind)) +
+                                 (authenticated ? " authenticated" : " unauthenticated") +
+                                 (policy == U::kAll ? " all" : " stop_only");
+        ASSERT_TRUE(g.apply(command(r.kind, 1 * kMs, authenticated), 1 * kMs, o)) << what;
+        const bool expected = r.kind != K::kUnknown && (restricted ? r.accepted_restricted : true);
+        EXPECT_EQ(o.accepted, expected) << what << ": " << o.text;
+        if (r.kind == K::kReset || r.kind == K::kResume) {
+          EXPECT_EQ(g.mode(), expected ? (r.kind == K::kReset ? M::kPaused : M::kNormal) : r.from)
+              << what;
+        }
+        if (r.kind == K::kHeartbeat) {
+          EXPECT_EQ(g.awaiting_operator(), restricted) << what << ": counted by the deadman?";
+          EXPECT_EQ(g.holding(), restricted) << what;
+        }
+        if (r.kind == K::kStop) {
+          EXPECT_TRUE(g.stop_requested()) << what;
+        }
+        if (restricted && (r.kind == K::kReset || r.kind == K::kResume)) {
+          EXPECT_EQ(std::string(o.text),
+                    std::string("refused: ") + to_string(r.kind) +
+                        " from an unauthenticated sender on an unsecured domain "
+                        "(run.unsecured_commands: stop_only)");
+        }
+      }
+    }
+  }
+}
+
+// An ignored heartbeat is said once (the robot's log tells why the run does not start), then
+// never again, and none of them ever releases or feeds the deadman; a resume that would need
+// a fresh heartbeat is refused for who sent it first.
+TEST(OperatorGate, IgnoredHeartbeatsAreAnsweredOnceAndNeverCount) {
+  OperatorGate g(500 * kMs, U::kStopOnly);
+  CommandOutcome o;
+  ASSERT_TRUE(g.apply(command(K::kHeartbeat, 1 * kMs, false), 1 * kMs, o));
+  EXPECT_FALSE(o.accepted);
+  EXPECT_FALSE(o.deadman);
+  EXPECT_NE(std::string(o.text).find("not counted by the deadman"), std::string::npos) << o.text;
+  for (std::int64_t t = 100; t <= 2'000; t += 100) {
+    EXPECT_FALSE(g.apply(command(K::kHeartbeat, t * kMs, false), t * kMs, o)) << t;
+    EXPECT_FALSE(g.check_deadman(t * kMs, o));
+    EXPECT_TRUE(g.awaiting_operator());
+  }
+  // An authenticated heartbeat does count, then the unauthenticated ones keep nothing alive.
+  ASSERT_TRUE(g.apply(command(K::kHeartbeat, 2'000 * kMs), 2'000 * kMs, o));
+  EXPECT_TRUE(o.accepted);
+  EXPECT_FALSE(g.holding());
+  for (std::int64_t t = 2'100; t <= 2'500; t += 100) {
+    EXPECT_FALSE(g.apply(command(K::kHeartbeat, t * kMs, false), t * kMs, o));
+    EXPECT_FALSE(g.check_deadman(t * kMs, o));
+  }
+  ASSERT_TRUE(g.check_deadman(2'600 * kMs, o));  // 600 ms after the last one that counts
+  EXPECT_EQ(g.mode(), M::kPaused);
+  // Without the deadman an unauthenticated heartbeat is not answered at all (it never was).
+  OperatorGate off(0, U::kStopOnly);
+  EXPECT_FALSE(off.apply(command(K::kHeartbeat, 0, false), 0, o));
 }
 
 TEST(OperatorGate, FormatsTheAcknowledgement) {

@@ -5,7 +5,9 @@
 # trajectory to its end. Invalid transitions and an unknown robot are refused; stop ends the
 # run with exit 4. The deadman: with run.operator_heartbeat_s, the robot waits for the first
 # heartbeat, holds within the timeout of the heartbeat process being killed, and resumes only
-# by command.
+# by command. These runs take reset, resume and heartbeats from anyone
+# (run.unsecured_commands: all); with the default (stop_only) an unsecured domain's e-stop is
+# taken and its reset refused, the robot staying e-stopped until it is stopped.
 # Usage: operator_commands_test.sh DDMR SOURCE_DIR
 set -uo pipefail
 ddmr=$1
@@ -20,8 +22,9 @@ slow() {  # slow ROBOT_ID EXTRA_RUN_LINE > FILE
       -e "s/^run:$/telemetry:\n  domain_id: $domain\n  robot_id: $1\n  state_rate_hz: 100\nrun:$2/" \
       "$src/tests/data/short-run.yaml"
 }
-slow ops "" >"$work/ops.yaml"
-grep -q '^  robot_id: ops$' "$work/ops.yaml" && grep -q 'v_max_m_s: 0.05' "$work/ops.yaml" ||
+slow ops "\n  unsecured_commands: all" >"$work/ops.yaml"
+grep -q '^  robot_id: ops$' "$work/ops.yaml" && grep -q 'v_max_m_s: 0.05' "$work/ops.yaml" &&
+  grep -q '^  unsecured_commands: all$' "$work/ops.yaml" ||
   fail "tests/data/short-run.yaml changed shape"
 ctl() { "$ddmr" ctl --domain $domain --timeout 20 "$@"; }
 
@@ -62,10 +65,15 @@ before, after = rows[held[0] - 1], rows[held[-1] + 1]
 assert not zero(before), "the robot was not moving before the e-stop"
 t_held = float(rows[held[0]]['t'])
 assert float(before['t']) <= t_held, (before['t'], t_held)
+# The held rows show the wheels as measured: turning at the e-stop, standing soon after (not
+# the last tracked speed repeated).
+wheels = [abs(float(rows[i]['wheel_left'])) + abs(float(rows[i]['wheel_right'])) for i in held]
+assert wheels[0] > 0.5 and wheels[-1] < 0.1, (wheels[0], wheels[-1])
 # After reset and resume the trajectory continues from where it stopped, to its end.
 assert t_held < float(after['t']) <= t_held + 0.0101, (after['t'], t_held)
 assert float(rows[-1]['t']) >= duration, (rows[-1]['t'], duration)
-print(f"held {len(held)} periods at t = {t_estop} s, then continued to t = {rows[-1]['t']} s")
+print(f"held {len(held)} periods at t = {t_estop} s (measured |left| + |right| from {wheels[0]:.3f} "
+      f"to {wheels[-1]:.3f} rad/s), then continued to t = {rows[-1]['t']} s")
 PY
 echo "ok: e-stop applied $after_ms ms after arrival, latched, reset + resume completed the run"
 
@@ -76,7 +84,7 @@ grep -q "no robot 'nobody' on DDS domain $domain" "$work/nobody.txt" || fail "no
 echo "ok: $(cat "$work/nobody.txt")"
 
 # 3. The deadman, and stop.
-slow dead "\n  operator_heartbeat_s: 0.5" >"$work/dead.yaml"
+slow dead "\n  operator_heartbeat_s: 0.5\n  unsecured_commands: all" >"$work/dead.yaml"
 grep -q '^  operator_heartbeat_s: 0.5$' "$work/dead.yaml" || fail "no deadman in $work/dead.yaml"
 "$ddmr" run --config "$work/dead.yaml" --quiet --csv "$work/dead.csv" >"$work/dead.log" 2>"$work/dead.err" &
 run=$!; bg_pids+=($run)
@@ -126,4 +134,34 @@ rows = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2]):]
 assert any(float(r['wheel_left_cmd']) != 0 for r in rows), "never moved after resume"
 PY
 echo "ok: the deadman held $held_after_s s after the heartbeat process was killed; resume by command; stop exit 4"
+
+# 4. The default, run.unsecured_commands: stop_only: anyone's e-stop is taken, anyone's reset
+# and resume are refused with the reason, and the robot stays e-stopped until stopped.
+slow locked "" >"$work/locked.yaml"
+grep -q 'unsecured_commands' "$work/locked.yaml" && fail "$work/locked.yaml is not at the default"
+"$ddmr" run --config "$work/locked.yaml" --quiet --csv "$work/locked.csv" >"$work/locked.log" 2>"$work/locked.err" &
+run=$!; bg_pids+=($run)
+wait_until 60 rows_at_least "$work/locked.csv" 150 || fail "the stop_only run did not start"
+ctl --robot locked estop >"$work/lestop.txt" 2>&1 || fail "estop from anyone: $(cat "$work/lestop.txt")"
+grep -q 'accepted: wheels at zero, latched until reset' "$work/lestop.txt" || fail "lestop: $(cat "$work/lestop.txt")"
+why="from an unauthenticated sender on an unsecured domain (run.unsecured_commands: stop_only)"
+ctl --robot locked reset >"$work/lreset.txt" 2>&1; rc=$?
+[ $rc -eq 1 ] || fail "ctl reset from anyone exited $rc, expected 1: $(cat "$work/lreset.txt")"
+grep -qF "locked refused: reset seq=" "$work/lreset.txt" && grep -qF "refused: reset $why" "$work/lreset.txt" ||
+  fail "lreset: $(cat "$work/lreset.txt")"
+ctl --robot locked resume >"$work/lresume.txt" 2>&1 && fail "resume from anyone was accepted"
+grep -qF "refused: resume $why" "$work/lresume.txt" || fail "lresume: $(cat "$work/lresume.txt")"
+rows=$(wc -l <"$work/locked.csv")
+wait_until 60 rows_at_least "$work/locked.csv" $((rows + 100)) || fail "the stop_only run stopped logging"
+python3 - "$work/locked.csv" "$rows" <<'PY' || fail "the robot moved after a refused reset"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[int(sys.argv[2]) - 1:]
+assert len(rows) >= 100, len(rows)
+assert all(float(r['wheel_left_cmd']) == 0 and float(r['wheel_right_cmd']) == 0 for r in rows)
+assert len({r['t'] for r in rows}) == 1, "the reference moved while e-stopped"
+PY
+ctl --robot locked stop >"$work/lstop.txt" 2>&1 || fail "stop from anyone: $(cat "$work/lstop.txt")"
+wait $run; rc=$?
+[ $rc -eq 4 ] || fail "the stop_only run exited $rc after ctl stop, expected 4"
+echo "ok: stop_only: e-stop taken from anyone, $(sed -E 's/.* (refused: reset [^(]*).*/\1/' "$work/lreset.txt")(ctl exit 1), still e-stopped, stop exit 4"
 echo "1 passed, 0 failed"

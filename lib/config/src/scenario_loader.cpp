@@ -367,6 +367,9 @@ void read_run(YamlMapReader r, scenario::RunConfig& c) {
   c.telemetry_queue = static_cast<std::size_t>(
       r.integer("telemetry_queue", static_cast<long long>(c.telemetry_queue), 16, 1 << 20));
   c.operator_heartbeat_s = r.number("operator_heartbeat_s", c.operator_heartbeat_s, {0.0, 60.0});
+  c.unsecured_commands = r.choice("unsecured_commands", "stop_only", {"stop_only", "all"}) == "all"
+                             ? scenario::RunConfig::UnsecuredCommands::kAll
+                             : scenario::RunConfig::UnsecuredCommands::kStopOnly;
   r.finish();
 }
 
@@ -550,6 +553,21 @@ void check_link_timing(const YAML::Node& root, const scenario::Scenario& s,
   }
 }
 
+/// The deadman counts only heartbeats the robot takes: on an unsecured domain (no
+/// telemetry.security) with run.unsecured_commands: stop_only it takes none, so a run with
+/// run.operator_heartbeat_s would never start. Refused at the deadman's key.
+void check_operator_commands(const YAML::Node& root, const scenario::Scenario& s,
+                             const std::string& file) {
+  if (s.run.operator_heartbeat_s > 0.0 && s.telemetry.keystore.empty() &&
+      s.run.unsecured_commands == scenario::RunConfig::UnsecuredCommands::kStopOnly) {
+    throw ConfigError(
+        located(file, written(root, {"run", "operator_heartbeat_s"}), "run.operator_heartbeat_s",
+                "the deadman would wait for ever: on an unsecured domain run.unsecured_commands: "
+                "stop_only (the default) ignores every heartbeat; set telemetry.security, or "
+                "run.unsecured_commands: all (docs/security.md)"));
+  }
+}
+
 }  // namespace
 
 scenario::Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name) {
@@ -582,6 +600,7 @@ scenario::Scenario parse_scenario(const std::string& yaml_text, const std::strin
     read_telemetry(top.map("telemetry", true), s.telemetry, source_name);
     top.finish();
     check_link_timing(root, s, source_name);
+    check_operator_commands(root, s, source_name);
   } catch (const YAML::Exception& e) {
     std::ostringstream out;
     out << source_name << ':' << e.mark.line + 1 << ':' << e.mark.column + 1 << ": " << e.msg;

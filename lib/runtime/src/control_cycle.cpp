@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "ddmr/kinematics/tracking_error.hpp"
+
 namespace ddmr::runtime {
 namespace {
 
@@ -33,7 +35,7 @@ ControlCycle::ControlCycle(loop::TrackingStep& tracking, rt::SpscQueue<SensorSam
       commands_(commands),
       telemetry_(telemetry),
       config_(config),
-      gate_(config.operator_heartbeat_ns) {}
+      gate_(config.operator_heartbeat_ns, config.unsecured_commands) {}
 
 void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns,
                         std::int64_t sensor_receive_ns) noexcept {
@@ -46,11 +48,21 @@ void ControlCycle::send(const kinematics::WheelSpeeds& w, std::int64_t now_ns,
   (void)commands_.try_push(c);  // a full queue is counted in its drops
 }
 
-void ControlCycle::finish(RunState state, Fault fault, std::int64_t now_ns) noexcept {
-  send({}, now_ns);
+void ControlCycle::finish(RunState state, Fault fault, const rt::CycleInfo& info,
+                          bool sampled) noexcept {
+  send({}, info.woke_ns);
+  const bool started = state_.load(std::memory_order_relaxed) != RunState::kWaitingForSensor;
+  // The final sample is this period's: the one it already made (a completed run), or one
+  // made now from the newest frame (a stop or a fault comes in a period of its own).
+  StateSample last =
+      sampled || !started
+          ? last_sample_
+          : resting_sample(
+                info, hal::link_health(info.woke_ns - sample_.frame.host_receive_ns, config_.link),
+                state, fault);
   fault_.store(fault, std::memory_order_release);
   state_.store(state, std::memory_order_release);
-  StateSample last = last_sample_;
+  last.cycle = info.index;
   last.record.command = {};
   last.record.wheel_command = {};
   last.run_state = static_cast<std::uint8_t>(state);
@@ -60,15 +72,41 @@ void ControlCycle::finish(RunState state, Fault fault, std::int64_t now_ns) noex
   (void)telemetry_.try_push(last);
 }
 
-void ControlCycle::push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept {
-  StateSample s = last_sample_;
-  s.cycle = cycle;
-  s.record.command = {};
-  s.record.wheel_command = {};
+StateSample ControlCycle::resting_sample(const rt::CycleInfo& info, hal::LinkHealth link,
+                                         RunState state, Fault fault) noexcept {
+  const hal::SensorFrame& frame = sample_.frame;
+  // A fresh frame of the run's odometry epoch goes into the estimate as a tracking period's
+  // would (one of another epoch never: the estimate is lost), so that the log shows the
+  // wheels and the pose as measured now, not the last tracking period's values repeated.
+  if (fresh_ && frame.odometry_epoch == odometry_epoch_) {
+    (void)tracking_.observe(to_input(frame));
+    fresh_ = false;
+  }
+  const estimation::EstimatedState& estimate = tracking_.estimate();
+  const double t = t_s_.load(std::memory_order_relaxed);  // the reference is held here
+  loop::TrackingResult r;                                 // no command: all zero
+  r.reference = tracking_.reference().sample(t);          // a table lookup
+  r.estimate = estimate;
+  r.control.error = kinematics::tracking_error(
+      {r.reference.x_m, r.reference.y_m, r.reference.theta_rad}, estimate.pose);
+  r.control.gains = last_sample_.record.gains;  // the controller's, as it last ran
+  const hal::GroundTruth& truth = sample_.truth;
+  const bool has_truth = truth.valid && truth.sequence == frame.sequence;
+  StateSample s;
+  s.cycle = info.index;
+  s.record = runlog::make_record(t, r, has_truth ? truth.pose : estimate.pose,
+                                 has_truth ? truth.wheels : estimate.wheel_speeds);
+  s.has_truth = has_truth;
   s.link = link;
-  s.run_state = static_cast<std::uint8_t>(RunState::kHolding);
-  s.fault = static_cast<std::uint8_t>(Fault::kLinkLost);
-  (void)telemetry_.try_push(s);
+  s.sensor_sequence = frame.sequence;
+  s.run_state = static_cast<std::uint8_t>(state);
+  s.fault = static_cast<std::uint8_t>(fault);
+  last_sample_ = s;
+  return s;
+}
+
+void ControlCycle::push_holding_sample(const rt::CycleInfo& info, hal::LinkHealth link) noexcept {
+  (void)telemetry_.try_push(resting_sample(info, link, RunState::kHolding, Fault::kLinkLost));
 }
 
 bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
@@ -77,6 +115,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     first_cycle_ns_ = now;
   }
   const bool fresh = sensors_.pop_latest(sample_) > 0;
+  fresh_ = fresh;
   const hal::SensorFrame& frame = sample_.frame;
   have_frame_ = have_frame_ || fresh;
   if (fresh && config_.frame_age != nullptr) {
@@ -90,12 +129,12 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
     if (stop_requested_.load(std::memory_order_relaxed)) {
       stopped_by_request_ = true;
-      finish(RunState::kDone, Fault::kNone, now);
+      finish(RunState::kDone, Fault::kNone, info);
       return false;
     }
     if (!have_frame_) {
       if (now - first_cycle_ns_ > config_.start_timeout_ns) {
-        finish(RunState::kFault, Fault::kNoSensor, now);
+        finish(RunState::kFault, Fault::kNoSensor, info);
         return false;
       }
       return true;
@@ -108,15 +147,15 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     // The board's counts broke: the robot moved while nothing counted. Never steer from a
     // pose that is no longer known; stop and say so.
     estimate_lost_at_s_.store(t_s_.load(std::memory_order_relaxed), std::memory_order_relaxed);
-    finish(RunState::kFault, Fault::kEstimateLost, now);
+    finish(RunState::kFault, Fault::kEstimateLost, info);
     return false;
   }
   if (config_.link_refused != nullptr && config_.link_refused->load(std::memory_order_relaxed)) {
-    finish(RunState::kFault, Fault::kLinkRefused, now);
+    finish(RunState::kFault, Fault::kLinkRefused, info);
     return false;
   }
   if (fresh && (frame.status & hal::kStatusMotorFault) != 0) {
-    finish(RunState::kFault, Fault::kMotorFault, now);
+    finish(RunState::kFault, Fault::kMotorFault, info);
     return false;
   }
 
@@ -126,7 +165,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   }
   if (stop_requested_.load(std::memory_order_relaxed)) {
     stopped_by_request_ = true;
-    finish(RunState::kDone, Fault::kNone, now);
+    finish(RunState::kDone, Fault::kNone, info);
     return false;
   }
   const hal::LinkHealth link = hal::link_health(now - frame.host_receive_ns, config_.link);
@@ -139,12 +178,12 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   }
   if (state_.load(std::memory_order_relaxed) == RunState::kHolding) {
     if (now - outage_start_ns_ > config_.max_outage_ns) {
-      finish(RunState::kFault, Fault::kLinkLost, now);
+      finish(RunState::kFault, Fault::kLinkLost, info);
       return false;
     }
     if (!fresh || link != hal::LinkHealth::kOk) {
       send({}, now);  // keep the wheels stopped
-      push_holding_sample(info.index, link);
+      push_holding_sample(info, link);
       return true;
     }
     // Frames flow again, in the same odometry epoch (checked above): the estimator takes the
@@ -208,7 +247,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   (void)telemetry_.try_push(sample);
 
   if (t >= tracking_.reference().duration_s() + config_.settle_s) {
-    finish(RunState::kDone, Fault::kNone, now);
+    finish(RunState::kDone, Fault::kNone, info, true);
     return false;
   }
   return true;

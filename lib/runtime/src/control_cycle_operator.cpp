@@ -43,14 +43,9 @@ void ControlCycle::hold_for_operator(const rt::CycleInfo& info, hal::LinkHealth 
   send({}, info.woke_ns);
   paused_ns_ += info.since_last_ns;  // the reference waits for the robot
   operator_held_ = true;
-  StateSample s = last_sample_;
-  s.cycle = info.index;
-  s.record.command = {};
-  s.record.wheel_command = {};
-  s.link = link;
-  s.run_state = static_cast<std::uint8_t>(
-      gate_.mode() == OperatorMode::kEStopped ? RunState::kEStopped : RunState::kPaused);
-  (void)telemetry_.try_push(s);
+  (void)telemetry_.try_push(resting_sample(
+      info, link, gate_.mode() == OperatorMode::kEStopped ? RunState::kEStopped : RunState::kPaused,
+      Fault::kNone));
 }
 
 }  // namespace ddmr::runtime

@@ -15,8 +15,19 @@ bool OperatorGate::apply(const OperatorCommand& c, std::int64_t now_ns,
     out.mode = mode_;
     return true;
   };
+  // An unsecured domain's sender may stop the robot, not restart it (run.unsecured_commands).
+  const bool restricted = !c.authenticated && unsecured_ == UnsecuredCommands::kStopOnly;
   switch (c.kind) {
     case OperatorCommandKind::kHeartbeat:
+      if (restricted) {
+        if (heartbeat_timeout_ns_ <= 0 || told_ignored_heartbeat_) {
+          return false;
+        }
+        told_ignored_heartbeat_ = true;
+        return answer(false,
+                      "refused: heartbeat from an unauthenticated sender on an unsecured domain "
+                      "(run.unsecured_commands: stop_only): not counted by the deadman");
+      }
       last_heartbeat_ns_ =
           have_heartbeat_ ? std::max(last_heartbeat_ns_, c.arrival_ns) : c.arrival_ns;
       have_heartbeat_ = true;
@@ -36,6 +47,11 @@ bool OperatorGate::apply(const OperatorCommand& c, std::int64_t now_ns,
       mode_ = OperatorMode::kPaused;
       return answer(true, "accepted: wheels held at zero, the reference paused");
     case OperatorCommandKind::kResume:
+      if (restricted) {
+        return answer(false,
+                      "refused: resume from an unauthenticated sender on an unsecured domain "
+                      "(run.unsecured_commands: stop_only)");
+      }
       if (mode_ == OperatorMode::kEStopped) {
         return answer(false, "refused: the e-stop is latched (reset, then resume)");
       }
@@ -54,6 +70,11 @@ bool OperatorGate::apply(const OperatorCommand& c, std::int64_t now_ns,
                                 : "accepted: wheels at zero, latched until reset");
     }
     case OperatorCommandKind::kReset:
+      if (restricted) {
+        return answer(false,
+                      "refused: reset from an unauthenticated sender on an unsecured domain "
+                      "(run.unsecured_commands: stop_only)");
+      }
       if (mode_ != OperatorMode::kEStopped) {
         return answer(false, "refused: not e-stopped");
       }

@@ -66,6 +66,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   cc.operator_commands = options.operator_commands;
   cc.operator_outcomes = &outcome_queue;
   cc.operator_heartbeat_ns = static_cast<std::int64_t>(rc.operator_heartbeat_s * 1e9);
+  cc.unsecured_commands = rc.unsecured_commands == scenario::RunConfig::UnsecuredCommands::kAll
+                              ? UnsecuredCommands::kAll
+                              : UnsecuredCommands::kStopOnly;
   rt::PeriodicLoopConfig lc;
   if (!(scenario.control_rate_hz <= 1000.0)) {
     throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +

@@ -69,6 +69,17 @@ class TrackingStep {
                                     const kinematics::Pose2* ground_truth = nullptr,
                                     double reading_age_s = 0.0) noexcept;
 
+  /// A period that does not control (a hold): folds `reading` into the estimate as step()
+  /// would, without running the controller, so that what such a period reports is the robot
+  /// as measured; the next step() takes the count deltas from here. Real-time safe.
+  const estimation::EstimatedState& observe(const estimation::EstimatorInput& reading) noexcept {
+    return estimator_.update(reading);
+  }
+  /// The estimate as of the newest reading folded in (not carried forward).
+  [[nodiscard]] const estimation::EstimatedState& estimate() const noexcept {
+    return estimator_.state();
+  }
+
   [[nodiscard]] const trajectory::ReferenceTable& reference() const noexcept { return reference_; }
 
  private:

@@ -51,6 +51,8 @@ struct ControlCycleConfig {
   rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
   rt::SpscQueue<CommandOutcome>* operator_outcomes = nullptr;
   std::int64_t operator_heartbeat_ns = 0;
+  /// What an unauthenticated sender may command (run.unsecured_commands, operator_gate.hpp).
+  UnsecuredCommands unsecured_commands = UnsecuredCommands::kStopOnly;
 };
 
 class ControlCycle {
@@ -105,8 +107,16 @@ class ControlCycle {
   /// `sensor_receive_ns`: the receive time of the report the command was computed from.
   void send(const kinematics::WheelSpeeds& w, std::int64_t now_ns,
             std::int64_t sensor_receive_ns = 0) noexcept;
-  void finish(RunState state, Fault fault, std::int64_t now_ns) noexcept;
-  void push_holding_sample(std::uint64_t cycle, hal::LinkHealth link) noexcept;
+  /// Ends the run in the period `info`: zero command, and the final sample, of that period
+  /// (`sampled`: this period already made its sample, which the final one repeats).
+  void finish(RunState state, Fault fault, const rt::CycleInfo& info,
+              bool sampled = false) noexcept;
+  /// The sample of a period that does not control (a hold, or the end of a run): zero
+  /// command, the robot as the newest frame measured it (folded into the estimate when it is
+  /// fresh), against the reference where it is held. Becomes last_sample_; not pushed.
+  StateSample resting_sample(const rt::CycleInfo& info, hal::LinkHealth link, RunState state,
+                             Fault fault) noexcept;
+  void push_holding_sample(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
   // control_cycle_operator.cpp
   void take_operator_commands(const rt::CycleInfo& info) noexcept;
   void hold_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
@@ -117,8 +127,9 @@ class ControlCycle {
   rt::SpscQueue<StateSample>& telemetry_;
   ControlCycleConfig config_;
 
-  SensorSample sample_{};  ///< the newest; the truth in it only reaches the log
-  StateSample last_sample_{};
+  SensorSample sample_{};      ///< the newest; the truth in it only reaches the log
+  bool fresh_ = false;         ///< sample_ arrived in this period (not yet in the estimate)
+  StateSample last_sample_{};  ///< the last one pushed
   bool have_frame_ = false;
   std::int64_t first_cycle_ns_ = 0;
   std::int64_t start_ns_ = 0;

@@ -11,6 +11,12 @@
 //
 // Everything else is refused, with the reason. With the deadman on, the run holds from the
 // start until the first heartbeat arrives.
+//
+// Who may command what (run.unsecured_commands, docs/security.md): a sender DDS Security
+// authenticated may send every command; an unauthenticated one (an unsecured domain, where
+// anyone can send anything) may always stop, e-stop and pause (a stop must be easy), but
+// reset, resume and heartbeats only with UnsecuredCommands::kAll. With kStopOnly its reset
+// and resume are refused with that reason and its heartbeats never reach the deadman.
 
 #include <cstdint>
 
@@ -18,14 +24,25 @@
 
 namespace ddmr::runtime {
 
+/// What an unauthenticated sender may command (run.unsecured_commands).
+enum class UnsecuredCommands : std::uint8_t {
+  kStopOnly,  ///< stop, e-stop, pause; reset and resume refused, heartbeats ignored
+  kAll,       ///< everything, as from an authenticated sender
+};
+
 class OperatorGate {
  public:
   /// `heartbeat_timeout_ns` 0: no deadman.
-  explicit OperatorGate(std::int64_t heartbeat_timeout_ns = 0) noexcept
-      : heartbeat_timeout_ns_(heartbeat_timeout_ns), awaiting_operator_(heartbeat_timeout_ns > 0) {}
+  explicit OperatorGate(std::int64_t heartbeat_timeout_ns = 0,
+                        UnsecuredCommands unsecured = UnsecuredCommands::kStopOnly) noexcept
+      : heartbeat_timeout_ns_(heartbeat_timeout_ns),
+        unsecured_(unsecured),
+        awaiting_operator_(heartbeat_timeout_ns > 0) {}
 
   /// Applies `c` in the period that woke at `now_ns`. Returns false for a heartbeat that
-  /// changes nothing (not acknowledged: they come at several Hz); otherwise fills `out`.
+  /// changes nothing (not acknowledged: they come at several Hz); otherwise fills `out`. With
+  /// the deadman on, the first heartbeat ignored by run.unsecured_commands is answered (a
+  /// refusal naming why), the others are not.
   bool apply(const OperatorCommand& c, std::int64_t now_ns, CommandOutcome& out) noexcept;
 
   /// Once per period: true when the deadman trips now (fills `out`).
@@ -47,7 +64,9 @@ class OperatorGate {
   }
 
   std::int64_t heartbeat_timeout_ns_;
+  UnsecuredCommands unsecured_;
   bool awaiting_operator_;
+  bool told_ignored_heartbeat_ = false;  ///< the one answer to ignored heartbeats was given
   bool have_heartbeat_ = false;
   std::int64_t last_heartbeat_ns_ = 0;
   OperatorMode mode_ = OperatorMode::kNormal;

@@ -9,8 +9,12 @@ namespace ddmr::runtime {
 
 /// What the control thread tells the telemetry thread each period. Trivially copyable.
 struct StateSample {
-  std::uint64_t cycle = 0;
-  runlog::StepRecord record;  ///< the same row `ddmr sim` logs
+  std::uint64_t cycle = 0;  ///< the period it is of (the final sample's too)
+  /// The same row `ddmr sim` logs. In a period that does not control (held: link lost,
+  /// paused, e-stopped; or a stop or fault that ends the run) it is the robot as the newest
+  /// frame measured it (wheels, pose, truth, the errors against the reference where it is
+  /// held), with a zero command.
+  runlog::StepRecord record;
   bool saturated = false;
   bool has_truth = false;  ///< record.truth is the simulator's ground truth
   hal::LinkHealth link = hal::LinkHealth::kOk;

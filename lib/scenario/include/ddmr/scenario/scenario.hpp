@@ -81,6 +81,12 @@ struct RunConfig {
   /// The deadman (docs/security.md): > 0, the robot holds (zero command) while no operator
   /// heartbeat arrived within this long, and resumes only by command. 0: off.
   double operator_heartbeat_s = 0.0;
+  /// `run.unsecured_commands` (docs/security.md): what the robot takes from an
+  /// unauthenticated sender, i.e. from anyone on an unsecured domain. kStopOnly: stop, e-stop
+  /// and pause (a stop must be easy), never reset, resume or heartbeats (releasing an e-stop
+  /// is a deliberate act at the machine). kAll: every command.
+  enum class UnsecuredCommands { kStopOnly, kAll };
+  UnsecuredCommands unsecured_commands = UnsecuredCommands::kStopOnly;
 };
 
 /// The wheel board behind the HAL.
