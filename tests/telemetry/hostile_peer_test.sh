@@ -3,7 +3,8 @@
 # `ddmr run` drives the simulated robot and `ddmr monitor` (lines) and `ddmr monitor --web`
 # listen, a hostile peer (tests/tools/hostile_peer.cpp) sends on every topic they read: robot
 # ids of 256 and 4 096 bytes, escape sequences, enums outside the IDL, NaN, a stamp a year
-# ahead, bytes that are not CDR. The run completes (exit 0, its summary), the monitors stay
+# ahead, bytes that are not CDR, and valid samples (an e-stop, a fault) for the robot from a
+# writer outside its partition. The run completes (exit 0, its summary), the monitors stay
 # up and print no control byte, the rejections are counted and reported once per sender,
 # a command of an unknown kind is answered "refused", and a second robot starts under the
 # same flood (its duplicate-id look reads the same topics).
@@ -87,5 +88,8 @@ ids=$(sed -n 's/^[a-z]* robot=\([^ ]*\) .*/\1/p' "$work/monitor.log" | sort -u |
 [ "$ids" = "second victim " ] || fail "the monitor printed samples of: $ids"
 grep -q 'state=?\|link=?' "$work/monitor.log" && fail "an out-of-range enum reached the monitor"
 grep -qi 'nan\|inf' "$work/monitor.log" && fail "a non-finite number reached the monitor"
+# Valid samples for the victim from a writer outside its partition: not believed.
+grep -q 'x=123.456\|forged motor fault' "$work/monitor.log" &&
+  fail "a sample for robot victim from outside its partition reached the monitor"
 echo "ok: the monitors stayed up, printed only the two robots and no control byte"
 echo "ok: $(grep -m1 'rejected a' "$work/monitor.err")"

@@ -37,6 +37,7 @@
 #include "ddmr/telemetry/dds_telemetry.hpp"
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetry.h"
+#include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 
 namespace {
@@ -115,8 +116,10 @@ struct Writers {
   DataWriter* commands = nullptr;
 };
 
+// In every robot's partition at once (a wildcard: it matches every ddmr reader), as an
+// attacker on an unsecured domain can.
 Writers typed_writers(DomainParticipant& p) {
-  Publisher* pub = p.create_publisher(PUBLISHER_QOS_DEFAULT);
+  Publisher* pub = p.create_publisher(dt::publisher_qos(dt::kAllRobotsPartition));
   return {dt::create_writer(p, *pub, dt::TopicId::kRobotState),
           dt::create_writer(p, *pub, dt::TopicId::kLoopStats),
           dt::create_writer(p, *pub, dt::TopicId::kEvents),
@@ -126,7 +129,7 @@ Writers typed_writers(DomainParticipant& p) {
 // The same topics with RawType, on a participant of their own (a participant registers one
 // type per name).
 Writers raw_writers(DomainParticipant& p) {
-  Publisher* pub = p.create_publisher(PUBLISHER_QOS_DEFAULT);
+  Publisher* pub = p.create_publisher(dt::publisher_qos(dt::kAllRobotsPartition));
   auto make = [&](dt::TopicId id) {
     const dt::TopicSpec& spec = dt::topic(id);
     TypeSupport type(new RawType(spec.type_name));
@@ -210,6 +213,20 @@ void send_typed(const Writers& w, const std::string& victim, int rounds, Counts&
     stamp_and_id(k, victim, year_ahead);
     k.kind(dt::COMMAND_KIND_ESTOP);  // a lie about time: rejected before it is obeyed
     write(w.commands, &k, c);
+    // Valid in every field, but from a writer that does not publish in the victim's
+    // partition by name (a wildcard): not believed (robot_partition.hpp).
+    dt::RobotState forged;
+    stamp_and_id(forged, victim, now);
+    forged.x_m(123.456);
+    forged.run_state(dt::RUN_STATE_FAULT);
+    write(w.states, &forged, c);
+    dt::Event forged_event;
+    stamp_and_id(forged_event, victim, now);
+    forged_event.kind(dt::EVENT_KIND_FAULT);
+    forged_event.text("forged motor fault");
+    write(w.events, &forged_event, c);
+    stamp_and_id(k, victim, now);
+    write(w.commands, &k, c);  // an e-stop the robot must not obey
   }
 }
 
@@ -252,7 +269,9 @@ int expect_refusal(DomainParticipant& p, const Writers& w, const std::string& ro
   for (;;) {
     SubscriptionMatchedStatus r;
     events->get_subscription_matched_status(r);
-    if (r.current_count > 0 || Clock::now() > deadline) {
+    PublicationMatchedStatus m;
+    w.commands->get_publication_matched_status(m);
+    if ((r.current_count > 0 && m.current_count > 0) || Clock::now() > deadline) {
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -11,6 +11,8 @@
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/peer_identities.hpp"
 #include "ddmr/telemetry/receive_boundary.hpp"
+#include "ddmr/telemetry/robot_partition.hpp"
+#include "ddmr/telemetry/topic_qos.hpp"
 
 namespace ddmr::telemetry {
 
@@ -34,7 +36,9 @@ struct DdsMonitor::Impl {
         participant(c, "ddmr monitor", &peers),
         filter(std::move(f)) {
     DomainParticipant* p = participant.get();
-    subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+    boundary.set_own_participant(p->guid().guidPrefix);
+    subscriber = p->create_subscriber(
+        subscriber_qos(filter.empty() ? std::string(kAllRobotsPartition) : robot_partition(filter)));
     if (subscriber == nullptr) {
       throw DdsError("cannot create a DDS subscriber");
     }

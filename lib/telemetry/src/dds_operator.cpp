@@ -20,6 +20,8 @@
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/peer_identities.hpp"
 #include "ddmr/telemetry/receive_boundary.hpp"
+#include "ddmr/telemetry/robot_partition.hpp"
+#include "ddmr/telemetry/topic_qos.hpp"
 
 namespace ddmr::telemetry {
 
@@ -46,8 +48,10 @@ struct DdsOperator::Impl {
         robot(std::move(r)),
         next_sequence(std::random_device{}()) {
     DomainParticipant* p = participant.get();
-    publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
-    subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+    boundary.set_own_participant(p->guid().guidPrefix);
+    // The addressed robot's partition: access control grants an operator per robot.
+    publisher = p->create_publisher(publisher_qos(robot_partition(robot)));
+    subscriber = p->create_subscriber(subscriber_qos(robot_partition(robot)));
     if (publisher == nullptr || subscriber == nullptr) {
       throw DdsError("cannot create a DDS publisher and subscriber");
     }

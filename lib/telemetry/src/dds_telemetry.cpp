@@ -22,6 +22,7 @@
 #include "ddmr/telemetry/dds_topic.hpp"
 #include "ddmr/telemetry/gen/ddmr_telemetry.h"
 #include "ddmr/telemetry/receive_boundary.hpp"
+#include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/telemetry/ros2_messages.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
@@ -65,19 +66,24 @@ struct DdsTelemetry::Impl {
   Impl(const DdsConfig& c, rt::SpscQueue<runtime::OperatorCommand>* commands)
       : config(c), peers(c.secured()), participant(c, "ddmr/" + c.robot_id, &peers) {
     DomainParticipant* p = participant.get();
-    publisher = p->create_publisher(PUBLISHER_QOS_DEFAULT);
-    if (publisher == nullptr) {
+    boundary.set_own_participant(p->guid().guidPrefix);
+    // ddmr's topics in this robot's partition (robot_partition.hpp); ROS 2's in the default.
+    publisher = p->create_publisher(publisher_qos(robot_partition(c.robot_id)));
+    Publisher* ros2_publisher = c.ros2_compat ? p->create_publisher(publisher_qos("")) : nullptr;
+    if (publisher == nullptr || (c.ros2_compat && ros2_publisher == nullptr)) {
       throw DdsError("cannot create a DDS publisher");
     }
     for (const TopicSpec& t : kTopics) {
-      if (t.family == TopicFamily::kDdmr || (t.family == TopicFamily::kRos2 && c.ros2_compat)) {
+      if (t.family == TopicFamily::kDdmr) {
         writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
+      } else if (t.family == TopicFamily::kRos2 && c.ros2_compat) {
+        writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *ros2_publisher, t.id);
       }
     }
     state_msg.robot_id(c.robot_id);
     if (commands != nullptr) {
       command_listener.emplace(c.robot_id, peers, boundary, *commands, c.secured());
-      Subscriber* subscriber = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+      Subscriber* subscriber = p->create_subscriber(subscriber_qos(robot_partition(c.robot_id)));
       if (subscriber == nullptr) {
         throw DdsError("cannot create a DDS subscriber");
       }
@@ -101,7 +107,9 @@ DdsTelemetry::DdsTelemetry(const DdsConfig& config,
 bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
   using Clock = std::chrono::steady_clock;
   DomainParticipant* p = impl_->participant.get();
-  Subscriber* sub = p->create_subscriber(SUBSCRIBER_QOS_DEFAULT);
+  // Only this id's partition: a robot with another id is none of this look's business.
+  Subscriber* sub =
+      p->create_subscriber(subscriber_qos(robot_partition(impl_->config.robot_id)));
   if (sub == nullptr) {
     throw DdsError("cannot create a DDS subscriber");
   }

@@ -1,14 +1,17 @@
 #include "ddmr/telemetry/peer_identities.hpp"
 
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <openssl/evp.h>
 #include <openssl/x509.h>
 
 #include <cstring>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <vector>
 
+#include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::telemetry {
@@ -91,6 +94,9 @@ void PeerIdentities::on_participant_discovery(eprosima::fastdds::dds::DomainPart
       info.status == ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
     std::lock_guard lock(mutex_);
     names_.erase(prefix);
+    for (auto it = writer_partitions_.begin(); it != writer_partitions_.end();) {
+      it = it->first.guidPrefix == prefix ? writer_partitions_.erase(it) : std::next(it);
+    }
     return;
   }
   std::string declared;
@@ -102,6 +108,28 @@ void PeerIdentities::on_participant_discovery(eprosima::fastdds::dds::DomainPart
   std::string name = name_for(secured_, prefix, declared, info.info.m_participantName.c_str());
   std::lock_guard lock(mutex_);
   names_[prefix] = std::move(name);
+}
+
+void PeerIdentities::on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                            eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  const auto guid = info.info.guid();
+  std::lock_guard lock(mutex_);
+  if (info.status == WriterDiscoveryInfo::REMOVED_WRITER) {
+    writer_partitions_.erase(guid);
+    return;
+  }
+  if (writer_partitions_.size() >= kWritersMax && writer_partitions_.count(guid) == 0) {
+    return;
+  }
+  writer_partitions_[guid] = info.info.m_qos.m_partition.names();
+}
+
+bool PeerIdentities::writer_may_publish(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                        const std::string& robot_id) const {
+  std::lock_guard lock(mutex_);
+  const auto it = writer_partitions_.find(writer);
+  return it != writer_partitions_.end() && partitions_grant(it->second, robot_id);
 }
 
 std::string PeerIdentities::of(const GuidPrefix_t& prefix) const {

@@ -1,8 +1,27 @@
 #include "ddmr/telemetry/topic_qos.hpp"
 
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+
 #include <algorithm>
 
 namespace ddmr::telemetry {
+
+eprosima::fastdds::dds::PublisherQos publisher_qos(const std::string& partition) {
+  eprosima::fastdds::dds::PublisherQos q = eprosima::fastdds::dds::PUBLISHER_QOS_DEFAULT;
+  if (!partition.empty()) {
+    q.partition().push_back(partition.c_str());
+  }
+  return q;
+}
+
+eprosima::fastdds::dds::SubscriberQos subscriber_qos(const std::string& partition) {
+  eprosima::fastdds::dds::SubscriberQos q = eprosima::fastdds::dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!partition.empty()) {
+    q.partition().push_back(partition.c_str());
+  }
+  return q;
+}
 
 using namespace eprosima::fastdds::dds;
 

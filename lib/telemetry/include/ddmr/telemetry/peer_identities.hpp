@@ -13,10 +13,13 @@
 // guarded by a mutex (never the control thread's).
 
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/common/Guid.h>
 #include <fastdds/rtps/common/GuidPrefix_t.hpp>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace ddmr::telemetry {
 
@@ -34,6 +37,19 @@ class PeerIdentities final : public eprosima::fastdds::dds::DomainParticipantLis
 
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  /// Records each remote writer's partitions. Fast DDS calls it when it adds the writer's
+  /// proxy, before it pairs the writer with a local reader, so a sample is never taken
+  /// before its writer is known here.
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+
+  /// Whether the writer `writer` may publish samples of `robot_id` (robot_partition.hpp):
+  /// it publishes in that robot's partition. False for a writer not discovered.
+  [[nodiscard]] bool writer_may_publish(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                        const std::string& robot_id) const;
+  /// The writers known, at most kWritersMax (beyond, new writers are not recorded and so
+  /// not believed).
+  static constexpr std::size_t kWritersMax = 65536;
 
   /// The identity of the participant with `prefix` (escaped); "unknown participant" if not
   /// discovered.
@@ -51,6 +67,7 @@ class PeerIdentities final : public eprosima::fastdds::dds::DomainParticipantLis
   bool secured_;
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::GuidPrefix_t, std::string> names_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::vector<std::string>> writer_partitions_;
 };
 
 }  // namespace ddmr::telemetry

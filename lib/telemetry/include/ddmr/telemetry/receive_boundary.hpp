@@ -64,11 +64,17 @@ class ReceiveBoundary {
       if (!info.valid_data) {
         continue;  // a dispose or unregister: no data to check or use
       }
-      if (check(reader, sample_problem_noexcept(sample), info)) {
+      if (check(reader, problem(sample, info), info)) {
         return true;
       }
     }
     return false;
+  }
+
+  /// Samples written by this participant (`own`) are believed without the partition check
+  /// (a participant's own writers are not "discovered"). Call before the first take.
+  void set_own_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& own) noexcept {
+    own_ = own;
   }
 
   /// Samples rejected by their check, and those no type could decode (process-wide).
@@ -81,10 +87,18 @@ class ReceiveBoundary {
   [[nodiscard]] std::string last_report() const;
 
  private:
+  // The sample's check, then whether its writer may speak for its robot id.
   template <typename T>
-  static std::string sample_problem_noexcept(const T& sample) noexcept {
+  std::string problem(const T& sample, const eprosima::fastdds::dds::SampleInfo& info) noexcept {
     try {
-      return sample_problem(sample, receiver_wall_clock_ns());
+      std::string why = sample_problem(sample, receiver_wall_clock_ns());
+      const auto& writer = info.sample_identity.writer_guid();
+      if (why.empty() && peers_ != nullptr && writer.guidPrefix != own_ &&
+          !peers_->writer_may_publish(writer, sample.robot_id())) {
+        why = "robot_id: its writer does not publish in robot " + sample.robot_id() +
+              "'s partition (docs/security.md, \"Per-robot permissions\")";
+      }
+      return why;
     } catch (...) {
       return "cannot be checked";
     }
@@ -94,6 +108,7 @@ class ReceiveBoundary {
              const eprosima::fastdds::dds::SampleInfo& info) noexcept;
 
   const PeerIdentities* peers_;
+  eprosima::fastrtps::rtps::GuidPrefix_t own_;
   std::function<void(const std::string&)> report_;
   std::atomic<std::uint64_t> rejected_{0};
   std::atomic<std::uint64_t> take_errors_{0};
