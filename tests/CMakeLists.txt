@@ -152,6 +152,23 @@ add_test(NAME security.dds_security
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/dds_security_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS security)
+# Interoperability with Cyclone DDS (rmw_cyclonedds' DDS): a Cyclone reader, its type generated
+# by Cyclone's idlc from ddmr's IDL, reads a secured robot. Built when Debian's cyclonedds-dev
+# and cyclonedds-tools are there (scripts/install-deps installs them); the build works without.
+find_package(CycloneDDS QUIET)
+find_program(DDMR_CYCLONE_IDLC idlc)
+if(CycloneDDS_FOUND AND DDMR_CYCLONE_IDLC)
+  enable_language(C)
+  idlc_generate(TARGET ddmr_cyclone_types FILES ${PROJECT_SOURCE_DIR}/lib/telemetry/idl/ddmr_telemetry.idl)
+  add_executable(cyclone_reader security/cyclone_reader.c)
+  target_link_libraries(cyclone_reader PRIVATE ddmr_cyclone_types CycloneDDS::ddsc ddmr_warnings)
+  add_test(NAME security.cyclone_interop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/cyclone_interop_test.sh $<TARGET_FILE:ddmr>
+                   $<TARGET_FILE:cyclone_reader> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(security.cyclone_interop PROPERTIES TIMEOUT 240 LABELS security)
+else()
+  message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: no security.cyclone_interop")
+endif()
 ddmr_add_test(telemetry topics_test ddmr_telemetry)
 ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
 # docs/telemetry.md's topics table is the one lib/telemetry's table prints.

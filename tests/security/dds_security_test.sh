@@ -145,4 +145,99 @@ broken; cp "$other/enclaves/mon1/permissions.p7s" "$e/permissions.p7s"
 expect_refusal foreign-permissions "$e/permissions.p7s: not signed by the keystore's CA $work/broken/public/ca.cert.pem .*" "$work/broken" robot1
 broken; cp "$other/enclaves/governance.p7s" "$work/broken/enclaves/governance.p7s"
 expect_refusal foreign-governance "$work/broken/enclaves/governance.p7s: not signed by the keystore's CA $work/broken/public/ca.cert.pem .*" "$work/broken" robot1
+
+# 6. A profile may not change DDS Security: a robot configured on this keystore with a
+# profile that points dds.sec.* at another keystore K2 (its CA, its robot identity, a
+# permissive governance signed by it) is refused, whether the profile is telemetry.profile_file
+# or one Fast DDS loads by itself (FASTRTPS_DEFAULT_PROFILES_FILE, DEFAULT_FASTRTPS_PROFILES.xml
+# in the working directory): once Fast DDS read the first property of a name, the profile's.
+k2=$work/k2
+"$ddmr" keys create --keystore "$k2" >>"$work/keys.log" 2>&1 &&
+  "$ddmr" keys enclave robot1 --role robot --keystore "$k2" >>"$work/keys.log" 2>&1 ||
+  fail "keystore K2: $(cat "$work/keys.log")"
+sed -e 's|<allow_unauthenticated_participants>false|<allow_unauthenticated_participants>true|' \
+    -e 's|<enable_join_access_control>true|<enable_join_access_control>false|' \
+    -e 's|_kind>ENCRYPT<|_kind>NONE<|' -e 's|_access_control>true|_access_control>false|' \
+    "$k2/enclaves/governance.xml" >"$work/permissive.xml"
+openssl smime -sign -text -in "$work/permissive.xml" -out "$work/permissive.p7s" \
+  -signer "$k2/public/ca.cert.pem" -inkey "$k2/private/ca.key.pem" 2>>"$work/keys.log" ||
+  fail "signing the permissive governance: $(cat "$work/keys.log")"
+k2_profile() {  # k2_profile DEFAULT(true|false): the K2 profile, named ddmr_participant
+  local a=dds.sec.auth.builtin.PKI-DH c=dds.sec.access.builtin.Access-Permissions
+  cat <<XML
+<?xml version="1.0" encoding="UTF-8" ?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="$( [ "$1" = true ] && echo k2_default || echo ddmr_participant)" is_default_profile="$1">
+      <rtps>
+        <propertiesPolicy>
+          <properties>
+            <property><name>$a.identity_ca</name><value>file://$k2/public/ca.cert.pem</value></property>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>$a.identity_certificate</name><value>file://$k2/enclaves/robot1/cert.pem</value></property>
+            <property><name>$a.private_key</name><value>file://$k2/enclaves/robot1/key.pem</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>$c.permissions_ca</name><value>file://$k2/public/ca.cert.pem</value></property>
+            <property><name>$c.governance</name><value>file://$work/permissive.p7s</value></property>
+            <property><name>$c.permissions</name><value>file://$k2/enclaves/robot1/permissions.p7s</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+XML
+}
+k2_profile false >"$work/k2-profile.xml"
+k2_profile true >"$work/k2-default.xml"
+refused_by_profile() {  # refused_by_profile NAME FILE: the last ddmr run was refused, naming FILE
+  [ $rc -eq 2 ] || fail "$1: ddmr run exited $rc, expected 2: $(tail -3 "$work/$1.err")"
+  grep -q -- "^ddmr run: error: DDS Security: $2: sets dds.sec.auth.builtin.PKI-DH.identity_ca: a profile may not change DDS Security" \
+    "$work/$1.err" || fail "$1: run said: $(cat "$work/$1.err")"
+  [ "$(wc -l <"$work/$1.err")" -eq 1 ] || fail "$1: more than one line: $(cat "$work/$1.err")"
+  grep -q "tracking started\|^result" "$work/$1.log" && fail "$1: the robot ran"
+  echo "ok: $1: refused, naming $2"
+}
+robot_cfg "$ks" robot1 "$work/k2-profile.xml" >"$work/k2.yaml"
+timeout 60 "$ddmr" run --config "$work/k2.yaml" --quiet >"$work/k2-run.log" 2>"$work/k2-run.err"; rc=$?
+refused_by_profile k2-run "$work/k2-profile.xml"
+robot_cfg "$ks" robot1 "$src/config/dds/udp.xml" >"$work/k2env.yaml"
+FASTRTPS_DEFAULT_PROFILES_FILE=$work/k2-default.xml timeout 60 "$ddmr" run --config "$work/k2env.yaml" \
+  --quiet >"$work/k2-env.log" 2>"$work/k2-env.err"; rc=$?
+refused_by_profile k2-env "$work/k2-default.xml (FASTRTPS_DEFAULT_PROFILES_FILE)"
+mkdir "$work/cwd" && cp "$work/k2-default.xml" "$work/cwd/DEFAULT_FASTRTPS_PROFILES.xml"
+abs_ddmr=$(readlink -f "$ddmr")
+(cd "$work/cwd" && exec timeout 60 "$abs_ddmr" run --config "$work/k2env.yaml" --quiet) \
+  >"$work/k2-cwd.log" 2>"$work/k2-cwd.err"; rc=$?
+refused_by_profile k2-cwd "$work/cwd/DEFAULT_FASTRTPS_PROFILES.xml (Fast DDS's default profile in the working directory)"
+FASTRTPS_DEFAULT_PROFILES_FILE=$work/k2-default.xml "$ddmr" monitor --domain $domain --keystore "$ks" \
+  --enclave mon1 --count 1 --timeout 3 >"$work/k2-mon.txt" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q "^ddmr monitor: DDS Security: $work/k2-default.xml (FASTRTPS_DEFAULT_PROFILES_FILE): sets dds.sec" "$work/k2-mon.txt" ||
+  fail "k2 monitor: exit $rc: $(cat "$work/k2-mon.txt")"
+echo "ok: k2-mon: ddmr monitor refused too"
+"$ddmr" monitor --domain $domain --profile "$src/config/dds/udp.xml" --keystore "$ks" --enclave mon1 \
+  --count 1 --timeout 1 >"$work/udpmon.txt" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "nothing arrived" "$work/udpmon.txt" ||
+  fail "a secured monitor with a profile that sets no dds.sec.*: exit $rc: $(cat "$work/udpmon.txt")"
+echo "ok: a profile without dds.sec.* (config/dds/udp.xml) is accepted under security"
+
+# 7. Secured domains are 0..230 (the keystore's governance and permissions, as SROS2's);
+# plain DDS keeps 0..232.
+grep -q "<id_range><min>0</min><max>230</max></id_range>" "$ks/enclaves/governance.xml" ||
+  fail "the governance does not admit exactly 0..230"
+grep -q "<id_range><min>0</min><max>230</max></id_range>" "$ks/enclaves/mon1/permissions.xml" ||
+  fail "the permissions do not admit exactly 0..230"
+line="DDS domain id 231 is outside 0..230, the domains a keystore's governance and permissions admit (docs/security.md)"
+timeout 60 "$ddmr" run --config "$work/secured.yaml" --domain 231 --quiet >"$work/d231.log" 2>"$work/d231.err"; rc=$?
+[ $rc -eq 2 ] && grep -q -- "^ddmr run: error: DDS Security: $line$" "$work/d231.err" ||
+  fail "run on domain 231: exit $rc: $(cat "$work/d231.err")"
+for who in "monitor --count 1 --timeout 3" "ctl --robot $id --timeout 3 pause"; do
+  e=op1; [ "${who%% *}" = monitor ] && e=mon1
+  "$ddmr" ${who%% *} --domain 231 --keystore "$ks" --enclave $e ${who#* } >"$work/d231.txt" 2>&1; rc=$?
+  [ $rc -eq 2 ] && grep -q -- "^ddmr ${who%% *}: DDS Security: $line$" "$work/d231.txt" ||
+    fail "${who%% *} on domain 231: exit $rc: $(cat "$work/d231.txt")"
+done
+"$ddmr" monitor --domain 232 --count 1 --timeout 1 >"$work/d232.txt" 2>&1; rc=$?
+[ $rc -eq 1 ] && grep -q "nothing arrived" "$work/d232.txt" || fail "plain monitor on 232: exit $rc: $(cat "$work/d232.txt")"
+echo "ok: secured run, monitor and ctl refused on domain 231 (exit 2); plain DDS still on 232"
 echo "1 passed, 0 failed"

@@ -56,6 +56,17 @@ TEST(Keystore, GovernanceRefusesTheUnauthenticatedAndEncryptsEverything) {
   }
 }
 
+// SROS2's range, the one Cyclone DDS (rmw_cyclonedds) parses: above 230 it refuses the
+// governance and makes no participant at all.
+TEST(Keystore, DomainsAreSros2s) {
+  const std::string range = "<id_range><min>0</min><max>230</max></id_range>";
+  EXPECT_NE(governance_xml().find(range), std::string::npos);
+  EXPECT_NE(
+      permissions_xml("CN=m", "g", {}, "2026-01-01T00:00:00", "2027-01-01T00:00:00").find(range),
+      std::string::npos);
+  EXPECT_EQ(kMaxSecuredDomain, 230);
+}
+
 TEST(Keystore, PermissionsDenyByDefault) {
   const std::string p = permissions_xml("CN=m", "g", {{}, {"ddmr/events"}}, "2026-01-01T00:00:00",
                                         "2027-01-01T00:00:00");

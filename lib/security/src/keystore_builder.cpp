@@ -71,7 +71,8 @@ std::string governance_xml() {
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>0</min><max>232</max></id_range>
+        <id_range><min>0</min><max>)" +
+         std::to_string(kMaxSecuredDomain) + R"(</max></id_range>
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
@@ -121,7 +122,8 @@ std::string permissions_xml(const std::string& subject, const std::string& grant
       </validity>
       <allow_rule>
         <domains>
-          <id_range><min>0</min><max>232</max></id_range>
+          <id_range><min>0</min><max>)" +
+         std::to_string(kMaxSecuredDomain) + R"(</max></id_range>
         </domains>
 )" + rule +
          R"(      </allow_rule>
@@ -146,6 +148,12 @@ void create_keystore(const std::string& root, int days) {
                        "-days", std::to_string(days), "-subj", "/CN=ddmr keystore CA"});
   write_file(ks.governance_xml, governance_xml());
   sign(ks, ks.governance_xml, ks.governance_p7s);
+  // SROS2's names of the one CA, which `ros2 security` looks for in a keystore: relative
+  // links, so that a copied keystore keeps them.
+  for (const char* name : {"identity_ca", "permissions_ca"}) {
+    fs::create_symlink("ca.cert.pem", root + "/public/" + name + ".cert.pem");
+    fs::create_symlink("ca.key.pem", root + "/private/" + name + ".key.pem");
+  }
 }
 
 void create_enclave(const std::string& root, const std::string& name, Role role,
@@ -173,6 +181,10 @@ void create_enclave(const std::string& root, const std::string& name, Role role,
              permissions_xml("CN=" + name, std::string("ddmr_") + to_string(role) + "_" + name,
                              grants, utc(now - 3600), utc(now + std::time_t{86400} * days)));
   sign(e, e.permissions_xml, e.permissions_p7s);
+  // What ROS 2's rmw layers load from the enclave's folder alone (SROS2 links them so).
+  fs::create_symlink("../../public/ca.cert.pem", e.dir + "/identity_ca.cert.pem");
+  fs::create_symlink("../../public/ca.cert.pem", e.dir + "/permissions_ca.cert.pem");
+  fs::create_symlink("../governance.p7s", e.dir + "/governance.p7s");
 }
 
 }  // namespace ddmr::security

@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/common/Locator.h>  // and IPLocator
+#include <fastdds/rtps/common/Property.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
@@ -14,6 +15,7 @@
 
 #include "ddmr/scenario/discovery_server.hpp"
 #include "ddmr/security/enclave_check.hpp"
+#include "ddmr/security/keystore.hpp"
 
 namespace ddmr::telemetry {
 
@@ -25,6 +27,65 @@ namespace {
 
 std::string file_uri(const std::string& path) {
   return "file://" + std::filesystem::absolute(path).string();
+}
+
+// What only the keystore may set on a secured participant: every DDS Security property
+// (ddmr's own are all of them). Fast DDS 2.9's plugins read the first property of a name
+// (PropertyPolicyHelper::find_property), so a profile's would win over ddmr's, appended
+// after it: another CA, another governance, behind a fail-closed check of the keystore.
+bool security_property(const std::string& name) {
+  return name.rfind("dds.sec.", 0) == 0;
+}
+
+// The first DDS Security property (or binary property) of `qos`, empty when none.
+std::string first_security_property(const DomainParticipantQos& qos) {
+  for (const auto& p : qos.properties().properties()) {
+    if (security_property(p.name())) {
+      return p.name();
+    }
+  }
+  for (const auto& p : qos.properties().binary_properties()) {
+    if (security_property(p.name())) {
+      return p.name() + " (binary)";
+    }
+  }
+  return {};
+}
+
+void refuse_security_property(const std::string& file, const std::string& property) {
+  throw DdsSecurityError(file + ": sets " + property +
+                         ": a profile may not change DDS Security on a secured participant "
+                         "(the keystore, telemetry.security or --keystore, sets it all)");
+}
+
+// The XML files Fast DDS 2.9 loads by itself (XMLProfileManager::loadDefaultXMLFile): the
+// file named by FASTRTPS_DEFAULT_PROFILES_FILE, then DEFAULT_FASTRTPS_PROFILES.xml in the
+// working directory unless SKIP_DEFAULT_XML_FILE=1. Their participant profile marked
+// is_default_profile shapes the factory's default QoS, the base of every profile's QoS.
+std::string default_profile_files() {
+  std::string files;
+  if (const char* env = std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE");
+      env != nullptr && env[0] != '\0') {
+    files = std::string(env) + " (FASTRTPS_DEFAULT_PROFILES_FILE)";
+  }
+  const char* skip = std::getenv("SKIP_DEFAULT_XML_FILE");
+  std::error_code ec;
+  if (!(skip != nullptr && skip[0] == '1') &&
+      std::filesystem::exists("DEFAULT_FASTRTPS_PROFILES.xml", ec)) {
+    files += std::string(files.empty() ? "" : " or ") +
+             file_uri("DEFAULT_FASTRTPS_PROFILES.xml").substr(7) +
+             " (Fast DDS's default profile in the working directory)";
+  }
+  return files.empty() ? std::string("Fast DDS's default participant profile") : files;
+}
+
+// Sets `name` to `value` as the only property of that name.
+void set_only(eprosima::fastrtps::rtps::PropertySeq& props, const std::string& name,
+              const std::string& value) {
+  props.erase(
+      std::remove_if(props.begin(), props.end(), [&](const auto& p) { return p.name() == name; }),
+      props.end());
+  props.emplace_back(name, value);
 }
 
 // The builtin plugins of DDS Security 1.1 as Fast DDS 2.9 names them: PKI-DH
@@ -43,7 +104,7 @@ void secure(DomainParticipantQos& qos, const security::EnclaveFiles& f, const st
       {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
   };
   for (const auto& [name, value] : set) {
-    props.emplace_back(name, value);
+    set_only(props, name, value);
   }
   // Shared memory off: every byte goes through the (encrypted) UDP path, the one the packet
   // capture test watches.
@@ -97,6 +158,13 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
   if (config.domain_id < 0 || config.domain_id > 232) {
     throw DdsError("DDS domain id " + std::to_string(config.domain_id) + " is outside 0..232");
   }
+  if (config.secured() && config.domain_id > security::kMaxSecuredDomain) {
+    // The keystore's governance and permissions admit 0..230, as SROS2's do (Cyclone DDS
+    // refuses a governance beyond 230): a participant there would not be admitted.
+    throw DdsSecurityError("DDS domain id " + std::to_string(config.domain_id) +
+                           " is outside 0..230, the domains a keystore's governance and "
+                           "permissions admit (docs/security.md)");
+  }
   const char* env_server = std::getenv("ROS_DISCOVERY_SERVER");
   if (config.secured() &&
       (!config.discovery_server.empty() || (env_server != nullptr && env_server[0] != '\0'))) {
@@ -117,6 +185,15 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
     }
   }
   auto* factory = DomainParticipantFactory::get_instance();
+  // The default profiles now, not at the first create_participant: whether they are under a
+  // profile's QoS no longer depends on whether a participant was created before.
+  (void)factory->load_profiles();
+  if (config.secured()) {
+    const std::string p = first_security_property(factory->get_default_participant_qos());
+    if (!p.empty()) {
+      refuse_security_property(default_profile_files(), p);
+    }
+  }
   DomainParticipantQos qos = PARTICIPANT_QOS_DEFAULT;
   if (!config.profile_file.empty()) {
     if (factory->load_XML_profiles_file(config.profile_file) != ReturnCode_t::RETCODE_OK) {
@@ -126,6 +203,12 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
         ReturnCode_t::RETCODE_OK) {
       throw DdsError(config.profile_file + ": no participant profile '" +
                      config.participant_profile + "'");
+    }
+  }
+  if (config.secured()) {
+    const std::string p = first_security_property(qos);
+    if (!p.empty()) {
+      refuse_security_property(config.profile_file, p);
     }
   }
   qos.name(config.secured() ? "ddmr" : name);

@@ -7,12 +7,21 @@
 //   enclaves/governance.xml   + governance.p7s, signed by the CA
 //   enclaves/<name>/cert.pem  key.pem  permissions.xml  permissions.p7s
 //
+// and SROS2's links to the one CA and the governance, which ROS 2 tools and rmw layers load:
+// public/{identity,permissions}_ca.cert.pem, private/{identity,permissions}_ca.key.pem,
+// enclaves/<name>/{identity_ca.cert.pem, permissions_ca.cert.pem, governance.p7s}.
+//
 // One enclave per participant identity (a robot, a monitor, an operator).
 
 #include <stdexcept>
 #include <string>
 
 namespace ddmr::security {
+
+/// The DDS domains a keystore's governance and permissions admit: 0..230, as SROS2's
+/// (Cyclone DDS, so rmw_cyclonedds, refuses a governance with a domain above 230). A
+/// secured participant on 231 or 232 is refused before it exists (docs/security.md).
+inline constexpr int kMaxSecuredDomain = 230;
 
 /// What an enclave may do (its permissions.xml): a robot publishes its topics and reads
 /// the commands (and the robot states and events, to see a duplicate id); a monitor reads only; an

@@ -18,8 +18,8 @@ struct TopicGrants {
 };
 
 /// The CA, and the governance: join access control on, unauthenticated participants
-/// refused, discovery, liveliness and data encrypted, on domains 0..232. Refuses (throws
-/// KeystoreError) when `root` already holds a CA. `days`: the CA's validity.
+/// refused, discovery, liveliness and data encrypted, on domains 0..kMaxSecuredDomain (230).
+/// Refuses (throws KeystoreError) when `root` already holds a CA. `days`: the CA's validity.
 void create_keystore(const std::string& root, int days);
 
 /// An enclave: its key, its certificate (subject CN=<name>, signed by the CA) and its
