@@ -78,8 +78,8 @@ sed -e 's/^  kind: limited$/  kind: limited\n  v_max_m_s: 0.05/' \
     "$src/tests/data/short-run.yaml" >"$work/robot.yaml"
 grep -q "enclave: robot1" "$work/robot.yaml" || fail "tests/data/short-run.yaml changed shape"
 "$ddmr" run --config "$work/robot.yaml" --quiet >"$work/robot.log" 2>"$work/robot.err" & run=$!; bg_pids+=($run)
-"$reader" $domain "$ks" "$good" "$id" 100 60 >"$work/good.txt" 2>"$work/good.err" & good_pid=$!
-"$reader" $domain "$ks" "$bad" "$id" 1 15 >"$work/bad.txt" 2>"$work/bad.err" & bad_pid=$!
+"$reader" $domain "$ks" "$good" "$id" 100 60 >"$work/good.txt" 2>"$work/good.err" & good_pid=$!; bg_pids+=($good_pid)
+"$reader" $domain "$ks" "$bad" "$id" 1 15 >"$work/bad.txt" 2>"$work/bad.err" & bad_pid=$!; bg_pids+=($bad_pid)
 wait $good_pid || fail "the Cyclone reader ($good) got no 100 states: $(tail -3 "$work/good.err")"
 wait $bad_pid; bad_rc=$?
 kill -INT $run; wait $run

@@ -161,9 +161,10 @@ DdsParticipant::DdsParticipant(const DdsConfig& config, const std::string& name,
   if (config.secured() && config.domain_id > security::kMaxSecuredDomain) {
     // The keystore's governance and permissions admit 0..230, as SROS2's do (Cyclone DDS
     // refuses a governance beyond 230): a participant there would not be admitted.
-    throw DdsSecurityError("DDS domain id " + std::to_string(config.domain_id) +
-                           " is outside 0..230, the domains a keystore's governance and "
-                           "permissions admit (docs/security.md)");
+    throw DdsSecurityError("DDS domain id " + std::to_string(config.domain_id) + " is outside 0.." +
+                           std::to_string(security::kMaxSecuredDomain) +
+                           ", the domains a keystore's governance and permissions admit "
+                           "(docs/security.md)");
   }
   const char* env_server = std::getenv("ROS_DISCOVERY_SERVER");
   if (config.secured() &&
