@@ -42,14 +42,16 @@ void add_keys_command(CLI::App& app, int& exit_code) {
                                       "robot, monitor or operator (docs/security.md)");
   keys->require_subcommand(1);
   CLI::App* create = keys->add_subcommand(
-      "create", "A new keystore: the CA (ECDSA prime256v1) and the signed governance");
+      "create",
+      "A new keystore (SROS2's layout, domains 0..230): the CA (ECDSA prime256v1) and the "
+      "signed governance");
   create->add_option("--keystore", opt->keystore, "The keystore's folder")->required();
   create->add_option("--days", opt->days, "Validity of the CA")->check(CLI::Range(1, 36500));
   create->callback([opt, &exit_code] {
     exit_code = keys_guarded("ddmr keys create", [&] {
       security::create_keystore(opt->keystore, opt->days);
-      std::printf("keystore %s: CA %s/public/ca.cert.pem, governance signed\n",
-                  opt->keystore.c_str(), opt->keystore.c_str());
+      std::printf("keystore %s: CA %s/public/ca.cert.pem, governance signed (domains 0..%d)\n",
+                  opt->keystore.c_str(), opt->keystore.c_str(), security::kMaxSecuredDomain);
     });
   });
   CLI::App* enclave = keys->add_subcommand(

@@ -59,7 +59,8 @@ done
 echo "robot1 $robot_key; works: $good $(subject_key "$ks/enclaves/$good/cert.pem" | cut -c1-12)...," \
   "fails: $bad $(subject_key "$ks/enclaves/$bad/cert.pem" | cut -c1-12)..."
 
-# 1. The keystore Cyclone loads: domains 0..230. The same governance for 0..232, signed by the
+# 1. The keystore Cyclone loads, from the enclave's folder as rmw_cyclonedds does (the reader
+#    takes SROS2's six names there): domains 0..230. The same governance for 0..232, signed by the
 #    same CA, and Cyclone creates no participant at all.
 grep -q "<id_range><min>0</min><max>230</max></id_range>" "$ks/enclaves/governance.xml" ||
   fail "the governance does not admit 0..230"

@@ -27,16 +27,13 @@ static const char* const kLoopback =
 static void set_file(dds_qos_t* qos, const char* property, const char* keystore,
                      const char* enclave, const char* file) {
   char uri[4096];
-  if (enclave != NULL) {
-    snprintf(uri, sizeof uri, "file:%s/enclaves/%s/%s", keystore, enclave, file);
-  } else {
-    snprintf(uri, sizeof uri, "file:%s/%s", keystore, file);
-  }
+  snprintf(uri, sizeof uri, "file:%s/enclaves/%s/%s", keystore, enclave, file);
   dds_qset_prop(qos, property, uri);
 }
 
-/* Cyclone's builtin plugins (Debian's libddsc0debian ships them) on an SROS2-layout
- * keystore: the same files ddmr gives Fast DDS. */
+/* Cyclone's builtin plugins (Debian's libddsc0debian ships them), with the six files ROS 2's
+ * rmw layers take from the enclave's folder alone (SROS2's names; ddmr keys links the CA
+ * and the governance there). */
 static dds_qos_t* security_qos(const char* keystore, const char* enclave) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
@@ -48,11 +45,11 @@ static dds_qos_t* security_qos(const char* keystore, const char* enclave) {
   dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
   dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
   dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
-  set_file(qos, "dds.sec.auth.identity_ca", keystore, NULL, "public/ca.cert.pem");
+  set_file(qos, "dds.sec.auth.identity_ca", keystore, enclave, "identity_ca.cert.pem");
   set_file(qos, "dds.sec.auth.identity_certificate", keystore, enclave, "cert.pem");
   set_file(qos, "dds.sec.auth.private_key", keystore, enclave, "key.pem");
-  set_file(qos, "dds.sec.access.permissions_ca", keystore, NULL, "public/ca.cert.pem");
-  set_file(qos, "dds.sec.access.governance", keystore, NULL, "enclaves/governance.p7s");
+  set_file(qos, "dds.sec.access.permissions_ca", keystore, enclave, "permissions_ca.cert.pem");
+  set_file(qos, "dds.sec.access.governance", keystore, enclave, "governance.p7s");
   set_file(qos, "dds.sec.access.permissions", keystore, enclave, "permissions.p7s");
   return qos;
 }

@@ -35,6 +35,15 @@ for f in public/ca.cert.pem private/ca.key.pem enclaves/governance.xml enclaves/
     enclaves/robot1/permissions.p7s; do
   [ -s "$ks/$f" ] || fail "the keystore has no $f"
 done
+# SROS2's names, which ROS 2 tools and rmw layers load: links to the CA and the governance.
+for f in public/identity_ca.cert.pem public/permissions_ca.cert.pem private/identity_ca.key.pem \
+    private/permissions_ca.key.pem enclaves/robot1/identity_ca.cert.pem \
+    enclaves/robot1/permissions_ca.cert.pem enclaves/robot1/governance.p7s; do
+  [ -L "$ks/$f" ] && [ -s "$ks/$f" ] || fail "the keystore has no link $f"
+done
+cmp -s "$ks/enclaves/robot1/governance.p7s" "$ks/enclaves/governance.p7s" &&
+  cmp -s "$ks/enclaves/robot1/identity_ca.cert.pem" "$ks/public/ca.cert.pem" ||
+  fail "the enclave's links are not to the keystore's governance and CA"
 openssl x509 -in "$ks/enclaves/robot1/cert.pem" -noout -text | grep -q "prime256v1" ||
   fail "the robot's key is not ECDSA prime256v1"
 grep -q "<subject_name>CN=mon1</subject_name>" "$ks/enclaves/mon1/permissions.xml" || fail "mon1's subject"

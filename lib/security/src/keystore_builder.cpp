@@ -41,6 +41,15 @@ std::string utc(std::time_t t) {
   return buf;
 }
 
+// A relative symbolic link at `path` to `target`.
+void link(const std::string& target, const std::string& path) {
+  std::error_code ec;
+  fs::create_symlink(target, path, ec);
+  if (ec) {
+    throw KeystoreError(path, "cannot link it to " + target + " (" + ec.message() + ")");
+  }
+}
+
 void new_key(const std::string& path) {
   openssl(path, {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-out",
                  path});
@@ -151,8 +160,8 @@ void create_keystore(const std::string& root, int days) {
   // SROS2's names of the one CA, which `ros2 security` looks for in a keystore: relative
   // links, so that a copied keystore keeps them.
   for (const char* name : {"identity_ca", "permissions_ca"}) {
-    fs::create_symlink("ca.cert.pem", root + "/public/" + name + ".cert.pem");
-    fs::create_symlink("ca.key.pem", root + "/private/" + name + ".key.pem");
+    link("ca.cert.pem", root + "/public/" + name + ".cert.pem");
+    link("ca.key.pem", root + "/private/" + name + ".key.pem");
   }
 }
 
@@ -182,9 +191,9 @@ void create_enclave(const std::string& root, const std::string& name, Role role,
                              grants, utc(now - 3600), utc(now + std::time_t{86400} * days)));
   sign(e, e.permissions_xml, e.permissions_p7s);
   // What ROS 2's rmw layers load from the enclave's folder alone (SROS2 links them so).
-  fs::create_symlink("../../public/ca.cert.pem", e.dir + "/identity_ca.cert.pem");
-  fs::create_symlink("../../public/ca.cert.pem", e.dir + "/permissions_ca.cert.pem");
-  fs::create_symlink("../governance.p7s", e.dir + "/governance.p7s");
+  link("../../public/ca.cert.pem", e.dir + "/identity_ca.cert.pem");
+  link("../../public/ca.cert.pem", e.dir + "/permissions_ca.cert.pem");
+  link("../governance.p7s", e.dir + "/governance.p7s");
 }
 
 }  // namespace ddmr::security
