@@ -5,7 +5,9 @@
 # monitor-role identity cannot send `ctl estop` (refused by access control; the robot never
 # sees it), an operator's is named by its certificate; a packet capture finds the robot id
 # in clear without security and nowhere with it; every fail-closed case stops `ddmr run`
-# and `ddmr monitor` with exit 2 and one line naming the file and the reason.
+# and `ddmr monitor` with exit 2 and one line naming the file and the reason; so does a
+# profile (given, or one Fast DDS loads by itself) that points dds.sec.* at another
+# keystore, and a secured domain above 230 (the keystore's SROS2 range, with SROS2's links).
 # Usage: dds_security_test.sh DDMR SOURCE_DIR
 set -uo pipefail
 ddmr=$1
