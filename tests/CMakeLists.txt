@@ -157,7 +157,7 @@ set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS securit
 # and cyclonedds-tools are there (scripts/install-deps installs them); the build works without.
 find_package(CycloneDDS QUIET)
 find_program(DDMR_CYCLONE_IDLC idlc)
-if(CycloneDDS_FOUND AND DDMR_CYCLONE_IDLC)
+if(CycloneDDS_FOUND AND DDMR_CYCLONE_IDLC AND NOT CMAKE_CROSSCOMPILING)
   enable_language(C)
   idlc_generate(TARGET ddmr_cyclone_types FILES ${PROJECT_SOURCE_DIR}/lib/telemetry/idl/ddmr_telemetry.idl)
   add_executable(cyclone_reader security/cyclone_reader.c)
