@@ -41,6 +41,15 @@ std::string utc(std::time_t t) {
   return buf;
 }
 
+// A relative symbolic link at `path` to `target`.
+void link(const std::string& target, const std::string& path) {
+  std::error_code ec;
+  fs::create_symlink(target, path, ec);
+  if (ec) {
+    throw KeystoreError(path, "cannot link it to " + target + " (" + ec.message() + ")");
+  }
+}
+
 void new_key(const std::string& path) {
   openssl(path, {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-out",
                  path});
@@ -71,7 +80,8 @@ std::string governance_xml() {
   <domain_access_rules>
     <domain_rule>
       <domains>
-        <id_range><min>0</min><max>232</max></id_range>
+        <id_range><min>0</min><max>)" +
+         std::to_string(kMaxSecuredDomain) + R"(</max></id_range>
       </domains>
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
@@ -121,7 +131,8 @@ std::string permissions_xml(const std::string& subject, const std::string& grant
       </validity>
       <allow_rule>
         <domains>
-          <id_range><min>0</min><max>232</max></id_range>
+          <id_range><min>0</min><max>)" +
+         std::to_string(kMaxSecuredDomain) + R"(</max></id_range>
         </domains>
 )" + rule +
          R"(      </allow_rule>
@@ -146,6 +157,12 @@ void create_keystore(const std::string& root, int days) {
                        "-days", std::to_string(days), "-subj", "/CN=ddmr keystore CA"});
   write_file(ks.governance_xml, governance_xml());
   sign(ks, ks.governance_xml, ks.governance_p7s);
+  // SROS2's names of the one CA, which `ros2 security` looks for in a keystore: relative
+  // links, so that a copied keystore keeps them.
+  for (const char* name : {"identity_ca", "permissions_ca"}) {
+    link("ca.cert.pem", root + "/public/" + name + ".cert.pem");
+    link("ca.key.pem", root + "/private/" + name + ".key.pem");
+  }
 }
 
 void create_enclave(const std::string& root, const std::string& name, Role role,
@@ -173,6 +190,10 @@ void create_enclave(const std::string& root, const std::string& name, Role role,
              permissions_xml("CN=" + name, std::string("ddmr_") + to_string(role) + "_" + name,
                              grants, utc(now - 3600), utc(now + std::time_t{86400} * days)));
   sign(e, e.permissions_xml, e.permissions_p7s);
+  // What ROS 2's rmw layers load from the enclave's folder alone (SROS2 links them so).
+  link("../../public/ca.cert.pem", e.dir + "/identity_ca.cert.pem");
+  link("../../public/ca.cert.pem", e.dir + "/permissions_ca.cert.pem");
+  link("../governance.p7s", e.dir + "/governance.p7s");
 }
 
 }  // namespace ddmr::security
