@@ -87,7 +87,7 @@ int run_ctl(const CtlOptions& opt) {
   }
   const bool accepted = ack->kind() == telemetry::EVENT_KIND_COMMAND;
   std::printf("%s %s: %s\n", opt.robot.c_str(), accepted ? "accepted" : "refused",
-              text::escaped(ack->text(), telemetry::kEventTextMaxBytes * 4).c_str());
+              text::printable(ack->text(), telemetry::kEventTextMaxBytes * 4).c_str());
   return accepted ? kExitOk : kExitRuntime;
 }
 

@@ -181,7 +181,7 @@ ddmr_add_test(telemetry peer_identities_test ddmr_telemetry)
 ddmr_add_test(security keystore_test ddmr_security ddmr_telemetry)
 add_test(NAME security.dds_security
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/dds_security_test.sh $<TARGET_FILE:ddmr>
-                 ${PROJECT_SOURCE_DIR})
+                 ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ddmr-hostile-peer>)
 set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS security)
 # Interoperability with Cyclone DDS (rmw_cyclonedds' DDS): a Cyclone reader, its type generated
 # by Cyclone's idlc from ddmr's IDL, reads a secured robot. Built when Debian's cyclonedds-dev

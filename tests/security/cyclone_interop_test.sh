@@ -18,7 +18,7 @@ id=cyc-robot-3
 
 ks=$work/ks
 "$ddmr" keys create --keystore "$ks" >"$work/keys.log" 2>&1 &&
-  "$ddmr" keys enclave robot1 --role robot --keystore "$ks" >>"$work/keys.log" 2>&1 ||
+  "$ddmr" keys enclave robot1 --role robot --robot-id $id --keystore "$ks" >>"$work/keys.log" 2>&1 ||
   fail "keys: $(cat "$work/keys.log")"
 
 # subject_key CERT: the SHA-256 of CERT's subject name (DER), in hex. Its first 47 bits are the

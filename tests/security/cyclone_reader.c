@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
   dds_qos_t* rqos = dds_create_qos();
   dds_qset_reliability(rqos, DDS_RELIABILITY_BEST_EFFORT, 0);
   dds_qset_history(rqos, DDS_HISTORY_KEEP_LAST, 64);
+  /* In the robot's partition (lib/telemetry robot_partition.hpp): "ddmr_robot_<id>". */
+  char partition[300];
+  snprintf(partition, sizeof partition, "ddmr_robot_%s", robot);
+  dds_qset_partition1(rqos, partition);
   const dds_entity_t reader = topic < 0 ? topic : dds_create_reader(participant, topic, rqos, NULL);
   dds_delete_qos(rqos);
   if (reader < 0) {

@@ -8,10 +8,11 @@
 # and `ddmr monitor` with exit 2 and one line naming the file and the reason; so does a
 # profile (given, or one Fast DDS loads by itself) that points dds.sec.* at another
 # keystore, and a secured domain above 230 (the keystore's SROS2 range, with SROS2's links).
-# Usage: dds_security_test.sh DDMR SOURCE_DIR
+# Usage: dds_security_test.sh DDMR SOURCE_DIR HOSTILE_PEER
 set -uo pipefail
 ddmr=$1
 src=$2
+peer=$3
 domain=$((120 + $$ % 100))
 source "$src/tests/support/shell_test.sh"
 echo "domain $domain"
@@ -20,11 +21,15 @@ id=sekrit-robot-7
 
 ks=$work/ks
 "$ddmr" keys create --keystore "$ks" >"$work/keys.log" 2>&1 || fail "keys create: $(cat "$work/keys.log")"
-for e in robot1:robot mon1:monitor op1:operator robot2:robot; do
-  "$ddmr" keys enclave "${e%%:*}" --role "${e##*:}" --keystore "$ks" >>"$work/keys.log" 2>&1 ||
+for e in "robot1 --role robot --robot-id $id" "mon1 --role monitor" "op1 --role operator" \
+         "robot2 --role robot --robot-id other-robot" "opother --role operator --robots other-robot"; do
+  "$ddmr" keys enclave $e --keystore "$ks" >>"$work/keys.log" 2>&1 ||
     fail "keys enclave $e: $(cat "$work/keys.log")"
 done
-"$ddmr" keys enclave expired --role robot --days -1 --keystore "$ks" >>"$work/keys.log" 2>&1 ||
+"$ddmr" keys enclave norobot --role robot --keystore "$ks" >"$work/norobot.txt" 2>&1 &&
+  fail "a robot enclave without a robot id was made"
+grep -q "needs --robot-id" "$work/norobot.txt" || fail "norobot: $(cat "$work/norobot.txt")"
+"$ddmr" keys enclave expired --role robot --robot-id $id --days -1 --keystore "$ks" >>"$work/keys.log" 2>&1 ||
   fail "keys enclave expired: $(cat "$work/keys.log")"
 "$ddmr" keys create --keystore "$ks" >"$work/again.txt" 2>&1 && fail "a second keys create overwrote the CA"
 grep -q "a keystore is already there" "$work/again.txt" || fail "again: $(cat "$work/again.txt")"
@@ -103,6 +108,37 @@ grep -q "access control refused enclave 'mon1' the writer of ddmr/commands" "$wo
   >"$work/opctl.txt" 2>&1 || fail "operator pause: $(cat "$work/opctl.txt")"
 grep -q 'from "/CN=op1" accepted' "$work/opctl.txt" || fail "operator identity: $(cat "$work/opctl.txt")"
 grep -q "estop" "$work/robot.err" && fail "the robot saw the monitor's estop"
+echo "ok: the monitor's estop was refused by access control; the operator's pause was acknowledged from /CN=op1"
+
+# 3b. Per robot (docs/security.md, "Per-robot permissions"): an operator of another robot may
+# not command this one; a robot's identity may not publish as another robot, neither in that
+# robot's partition (access control refuses the writer) nor in its own (every monitor drops
+# the samples, naming the identity); a robot enclave of another id cannot run this robot.
+"$ddmr" ctl --domain $domain --robot $id --keystore "$ks" --enclave opother --timeout 10 estop \
+  >"$work/opother.txt" 2>&1 && fail "an operator of another robot sent estop"
+grep -q "access control refused enclave 'opother' the writer of ddmr/commands in partition ddmr_robot_$id" \
+  "$work/opother.txt" || fail "opother: $(cat "$work/opother.txt")"
+"$ddmr" monitor --domain $domain --keystore "$ks" --enclave mon1 --timeout 30 \
+  >"$work/forgemon.txt" 2>"$work/forgemon.err" & forgemon=$!; bg_pids+=($forgemon)
+wait_until 30 grep -q "^state robot=$id " "$work/forgemon.txt" || fail "the forge monitor sees nothing"
+"$peer" --domain $domain --keystore "$ks" --enclave robot2 --forge-as $id \
+  --partition ddmr_robot_other-robot --duration-s 3 --timeout-s 20 >"$work/forge.txt" 2>&1 ||
+  fail "forger: $(cat "$work/forge.txt")"
+"$peer" --domain $domain --keystore "$ks" --enclave robot2 --forge-as $id \
+  --partition ddmr_robot_$id --duration-s 1 --timeout-s 5 >"$work/forge2.txt" 2>&1 &&
+  fail "robot2's identity wrote in robot $id's partition: $(cat "$work/forge2.txt")"
+wait_until 20 grep -q "rejected a ddmr/[a-z_]* sample from /CN=robot2 .*its writer does not publish in robot $id's partition" \
+  "$work/forgemon.err" || fail "the monitor did not drop robot2's forgeries: $(cat "$work/forgemon.err")"
+kill -INT $forgemon; wait $forgemon
+grep -q "x=123.456\|forged motor fault" "$work/forgemon.txt" &&
+  fail "a secured monitor showed robot2's forgeries as robot $id's"
+echo "ok: $(cat "$work/forge.txt"); the secured monitor dropped them: $(grep -m1 rejected "$work/forgemon.err")"
+robot_cfg "$ks" robot2 >"$work/wrongid.yaml"
+"$ddmr" run --config "$work/wrongid.yaml" --quiet >"$work/wrongid.txt" 2>&1 &&
+  fail "robot2's enclave (robot other-robot) ran robot $id"
+grep -q "^ddmr run: .*access control refused it to enclave 'robot2'" "$work/wrongid.txt" ||
+  fail "wrong-id robot: $(cat "$work/wrongid.txt")"
+echo "ok: an operator of another robot, and robot2's identity, could not act for robot $id"
 "$ddmr" ctl --domain $domain --robot $id --keystore "$ks" --enclave op1 --timeout 20 stop \
   >"$work/opstop.txt" 2>&1 || fail "operator stop: $(cat "$work/opstop.txt")"
 wait $run; rc=$?
@@ -110,9 +146,12 @@ wait $run; rc=$?
 stop_capture
 echo "ok: the monitor's estop was refused by access control; the operator's pause and stop were acknowledged from /CN=op1"
 
-# 4. The robot id on the wire: in clear without security, nowhere with it.
+# 4. The robot id on the wire: in clear without security; with it, only inside the signed
+# permissions documents that DDS Security's handshake exchanges in clear (a robot's grant
+# names its partition, docs/security.md): never in a sample or a topic's discovery data.
 secured_rtps=$(count_in RTPS "$work/secured.pcap")
-secured_id=$(count_in "$id" "$work/secured.pcap")
+secured_grants=$(count_in "<partition>ddmr_robot_$id</partition>" "$work/secured.pcap")
+secured_id=$(($(count_in "$id" "$work/secured.pcap") - secured_grants))
 capture "$work/plain.pcap"
 "$ddmr" run --config "$work/plain.yaml" --quiet >"$work/plainrobot.log" 2>&1 & run=$!; bg_pids+=($run)
 "$ddmr" monitor --domain $domain --profile "$src/config/dds/udp.xml" --count 20 --timeout 30 \
@@ -125,7 +164,7 @@ plain_id=$(count_in "$id" "$work/plain.pcap")
   fail "too little RTPS traffic captured (secured $secured_rtps, plain $plain_rtps headers): $(ls -l "$work"/*.pcap; cat "$work/plain.pcap.log")"
 [ "$plain_id" -ge 20 ] || fail "the robot id was not in clear without security ($plain_id times)"
 [ "$secured_id" -eq 0 ] || fail "the robot id is on the wire $secured_id times with security"
-echo "ok: robot id in the capture: $plain_id times without security, $secured_id with ($secured_rtps RTPS headers)"
+echo "ok: robot id in the capture: $plain_id times without security, $secured_id with ($secured_rtps RTPS headers; $secured_grants inside the permissions of the handshakes)"
 
 # 5. Fail closed: exit 2, one line naming the file and the reason.
 expect_refusal() {  # expect_refusal NAME SENTENCE KEYSTORE ENCLAVE
@@ -164,7 +203,7 @@ expect_refusal foreign-governance "$work/broken/enclaves/governance.p7s: not sig
 # in the working directory): once Fast DDS read the first property of a name, the profile's.
 k2=$work/k2
 "$ddmr" keys create --keystore "$k2" >>"$work/keys.log" 2>&1 &&
-  "$ddmr" keys enclave robot1 --role robot --keystore "$k2" >>"$work/keys.log" 2>&1 ||
+  "$ddmr" keys enclave robot1 --role robot --robot-id $id --keystore "$k2" >>"$work/keys.log" 2>&1 ||
   fail "keystore K2: $(cat "$work/keys.log")"
 sed -e 's|<allow_unauthenticated_participants>false|<allow_unauthenticated_participants>true|' \
     -e 's|<enable_join_access_control>true|<enable_join_access_control>false|' \

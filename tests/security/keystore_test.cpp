@@ -68,8 +68,10 @@ TEST(Keystore, DomainsAreSros2s) {
 }
 
 TEST(Keystore, PermissionsDenyByDefault) {
-  const std::string p = permissions_xml("CN=m", "g", {{}, {"ddmr/events"}}, "2026-01-01T00:00:00",
-                                        "2027-01-01T00:00:00");
+  TopicGrants grants;
+  grants.subscribe.push_back({{"ddmr/events"}, {}});
+  const std::string p =
+      permissions_xml("CN=m", "g", grants, "2026-01-01T00:00:00", "2027-01-01T00:00:00");
   EXPECT_NE(p.find("<subject_name>CN=m</subject_name>"), std::string::npos);
   EXPECT_NE(p.find("<default>DENY</default>"), std::string::npos);
   EXPECT_EQ(p.find("<publish>"), std::string::npos);  // nothing granted: no publish rule
@@ -77,26 +79,75 @@ TEST(Keystore, PermissionsDenyByDefault) {
             std::string::npos);
 }
 
+// The topics of every criterion of `rules` whose partitions are exactly `partitions`.
+std::vector<std::string> topics_in(const std::vector<TopicRule>& rules,
+                                   const std::vector<std::string>& partitions) {
+  std::vector<std::string> out;
+  for (const TopicRule& r : rules) {
+    if (r.partitions == partitions) {
+      out.insert(out.end(), r.topics.begin(), r.topics.end());
+    }
+  }
+  return out;
+}
+
 TEST(TopicGrants, EachRoleAsDocumented) {
   using telemetry::kTopics;
   using telemetry::TopicFamily;
-  const TopicGrants robot = telemetry::topic_grants(Role::kRobot);
+  const TopicGrants robot = telemetry::topic_grants(Role::kRobot, {"r1", {}});
   const TopicGrants monitor = telemetry::topic_grants(Role::kMonitor);
   const TopicGrants op = telemetry::topic_grants(Role::kOperator);
   const std::string commands = "ddmr/commands";
+  const std::vector<std::string> own{"ddmr_robot_r1"};
+  const std::vector<std::string> all{"ddmr_robot_*"};
+  const std::vector<std::string> none;
   EXPECT_TRUE(monitor.publish.empty());
-  EXPECT_EQ(op.publish, std::vector<std::string>{commands});
-  EXPECT_FALSE(has(robot.publish, commands));
-  EXPECT_TRUE(has(robot.subscribe, commands));
-  EXPECT_TRUE(has(robot.subscribe, "ddmr/robot_state"));  // to see a duplicate robot id
-  EXPECT_TRUE(has(robot.subscribe, "ddmr/events"));
-  EXPECT_EQ(robot.subscribe.size(), 3u);
+  EXPECT_EQ(topics_in(op.publish, all), std::vector<std::string>{commands});
+  EXPECT_EQ(op.publish.size(), 1u);
+  EXPECT_FALSE(has(topics_in(robot.publish, own), commands));
+  EXPECT_TRUE(has(topics_in(robot.subscribe, own), commands));
+  EXPECT_TRUE(has(topics_in(robot.subscribe, own), "ddmr/robot_state"));  // a duplicate id
+  EXPECT_TRUE(has(topics_in(robot.subscribe, own), "ddmr/events"));
+  EXPECT_EQ(topics_in(robot.subscribe, own).size(), 3u);
+  EXPECT_EQ(robot.subscribe.size(), 1u);  // nothing outside its own partition
   for (const auto& t : kTopics) {
-    const bool telemetry = t.family != TopicFamily::kOperator;
-    EXPECT_EQ(has(robot.publish, t.name), telemetry) << t.name;
-    EXPECT_EQ(has(monitor.subscribe, t.name), telemetry) << t.name;
-    EXPECT_EQ(has(op.subscribe, t.name), telemetry) << t.name;
+    const bool ddmr = t.family == TopicFamily::kDdmr;
+    const bool ros2 = t.family == TopicFamily::kRos2;
+    EXPECT_EQ(has(topics_in(robot.publish, own), t.name), ddmr) << t.name;
+    EXPECT_EQ(has(topics_in(robot.publish, none), t.name), ros2) << t.name;
+    EXPECT_EQ(has(topics_in(monitor.subscribe, all), t.name), ddmr) << t.name;
+    EXPECT_EQ(has(topics_in(monitor.subscribe, none), t.name), ros2) << t.name;
+    EXPECT_EQ(has(topics_in(op.subscribe, all), t.name), ddmr) << t.name;
   }
+}
+
+TEST(TopicGrants, AnOperatorOfSomeRobotsIsGrantedTheirPartitionsOnly) {
+  const TopicGrants op = telemetry::topic_grants(Role::kOperator, {"", {"a", "b-2"}});
+  const std::vector<std::string> ab{"ddmr_robot_a", "ddmr_robot_b-2"};
+  EXPECT_EQ(topics_in(op.publish, ab), std::vector<std::string>{"ddmr/commands"});
+  EXPECT_EQ(op.publish.size(), 1u);
+  EXPECT_EQ(op.subscribe.size(), 1u);
+  EXPECT_EQ(op.subscribe[0].partitions, ab);
+}
+
+TEST(TopicGrants, ARobotNeedsAValidId) {
+  EXPECT_THROW((void)telemetry::topic_grants(Role::kRobot), std::invalid_argument);
+  EXPECT_THROW((void)telemetry::topic_grants(Role::kRobot, {"r*", {}}), std::invalid_argument);
+  EXPECT_THROW((void)telemetry::topic_grants(Role::kOperator, {"", {"a b"}}),
+               std::invalid_argument);
+}
+
+TEST(Keystore, PermissionsNameThePartitionsOfEachCriterion) {
+  const std::string p =
+      permissions_xml("CN=r", "g", telemetry::topic_grants(Role::kRobot, {"r1", {}}),
+                      "2026-01-01T00:00:00", "2027-01-01T00:00:00");
+  EXPECT_NE(p.find("<topic>ddmr/robot_state</topic>\n            <topic>ddmr/loop_stats</topic>"),
+            std::string::npos)
+      << p;
+  EXPECT_NE(p.find("<partitions>\n            <partition>ddmr_robot_r1</partition>\n"),
+            std::string::npos)
+      << p;
+  EXPECT_EQ(p.find("ddmr_robot_*"), std::string::npos) << p;  // a robot is no wildcard
 }
 
 }  // namespace

@@ -5,12 +5,18 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <thread>
 
 #include "ddmr/security/keystore_builder.hpp"
+#include "ddmr/telemetry/dds_participant.hpp"
+#include "ddmr/telemetry/dds_topic.hpp"
+#include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/telemetry/topic_grants.hpp"
+#include "ddmr/telemetry/topic_qos.hpp"
 
 namespace ddmr::telemetry {
 namespace {
@@ -102,6 +108,35 @@ TEST(PeerIdentities, UnsecuredNamesAreMarkedAndEscaped) {
   EXPECT_EQ(name, "unauthenticated: evil\\x1b]0;t\\x07\\x0d\\x0a\\\"quoted\\\"");
   // Unsecured, a declared subject means nothing.
   EXPECT_EQ(PeerIdentities::name_for(false, p, "/CN=op1", "ddmr ctl"), "unauthenticated: ddmr ctl");
+}
+
+}  // namespace
+}  // namespace ddmr::telemetry
+
+namespace ddmr::telemetry {
+namespace {
+
+// A writer's partitions, as discovery reports them, decide which robot it may speak for.
+TEST(PeerIdentities, AWriterMaySpeakOnlyForTheRobotOfItsPartition) {
+  using namespace eprosima::fastdds::dds;
+  DdsConfig config;
+  config.domain_id = 200 + static_cast<int>(::getpid() % 30);
+  PeerIdentities peers;
+  DdsParticipant listener(config, "listener", &peers);
+  DdsParticipant other(config, "writer");
+  Publisher* pub = other.get()->create_publisher(publisher_qos(robot_partition("robot-a")));
+  ASSERT_NE(pub, nullptr);
+  DataWriter* w = create_writer(*other.get(), *pub, TopicId::kRobotState);
+  Publisher* wild = other.get()->create_publisher(publisher_qos(kAllRobotsPartition));
+  DataWriter* w_wild = create_writer(*other.get(), *wild, TopicId::kEvents);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!peers.writer_may_publish(w->guid(), "robot-a") &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(peers.writer_may_publish(w->guid(), "robot-a"));
+  EXPECT_FALSE(peers.writer_may_publish(w->guid(), "robot-b"));
+  EXPECT_FALSE(peers.writer_may_publish(w_wild->guid(), "robot-a"));  // a wildcard grants none
 }
 
 }  // namespace

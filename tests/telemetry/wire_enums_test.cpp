@@ -79,13 +79,17 @@ TEST(WireEnums, AnEnumIsAUint32InCdr) {
   e.stamp_ns(0x0102030405060708ull);
   e.number(7);
   e.kind(EVENT_KIND_LINK_ERROR);
+  e.command_number(0x11223344u);
   EventPubSubType type;
   eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
   ASSERT_TRUE(type.serialize(&e, &payload));
   // encapsulation(4) | robot_id: length 2, "r\0", pad to 8 | stamp_ns @8 | number @16 |
-  // kind @20, 4 bytes little-endian | text: length 1, "\0" @24
+  // kind @20, 4 bytes little-endian | text: length 1, "\0" @24 | command_writer: 16 octets
+  // @29 | pad to 4 | command_number @48
   const std::uint8_t* body = payload.data + 4;
-  ASSERT_EQ(payload.length, 4u + 29u);
+  ASSERT_EQ(payload.length, 4u + 52u);
+  EXPECT_EQ(body[48], 0x44);
+  EXPECT_EQ(body[51], 0x11);
   EXPECT_EQ(body[16], 7);
   EXPECT_EQ(body[20], 8);
   EXPECT_EQ(body[21], 0);

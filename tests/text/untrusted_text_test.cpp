@@ -26,6 +26,13 @@ TEST(UntrustedText, QuoteAndBackslashCannotCloseAField) {
   EXPECT_EQ(escaped(R"(a" accepted from "x\)"), R"(a\" accepted from \"x\\)");
 }
 
+TEST(UntrustedText, PrintableKeepsQuotesButNothingATerminalObeys) {
+  EXPECT_EQ(printable("seq=1 from \"/CN=op1\" accepted\r\x1b[2K"),
+            "seq=1 from \"/CN=op1\" accepted\\x0d\\x1b[2K");
+  EXPECT_EQ(printable("a\\b"), "a\\\\b");  // the escape character itself stays unambiguous
+  EXPECT_EQ(printable(std::string(300, '"'), 10), "\"\"\"\"\"\"\"...");
+}
+
 TEST(UntrustedText, LongInputIsCutAtAWholeEscapeAndMarked) {
   const std::string id(4096, 'a');
   const std::string e = escaped(id, 16);

@@ -259,11 +259,17 @@ void send_raw(const Writers& w, int rounds, std::mt19937& random, Counts& c) {
   }
 }
 
-// One command of kind 42 to `robot`; the robot's answer names this writer and number.
-int expect_refusal(DomainParticipant& p, const Writers& w, const std::string& robot,
+// One command of kind 42 to `robot`, from a writer in its partition; the robot's answer
+// names this writer and number.
+int expect_refusal(DomainParticipant& p, const Writers& typed, const std::string& robot,
                    double timeout_s) {
-  Subscriber* sub = p.create_subscriber(SUBSCRIBER_QOS_DEFAULT);
-  DataReader* events = sub->create_datareader(w.events->get_topic(),
+  // In the robot's partition, as an operator of another version would send it.
+  Publisher* pub = p.create_publisher(dt::publisher_qos(dt::robot_partition(robot)));
+  Subscriber* sub = p.create_subscriber(dt::subscriber_qos(dt::robot_partition(robot)));
+  Writers w;
+  w.commands = pub->create_datawriter(typed.commands->get_topic(),
+                                      dt::writer_qos(dt::topic(dt::TopicId::kCommands).qos));
+  DataReader* events = sub->create_datareader(typed.events->get_topic(),
                                               dt::reader_qos(dt::topic(dt::TopicId::kEvents).qos));
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   for (;;) {
@@ -308,6 +314,45 @@ int expect_refusal(DomainParticipant& p, const Writers& w, const std::string& ro
   return 1;
 }
 
+// Valid states and events of robot `as`, written in `partition` (on a secured domain, with
+// the identity of --enclave): what a robot's identity would send to pass for another robot.
+int forge(DomainParticipant& p, const std::string& as, const std::string& partition,
+          double duration_s, double timeout_s) {
+  Publisher* pub = p.create_publisher(dt::publisher_qos(partition));
+  DataWriter* states = dt::create_writer(p, *pub, dt::TopicId::kRobotState);
+  DataWriter* events = dt::create_writer(p, *pub, dt::TopicId::kEvents);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(timeout_s));
+  for (DataWriter* d : {states, events}) {
+    for (;;) {
+      PublicationMatchedStatus m;
+      d->get_publication_matched_status(m);
+      if (m.current_count > 0 || Clock::now() > deadline) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  Counts c;
+  const auto end = Clock::now() + std::chrono::duration<double>(duration_s);
+  while (Clock::now() < end) {
+    dt::RobotState s;
+    stamp_and_id(s, as, dt::wall_clock_ns());
+    s.x_m(123.456);
+    s.run_state(dt::RUN_STATE_FAULT);
+    write(states, &s, c);
+    dt::Event e;
+    stamp_and_id(e, as, dt::wall_clock_ns());
+    e.kind(dt::EVENT_KIND_FAULT);
+    e.text("forged motor fault");
+    write(events, &e, c);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::printf("hostile peer: %d forged samples of robot %s sent in partition %s\n", c.sent,
+              as.c_str(), partition.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -327,8 +372,18 @@ int main(int argc, char** argv) {
   app.add_option("--answer-robot", answer_robot, "Then send it a command of kind 42");
   app.add_option("--timeout-s", timeout_s, "For the readers to match, then for the answer");
   app.add_option("--readers", readers, "Wait until each topic has this many readers matched");
+  std::string forge_as;
+  std::string partition;
+  app.add_option("--keystore", config.keystore, "DDS Security: join with this keystore...");
+  app.add_option("--enclave", config.enclave, "...and this enclave's identity");
+  app.add_option("--forge-as", forge_as, "Only send valid samples of this robot id...");
+  app.add_option("--partition", partition, "...in this partition, for --duration-s");
   CLI11_PARSE(app, argc, argv);
   try {
+    if (!forge_as.empty()) {
+      dt::DdsParticipant participant(config, "forger");
+      return forge(*participant.get(), forge_as, partition, duration_s, timeout_s);
+    }
     dt::DdsParticipant typed_participant(config, std::string("hostile ") + kEscapes);
     dt::DdsParticipant raw_participant(config, "hostile raw");
     const Writers typed = typed_writers(*typed_participant.get());

@@ -61,12 +61,25 @@ void sign(const EnclaveFiles& ks, const std::string& in, const std::string& out)
                 ks.ca_key});
 }
 
-std::string topics_block(const std::vector<std::string>& topics) {
-  std::string s = "          <topics>\n";
-  for (const auto& t : topics) {
-    s += "            <topic>" + t + "</topic>\n";
+// One <publish> or <subscribe> element per criterion.
+std::string criteria(const char* element, const std::vector<TopicRule>& rules) {
+  std::string s;
+  for (const TopicRule& r : rules) {
+    s += std::string("        <") + element + ">\n          <topics>\n";
+    for (const auto& t : r.topics) {
+      s += "            <topic>" + t + "</topic>\n";
+    }
+    s += "          </topics>\n";
+    if (!r.partitions.empty()) {
+      s += "          <partitions>\n";
+      for (const auto& p : r.partitions) {
+        s += "            <partition>" + p + "</partition>\n";
+      }
+      s += "          </partitions>\n";
+    }
+    s += std::string("        </") + element + ">\n";
   }
-  return s + "          </topics>\n";
+  return s;
 }
 
 }  // namespace
@@ -108,13 +121,8 @@ std::string governance_xml() {
 std::string permissions_xml(const std::string& subject, const std::string& grant,
                             const TopicGrants& grants, const std::string& not_before,
                             const std::string& not_after) {
-  std::string rule;
-  if (!grants.publish.empty()) {
-    rule += "        <publish>\n" + topics_block(grants.publish) + "        </publish>\n";
-  }
-  if (!grants.subscribe.empty()) {
-    rule += "        <subscribe>\n" + topics_block(grants.subscribe) + "        </subscribe>\n";
-  }
+  const std::string rule =
+      criteria("publish", grants.publish) + criteria("subscribe", grants.subscribe);
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">

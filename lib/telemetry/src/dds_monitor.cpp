@@ -37,8 +37,8 @@ struct DdsMonitor::Impl {
         filter(std::move(f)) {
     DomainParticipant* p = participant.get();
     boundary.set_own_participant(p->guid().guidPrefix);
-    subscriber = p->create_subscriber(
-        subscriber_qos(filter.empty() ? std::string(kAllRobotsPartition) : robot_partition(filter)));
+    subscriber = p->create_subscriber(subscriber_qos(
+        filter.empty() ? std::string(kAllRobotsPartition) : robot_partition(filter)));
     if (subscriber == nullptr) {
       throw DdsError("cannot create a DDS subscriber");
     }

@@ -62,7 +62,8 @@ struct DdsOperator::Impl {
         throw;
       }
       throw DdsError("access control refused enclave '" + c.enclave + "' the writer of " +
-                     topic(TopicId::kCommands).name + " (its permissions do not allow it)");
+                     topic(TopicId::kCommands).name + " in partition " + robot_partition(robot) +
+                     " (its permissions do not allow commanding robot " + robot + ")");
     }
     state = create_reader(*p, *subscriber, TopicId::kRobotState);
     events = create_reader(*p, *subscriber, TopicId::kEvents);

@@ -73,12 +73,25 @@ struct DdsTelemetry::Impl {
     if (publisher == nullptr || (c.ros2_compat && ros2_publisher == nullptr)) {
       throw DdsError("cannot create a DDS publisher");
     }
-    for (const TopicSpec& t : kTopics) {
-      if (t.family == TopicFamily::kDdmr) {
-        writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
-      } else if (t.family == TopicFamily::kRos2 && c.ros2_compat) {
-        writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *ros2_publisher, t.id);
+    try {
+      for (const TopicSpec& t : kTopics) {
+        if (t.family == TopicFamily::kDdmr) {
+          writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
+        } else if (t.family == TopicFamily::kRos2 && c.ros2_compat) {
+          writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *ros2_publisher, t.id);
+        }
       }
+    } catch (const DdsError& e) {
+      if (!c.secured()) {
+        throw;
+      }
+      // Access control: the enclave's permissions are for another robot id (or role).
+      throw DdsSecurityError(std::string(e.what()) + " in partition " +
+                             robot_partition(c.robot_id) +
+                             ": access control refused it to enclave '" + c.enclave +
+                             "' (its permissions are for another robot id or role: ddmr keys "
+                             "enclave NAME --role robot --robot-id " +
+                             c.robot_id + ")");
     }
     state_msg.robot_id(c.robot_id);
     if (commands != nullptr) {
@@ -108,8 +121,7 @@ bool DdsTelemetry::robot_id_taken(int settle_ms, int max_wait_ms) {
   using Clock = std::chrono::steady_clock;
   DomainParticipant* p = impl_->participant.get();
   // Only this id's partition: a robot with another id is none of this look's business.
-  Subscriber* sub =
-      p->create_subscriber(subscriber_qos(robot_partition(impl_->config.robot_id)));
+  Subscriber* sub = p->create_subscriber(subscriber_qos(robot_partition(impl_->config.robot_id)));
   if (sub == nullptr) {
     throw DdsError("cannot create a DDS subscriber");
   }

@@ -1,28 +1,55 @@
 #include "ddmr/telemetry/topic_grants.hpp"
 
+#include <stdexcept>
+
+#include "ddmr/scenario/robot_id.hpp"
+#include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/telemetry/topics.hpp"
 
 namespace ddmr::telemetry {
 
-security::TopicGrants topic_grants(security::Role role) {
-  security::TopicGrants g;
+security::TopicGrants topic_grants(security::Role role, const RobotScope& scope) {
+  std::vector<std::string> ddmr;
+  std::vector<std::string> ros2;
   for (const TopicSpec& t : kTopics) {
-    const bool telemetry = t.family != TopicFamily::kOperator;
-    switch (role) {
-      case security::Role::kRobot:
-        (telemetry ? g.publish : g.subscribe).emplace_back(t.name);
-        if (t.id == TopicId::kRobotState || t.id == TopicId::kEvents) {
-          g.subscribe.emplace_back(t.name);
+    if (t.family == TopicFamily::kDdmr) {
+      ddmr.emplace_back(t.name);
+    } else if (t.family == TopicFamily::kRos2) {
+      ros2.emplace_back(t.name);
+    }
+  }
+  const std::string commands = topic(TopicId::kCommands).name;
+  security::TopicGrants g;
+  switch (role) {
+    case security::Role::kRobot: {
+      if (const std::string why = scenario::robot_id_problem(scope.robot_id); !why.empty()) {
+        throw std::invalid_argument("a robot enclave needs its robot id (--robot-id): " + why);
+      }
+      const std::string own = robot_partition(scope.robot_id);
+      g.publish.push_back({ddmr, {own}});
+      g.publish.push_back({ros2, {}});
+      g.subscribe.push_back(
+          {{commands, topic(TopicId::kRobotState).name, topic(TopicId::kEvents).name}, {own}});
+      break;
+    }
+    case security::Role::kMonitor:
+      g.subscribe.push_back({ddmr, {kAllRobotsPartition}});
+      g.subscribe.push_back({ros2, {}});
+      break;
+    case security::Role::kOperator: {
+      std::vector<std::string> partitions;
+      for (const std::string& r : scope.robots) {
+        if (const std::string why = scenario::robot_id_problem(r); !why.empty()) {
+          throw std::invalid_argument("--robots: '" + r + "': " + why);
         }
-        break;
-      case security::Role::kMonitor:
-        if (telemetry) {
-          g.subscribe.emplace_back(t.name);
-        }
-        break;
-      case security::Role::kOperator:
-        (telemetry ? g.subscribe : g.publish).emplace_back(t.name);
-        break;
+        partitions.push_back(robot_partition(r));
+      }
+      if (partitions.empty()) {
+        partitions.emplace_back(kAllRobotsPartition);
+      }
+      g.publish.push_back({{commands}, partitions});
+      g.subscribe.push_back({ddmr, partitions});
+      break;
     }
   }
   return g;

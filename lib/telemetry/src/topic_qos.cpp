@@ -1,9 +1,8 @@
 #include "ddmr/telemetry/topic_qos.hpp"
 
+#include <algorithm>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-
-#include <algorithm>
 
 namespace ddmr::telemetry {
 

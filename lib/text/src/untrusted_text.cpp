@@ -8,9 +8,10 @@ namespace {
 constexpr char kHex[] = "0123456789abcdef";
 constexpr std::string_view kCut = "...";
 
-// The escape of one byte into `e` (at most 4 characters); returns its length.
-std::size_t escape_byte(unsigned char u, char* e) noexcept {
-  if (u == '\\' || u == '"') {
+// The escape of one byte into `e` (at most 4 characters); returns its length. `quotes`:
+// '"' is escaped too.
+std::size_t escape_byte(unsigned char u, char* e, bool quotes = true) noexcept {
+  if (u == '\\' || (quotes && u == '"')) {
     e[0] = '\\';
     e[1] = static_cast<char>(u);
     return 2;
@@ -29,17 +30,17 @@ std::size_t escape_byte(unsigned char u, char* e) noexcept {
 // Writes the escaped form through `put(const char*, n)`, at most `max_bytes` in all: whole
 // when it fits, else as much as fits before the cut mark.
 template <typename Put>
-void escape(std::string_view in, std::size_t max_bytes, Put&& put) noexcept {
+void escape(std::string_view in, std::size_t max_bytes, Put&& put, bool quotes = true) noexcept {
   char e[4];
   std::size_t total = 0;
   for (const char c : in) {
-    total += escape_byte(static_cast<unsigned char>(c), e);
+    total += escape_byte(static_cast<unsigned char>(c), e, quotes);
   }
   const std::size_t budget =
       total <= max_bytes ? max_bytes : (max_bytes >= kCut.size() ? max_bytes - kCut.size() : 0);
   std::size_t used = 0;
   for (const char c : in) {
-    const std::size_t n = escape_byte(static_cast<unsigned char>(c), e);
+    const std::size_t n = escape_byte(static_cast<unsigned char>(c), e, quotes);
     if (used + n > budget) {
       break;
     }
@@ -57,6 +58,14 @@ std::string escaped(std::string_view untrusted, std::size_t max_bytes) {
   std::string out;
   out.reserve(std::min(max_bytes, untrusted.size() + 8));
   escape(untrusted, max_bytes, [&](const char* p, std::size_t n) { out.append(p, n); });
+  return out;
+}
+
+std::string printable(std::string_view untrusted, std::size_t max_bytes) {
+  std::string out;
+  out.reserve(std::min(max_bytes, untrusted.size() + 8));
+  escape(
+      untrusted, max_bytes, [&](const char* p, std::size_t n) { out.append(p, n); }, false);
   return out;
 }
 

@@ -11,10 +11,18 @@
 
 namespace ddmr::security {
 
-/// The topics one enclave may publish and subscribe to (its permissions.xml).
+/// Topics, in DDS partitions: one <publish> or <subscribe> criterion of a permissions
+/// document. No partitions: the default partition only (DDS Security 1.1, 9.4.1.3).
+struct TopicRule {
+  std::vector<std::string> topics;
+  std::vector<std::string> partitions;
+};
+
+/// What one enclave may publish and subscribe to (its permissions.xml), criterion by
+/// criterion.
 struct TopicGrants {
-  std::vector<std::string> publish;
-  std::vector<std::string> subscribe;
+  std::vector<TopicRule> publish;
+  std::vector<TopicRule> subscribe;
 };
 
 /// The CA, and the governance: join access control on, unauthenticated participants

@@ -17,9 +17,15 @@ namespace ddmr::text {
 /// The default cap on an escaped field: a line stays readable, a 4 KiB id stays a line.
 inline constexpr std::size_t kEscapedMaxBytes = 256;
 
-/// `untrusted` escaped, at most `max_bytes` long (the "..." mark included).
+/// `untrusted` escaped, at most `max_bytes` long (the "..." mark included): for a field
+/// between quotes (`text="..."`), which no byte of it can close.
 [[nodiscard]] std::string escaped(std::string_view untrusted,
                                   std::size_t max_bytes = kEscapedMaxBytes);
+
+/// The same rule but '"' kept as it is: for free text on a line of its own, where a quote
+/// delimits nothing (`ddmr ctl`'s answer line). Still nothing a terminal would obey.
+[[nodiscard]] std::string printable(std::string_view untrusted,
+                                    std::size_t max_bytes = kEscapedMaxBytes);
 
 /// The same into `out` (NUL-terminated, at most size - 1 characters). Returns `out`.
 const char* escape_into(std::string_view untrusted, char* out, std::size_t size) noexcept;
