@@ -253,6 +253,8 @@ set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)
 get_property(unit_targets GLOBAL PROPERTY DDMR_UNIT_TESTS)
 get_property(core_targets GLOBAL PROPERTY DDMR_CORE_TESTS)
 add_custom_target(unit_tests)
-add_dependencies(unit_tests frame_decoder_corpus_replay ${unit_targets})
+add_dependencies(unit_tests frame_decoder_corpus_replay dds_robot_state_corpus_replay
+                 dds_loop_stats_corpus_replay dds_event_corpus_replay dds_command_corpus_replay
+                 ${unit_targets})
 add_custom_target(core_tests)
 add_dependencies(core_tests frame_decoder_corpus_replay ${core_targets})

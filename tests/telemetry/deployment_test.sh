@@ -81,4 +81,30 @@ kill -INT $run; wait $run
 wait_until 30 grep -q "state=stopped" "$work/dup_mon.txt" || fail "the monitor never saw state=stopped"
 kill -INT $mon; wait $mon
 echo "ok: a second robot 'dup' refused: $(cat "$work/dup2.err"); with warn it ran; the stopped run's last state: stopped"
+
+# 4. Two robots with one id started at the same moment: each sees the other's claim, the
+#    lower GUID keeps the id, the other refuses (exit 2), and both say so naming the other.
+cfg twin 1 "" >"$work/twin.yaml"
+"$ddmr" run --config "$work/twin.yaml" --quiet >"$work/twin1.log" 2>"$work/twin1.err" & t1=$!
+"$ddmr" run --config "$work/twin.yaml" --quiet >"$work/twin2.log" 2>"$work/twin2.err" & t2=$!
+bg_pids+=($t1 $t2)
+# The loser ends within its look; then the winner is stopped.
+wait_until 60 grep -q "refuses" "$work/twin1.err" "$work/twin2.err" 2>/dev/null ||
+  fail "neither twin said who keeps the id: $(cat "$work/twin1.err" "$work/twin2.err")"
+loser=0
+for i in 1 2; do
+  if grep -q "whose GUID is lower: it keeps the id and this robot refuses" "$work/twin$i.err"; then
+    loser=$i
+  fi
+done
+[ $loser -ne 0 ] || fail "no twin refused: $(cat "$work/twin1.err" "$work/twin2.err")"
+winner=$((3 - loser))
+wait_until 30 grep -q "whose GUID is higher: this robot keeps the id and that one refuses" \
+  "$work/twin$winner.err" || fail "the twin that kept the id did not say so: $(cat "$work/twin$winner.err")"
+wait $( [ $loser -eq 1 ] && echo $t1 || echo $t2 ); rc=$?
+[ $rc -eq 2 ] || fail "the twin that lost exited $rc, expected 2"
+kill -INT $( [ $winner -eq 1 ] && echo $t1 || echo $t2 ) 2>/dev/null
+wait $( [ $winner -eq 1 ] && echo $t1 || echo $t2 ); rc=$?
+[ $rc -eq 130 ] || [ $rc -eq 0 ] || fail "the twin that kept the id exited $rc"
+echo "ok: two robots 'twin' at the same moment: twin $winner kept the id, twin $loser refused (exit 2), both told"
 echo "1 passed, 0 failed"
