@@ -59,6 +59,8 @@ wait $run; rc=$?
 grep -q "^result  *completed$" "$work/victim.log" || fail "the robot did not complete"
 grep -q "ddmr run: DDS: rejected a ddmr/commands sample from unauthenticated: hostile " \
   "$work/victim.err" || fail "the robot did not report the rejected commands: $(cat "$work/victim.err")"
+grep -q "; [1-9][0-9]* received samples rejected$" "$work/victim.log" ||
+  fail "the robot's summary counts no rejected sample: $(grep 'queue drops' "$work/victim.log")"
 reports=$(grep -c "rejected a .* sample from" "$work/victim.err")
 [ "$reports" -le 2 ] || fail "$reports rejection reports from two senders: not once per sender"
 no_control_bytes "$work/victim.err" || fail "the robot printed control bytes on stderr"
@@ -71,7 +73,7 @@ print(f"ok: the robot completed under the flood, e_max {s['e_max_m'] * 1e3:.2f} 
 PY
 wait $second; rc=$?
 [ $rc -eq 0 ] || fail "a robot starting under the flood exited $rc: $(tail -5 "$work/second.err")"
-echo "ok: a second robot started and completed under the flood"
+echo "ok: a second robot started and completed under the flood; $(grep 'queue drops' "$work/victim.log")"
 
 kill -0 $monitor 2>/dev/null || fail "the monitor died: $(tail -5 "$work/monitor.err")"
 kill -0 $web 2>/dev/null || fail "the web monitor died: $(tail -5 "$work/web.err")"

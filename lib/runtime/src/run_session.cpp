@@ -144,6 +144,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
     lr.command_drops = command_queue.drops();
     lr.telemetry_drops = telemetry_queue.drops();
     lr.dds_drops = options.sink != nullptr ? options.sink->dropped() : 0;
+    lr.dds_rejected = options.sink != nullptr ? options.sink->rejected() : 0;
     lr.periods_without_frame = cycle.periods_without_frame();
     lr.link_faults = cycle.link_faults();
     lr.ramped_periods = cycle.ramped_periods();
@@ -349,45 +350,46 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
                  static_cast<unsigned long long>(r.triggered_cycles),
                  static_cast<unsigned long long>(r.cycles - r.triggered_cycles));
   }
-  std::fprintf(out,
-               "control loop          %llu cycles, %llu overruns (%llu from the cycle's own work)\n"
-               "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
-               "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
-               "frame age at use      p50 %.0f us, p99 %.0f us, max %.1f us\n"
-               "report to command     p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us "
-               "(a report decoded -> its command written)\n"
-               "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu\n"
-               "periods without frame %llu\n"
-               "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
-               "%llu, oversize %llu, sequence gaps %llu, reconnects %llu, board restarts %llu, "
-               "dropped reports %llu, hello requests %llu, foreign frames %llu, malformed %llu\n"
-               "late frames           %llu periods with the command ramped down; %llu commands "
-               "expired on the board\n",
-               static_cast<unsigned long long>(r.cycles),
-               static_cast<unsigned long long>(r.overruns),
-               static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
-               r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
-               r.frame_age_p50_us, r.frame_age_p99_us, r.frame_age_max_us,
-               r.report_to_command_p50_us, r.report_to_command_p99_us, r.report_to_command_p999_us,
-               r.report_to_command_max_us, static_cast<unsigned long long>(r.sensor_drops),
-               static_cast<unsigned long long>(r.command_drops),
-               static_cast<unsigned long long>(r.telemetry_drops),
-               static_cast<unsigned long long>(r.dds_drops),
-               static_cast<unsigned long long>(r.periods_without_frame),
-               static_cast<unsigned long long>(r.link_faults),
-               static_cast<unsigned long long>(r.link.frames_ok),
-               static_cast<unsigned long long>(r.link.crc_errors),
-               static_cast<unsigned long long>(r.link.cobs_errors),
-               static_cast<unsigned long long>(r.link.oversize_frames),
-               static_cast<unsigned long long>(r.link.sequence_gaps),
-               static_cast<unsigned long long>(r.link.reconnects),
-               static_cast<unsigned long long>(r.link.board_restarts),
-               static_cast<unsigned long long>(r.link.dropped_reports),
-               static_cast<unsigned long long>(r.link.hello_requests),
-               static_cast<unsigned long long>(r.link.foreign_frames),
-               static_cast<unsigned long long>(r.link.malformed),
-               static_cast<unsigned long long>(r.ramped_periods),
-               static_cast<unsigned long long>(r.link.commands_expired));
+  std::fprintf(
+      out,
+      "control loop          %llu cycles, %llu overruns (%llu from the cycle's own work)\n"
+      "wake-up latency       p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us\n"
+      "execution time        p50 %.0f us, p99 %.0f us, max %.1f us\n"
+      "frame age at use      p50 %.0f us, p99 %.0f us, max %.1f us\n"
+      "report to command     p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us "
+      "(a report decoded -> its command written)\n"
+      "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu; "
+      "%llu received samples rejected\n"
+      "periods without frame %llu\n"
+      "link                  %llu losses; frames ok %llu, crc errors %llu, cobs errors "
+      "%llu, oversize %llu, sequence gaps %llu, reconnects %llu, board restarts %llu, "
+      "dropped reports %llu, hello requests %llu, foreign frames %llu, malformed %llu\n"
+      "late frames           %llu periods with the command ramped down; %llu commands "
+      "expired on the board\n",
+      static_cast<unsigned long long>(r.cycles), static_cast<unsigned long long>(r.overruns),
+      static_cast<unsigned long long>(r.exec_overruns), r.wake_p50_us, r.wake_p99_us,
+      r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
+      r.frame_age_p50_us, r.frame_age_p99_us, r.frame_age_max_us, r.report_to_command_p50_us,
+      r.report_to_command_p99_us, r.report_to_command_p999_us, r.report_to_command_max_us,
+      static_cast<unsigned long long>(r.sensor_drops),
+      static_cast<unsigned long long>(r.command_drops),
+      static_cast<unsigned long long>(r.telemetry_drops),
+      static_cast<unsigned long long>(r.dds_drops), static_cast<unsigned long long>(r.dds_rejected),
+      static_cast<unsigned long long>(r.periods_without_frame),
+      static_cast<unsigned long long>(r.link_faults),
+      static_cast<unsigned long long>(r.link.frames_ok),
+      static_cast<unsigned long long>(r.link.crc_errors),
+      static_cast<unsigned long long>(r.link.cobs_errors),
+      static_cast<unsigned long long>(r.link.oversize_frames),
+      static_cast<unsigned long long>(r.link.sequence_gaps),
+      static_cast<unsigned long long>(r.link.reconnects),
+      static_cast<unsigned long long>(r.link.board_restarts),
+      static_cast<unsigned long long>(r.link.dropped_reports),
+      static_cast<unsigned long long>(r.link.hello_requests),
+      static_cast<unsigned long long>(r.link.foreign_frames),
+      static_cast<unsigned long long>(r.link.malformed),
+      static_cast<unsigned long long>(r.ramped_periods),
+      static_cast<unsigned long long>(r.link.commands_expired));
 }
 
 }  // namespace ddmr::runtime

@@ -25,6 +25,8 @@ struct LoopReport {
   double report_to_command_p50_us = 0, report_to_command_p99_us = 0, report_to_command_p999_us = 0,
          report_to_command_max_us = 0;
   std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0, dds_drops = 0;
+  /// Samples received from DDS and refused at the boundary (docs/security.md).
+  std::uint64_t dds_rejected = 0;
   std::uint64_t periods_without_frame = 0;
   std::uint64_t link_faults = 0;  ///< link losses (the wheels were commanded to zero)
   hal::LinkCounters link;

@@ -47,6 +47,8 @@ class TelemetrySink {
   }
   /// Samples the sink could not send (a slow transport), for the loop statistics.
   [[nodiscard]] virtual std::uint64_t dropped() const noexcept = 0;
+  /// Samples the sink received and refused (a malformed or forged command), for the summary.
+  [[nodiscard]] virtual std::uint64_t rejected() const noexcept { return 0; }
 };
 
 }  // namespace ddmr::runtime

@@ -52,7 +52,7 @@ class DdsTelemetry final : public runtime::TelemetrySink {
   void on_command_outcome(const runtime::CommandOutcome& outcome, runtime::EventKind kind,
                           const std::string& text) override;
   /// Samples received and refused at the boundary (receive_boundary.hpp).
-  [[nodiscard]] std::uint64_t rejected() const noexcept;
+  [[nodiscard]] std::uint64_t rejected() const noexcept override;
   [[nodiscard]] std::uint64_t dropped() const noexcept override {
     return dropped_.load(std::memory_order_relaxed);
   }
