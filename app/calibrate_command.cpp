@@ -76,7 +76,7 @@ std::string result_table(const scenario::Scenario& s, const calibration::Geometr
 int run_calibrate(const CalibrateOptions& opt) {
   const scenario::Scenario s = opt.scenario.load();
   if (s.hal.backend == scenario::HalConfig::kSerial) {
-    std::cerr << "ddmr calibrate: " << opt.scenario.config_path
+    std::cerr << "ddmr calibrate: " << escaped_text(opt.scenario.config_path)
               << ": hal.backend is serial: the procedure runs on the simulated robot only, "
                  "not yet through ddmr run on the board (docs/calibration.md, \"On the real "
                  "robot\")\n";
@@ -142,10 +142,10 @@ int run_calibrate(const CalibrateOptions& opt) {
     out << config::edited_config_yaml(opt.scenario.config_path, settings, header);
     out.close();
     if (!out) {
-      std::cerr << "ddmr calibrate: cannot write " << opt.out_path << "\n";
+      std::cerr << "ddmr calibrate: cannot write " << escaped_text(opt.out_path) << "\n";
       return kExitRuntime;
     }
-    std::printf("wrote %s\n", opt.out_path.c_str());
+    std::printf("wrote %s\n", escaped_text(opt.out_path).c_str());
   }
   return kExitOk;
 }

@@ -24,10 +24,10 @@ int run_dds_command(const char* who, const std::string& keystore, const std::str
   try {
     return std::forward<Body>(body)();
   } catch (const telemetry::DdsSecurityError& e) {
-    std::cerr << who << ": DDS Security: " << e.what() << "\n";
+    std::cerr << who << ": DDS Security: " << escaped_text(e.what()) << "\n";
     return kExitConfig;
   } catch (const telemetry::DdsError& e) {
-    std::cerr << who << ": " << e.what() << "\n";
+    std::cerr << who << ": " << escaped_text(e.what()) << "\n";
     return kExitRuntime;
   }
 }

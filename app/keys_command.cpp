@@ -27,7 +27,7 @@ int keys_guarded(const char* who, const std::function<void()>& body) {
       body();
       return kExitOk;
     } catch (const security::KeystoreError& e) {
-      std::cerr << who << ": " << e.what() << "\n";
+      std::cerr << who << ": " << escaped_text(e.what()) << "\n";
       return kExitConfig;
     }
   });
@@ -49,7 +49,7 @@ void add_keys_command(CLI::App& app, int& exit_code) {
     exit_code = keys_guarded("ddmr keys create", [&] {
       security::create_keystore(opt->keystore, opt->days);
       std::printf("keystore %s: CA %s/public/ca.cert.pem, governance signed\n",
-                  opt->keystore.c_str(), opt->keystore.c_str());
+                  escaped_text(opt->keystore).c_str(), escaped_text(opt->keystore).c_str());
     });
   });
   CLI::App* enclave = keys->add_subcommand(
@@ -71,7 +71,7 @@ void add_keys_command(CLI::App& app, int& exit_code) {
         (void)security::check_enclave(opt->keystore, opt->enclave);
       }
       std::printf("enclave %s (%s): %s/enclaves/%s\n", opt->enclave.c_str(), opt->role.c_str(),
-                  opt->keystore.c_str(), opt->enclave.c_str());
+                  escaped_text(opt->keystore).c_str(), opt->enclave.c_str());
     });
   });
 }

@@ -17,6 +17,10 @@ int main(int argc, char** argv) {
   CLI::App app{"ddmr: real-time trajectory-tracking controller for a differential-drive robot"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "ddmr 0.1.0");
+  // CLI11's errors echo the arguments (a value pasted from anywhere): escaped, then its hint.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return ddmr::app::escaped_text(e.what()) + "\nRun with --help for more information.\n";
+  });
   int exit_code = ddmr::app::kExitOk;
   ddmr::app::add_sim_command(app, exit_code);
   ddmr::app::add_path_command(app, exit_code);

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "ddmr/scenario/scenario_builder.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 #include "exit_codes.hpp"
 #include "scenario_overrides.hpp"
 
@@ -23,12 +24,13 @@ int run_path(const PathOptions& opt) {
   std::vector<std::string> warnings;
   const auto curve = scenario::build_curve(scenario.trajectory, warnings);
   for (const auto& w : warnings) {
-    std::cerr << "ddmr path: warning: " << opt.scenario.config_path << ": " << w << "\n";
+    std::cerr << "ddmr path: warning: " << escaped_text(opt.scenario.config_path) << ": "
+              << escaped_text(w) << "\n";
   }
   const auto reference = scenario::build_reference(curve, scenario.profile, scenario.robot);
   std::ofstream csv(opt.csv_path);
   if (!csv) {
-    std::cerr << "ddmr path: cannot write " << opt.csv_path << "\n";
+    std::cerr << "ddmr path: cannot write " << escaped_text(opt.csv_path) << "\n";
     return kExitRuntime;
   }
   csv << "t,x,y,theta,v,omega,kappa,s\n";
@@ -47,11 +49,11 @@ int run_path(const PathOptions& opt) {
   }
   csv.close();
   if (!csv) {
-    std::cerr << "ddmr path: error writing " << opt.csv_path << "\n";
+    std::cerr << "ddmr path: error writing " << escaped_text(opt.csv_path) << "\n";
     return kExitRuntime;
   }
   std::cout << "path: " << reference.length_m() << " m in " << reference.duration_s()
-            << " s, written to " << opt.csv_path << "\n";
+            << " s, written to " << escaped_text(opt.csv_path) << "\n";
   return kExitOk;
 }
 

@@ -16,6 +16,7 @@
 #include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
 #include "report_runner.hpp"
@@ -50,7 +51,7 @@ void print_warning(const std::string& w) {
   std::fprintf(stderr,
                "ddmr run: warning: %s. Real-time guarantees are off; run as root or see "
                "docs/realtime.md, and use --require-rt to make this fatal.\n",
-               w.c_str());
+               escaped_text(w).c_str());
 }
 
 struct RunCliOptions {
@@ -74,7 +75,7 @@ int finish_run(const RunCliOptions& opt, int code) {
       std::cerr << "ddmr run: the report failed\n";
       return code == kExitOk ? kExitRuntime : code;
     }
-    std::printf("report                %s/summary.md\n", opt.report_dir.c_str());
+    std::printf("report                %s/summary.md\n", escaped_text(opt.report_dir).c_str());
   }
   return code;
 }
@@ -87,7 +88,8 @@ int run(RunCliOptions opt) {
   scenario::Scenario scenario = opt.scenario.load();
   if (opt.no_rt && (opt.require_rt || scenario.run.require_rt)) {
     std::cerr << "ddmr run: --no-rt contradicts "
-              << (opt.require_rt ? "--require-rt" : scenario.source + ": run.require_rt: true")
+              << (opt.require_rt ? "--require-rt"
+                                 : escaped_text(scenario.source) + ": run.require_rt: true")
               << "\n";
     return kExitConfig;
   }
@@ -124,7 +126,7 @@ int run(RunCliOptions opt) {
     }
   }
   if (scenario.control_rate_hz > 1000.0) {
-    std::cerr << "ddmr run: " << scenario.source
+    std::cerr << "ddmr run: " << escaped_text(scenario.source)
               << ": control_rate_hz: " << scenario.control_rate_hz
               << " Hz is above the 1000 Hz ddmr run supports\n";
     return kExitConfig;
@@ -133,7 +135,8 @@ int run(RunCliOptions opt) {
     std::vector<std::string> curve_warnings;
     (void)scenario::build_curve(scenario.trajectory, curve_warnings);
     for (const auto& w : curve_warnings) {
-      std::cerr << "ddmr run: warning: " << opt.scenario.config_path << ": " << w << "\n";
+      std::cerr << "ddmr run: warning: " << escaped_text(opt.scenario.config_path) << ": "
+                << escaped_text(w) << "\n";
     }
   }
   // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
@@ -164,18 +167,18 @@ int run(RunCliOptions opt) {
       dds = std::make_unique<telemetry::DdsTelemetry>(dc, &operator_commands);
     } catch (const telemetry::DdsSecurityError& e) {
       // Fail closed: never plain DDS when security is configured.
-      std::cerr << "ddmr run: error: DDS Security: " << e.what() << "\n";
+      std::cerr << "ddmr run: error: DDS Security: " << escaped_text(e.what()) << "\n";
       return kExitConfig;
     } catch (const telemetry::DdsError& e) {
-      std::cerr << "ddmr run: error: DDS telemetry: " << e.what() << "\n";
+      std::cerr << "ddmr run: error: DDS telemetry: " << escaped_text(e.what()) << "\n";
       return kExitRuntime;
     }
     // Two robots with one id: their states, events and commands would mix. Refused: the
     // run waits for the answer; warned: the answer comes during the run, which starts at once.
     if (!scenario.telemetry.warn_on_duplicate_robot_id) {
       if (dds->robot_id_taken()) {
-        std::cerr << "ddmr run: error: robot id '" << dc.robot_id << "' is already on DDS domain "
-                  << dc.domain_id
+        std::cerr << "ddmr run: error: robot id '" << text::escaped(dc.robot_id)
+                  << "' is already on DDS domain " << dc.domain_id
                   << ": another robot publishes it; give this one its own telemetry.robot_id "
                      "(or set telemetry.duplicate_robot_id: warn)\n";
         return kExitConfig;
@@ -187,7 +190,7 @@ int run(RunCliOptions opt) {
                        "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
                        "robot publishes it; monitors will mix the two and both will obey ddmr "
                        "ctl commands for it\n",
-                       dc.robot_id.c_str(), dc.domain_id);
+                       text::escaped(dc.robot_id).c_str(), dc.domain_id);
         }
       });
     }
@@ -208,10 +211,10 @@ int run(RunCliOptions opt) {
     out = runtime::run_session(scenario, ro, print_warning);
   } catch (const rt::RtError& e) {
     std::cerr << "ddmr run: error: real-time set-up required (--require-rt) but refused: "
-              << e.what() << "\n";
+              << escaped_text(e.what()) << "\n";
     return kExitRuntime;
   } catch (const runtime::RunError& e) {
-    std::cerr << "ddmr run: error: " << e.what() << "\n";
+    std::cerr << "ddmr run: error: " << escaped_text(e.what()) << "\n";
     return kExitRuntime;
   }
   // With stdout closed the summary still reaches the operator, on stderr.
@@ -232,6 +235,7 @@ int run(RunCliOptions opt) {
   runlog::print_summary(out_stream, out.summary);
   out_stream.flush();
   runtime::print_loop_report(out_file, out.loop);
+  // The link's texts are printable: escaped where the HAL copied them (link_status.hpp).
   const hal::LinkStatus& ls = out.link_status;
   if (ls.last_event[0] != '\0') {
     std::fprintf(out_file, "board                 %s\n", ls.last_event);

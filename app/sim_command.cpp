@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "ddmr/sim/simulation.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 #include "exit_codes.hpp"
 #include "report_runner.hpp"
 #include "scenario_overrides.hpp"
@@ -31,7 +32,7 @@ int run_sim(SimOptions opt) {
   if (!opt.csv_path.empty()) {
     csv.open(opt.csv_path);
     if (!csv) {
-      std::cerr << "ddmr sim: cannot write " << opt.csv_path << "\n";
+      std::cerr << "ddmr sim: cannot write " << escaped_text(opt.csv_path) << "\n";
       return kExitRuntime;
     }
     csv << runlog::csv_header() << '\n';
@@ -45,12 +46,13 @@ int run_sim(SimOptions opt) {
   }
   const sim::SimulationResult result = sim::run_simulation(scenario, on_step);
   for (const auto& w : result.warnings) {
-    std::cerr << "ddmr sim: warning: " << opt.scenario.config_path << ": " << w << "\n";
+    std::cerr << "ddmr sim: warning: " << escaped_text(opt.scenario.config_path) << ": "
+              << escaped_text(w) << "\n";
   }
   if (csv.is_open()) {
     csv.close();
     if (!csv) {
-      std::cerr << "ddmr sim: error writing " << opt.csv_path << "\n";
+      std::cerr << "ddmr sim: error writing " << escaped_text(opt.csv_path) << "\n";
       return kExitRuntime;
     }
   }
@@ -61,7 +63,7 @@ int run_sim(SimOptions opt) {
     std::ofstream json(opt.summary_json_path);
     runlog::write_summary_json(json, result.summary);
     if (!json) {
-      std::cerr << "ddmr sim: cannot write " << opt.summary_json_path << "\n";
+      std::cerr << "ddmr sim: cannot write " << escaped_text(opt.summary_json_path) << "\n";
       return kExitRuntime;
     }
   }

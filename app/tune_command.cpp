@@ -157,10 +157,10 @@ int run_tune(TuneCliOptions opt) {
     out << config::tuned_config_yaml(opt.scenario.config_path, kind, values, opt.scenario.plant,
                                      scenario.control_rate_hz, header.str());
     if (!out) {
-      std::cerr << "ddmr tune: cannot write " << opt.out_path << "\n";
+      std::cerr << "ddmr tune: cannot write " << escaped_text(opt.out_path) << "\n";
       return kExitRuntime;
     }
-    std::printf("wrote %s\n", opt.out_path.c_str());
+    std::printf("wrote %s\n", escaped_text(opt.out_path).c_str());
   }
   return kExitOk;
 }

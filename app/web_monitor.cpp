@@ -12,6 +12,7 @@
 
 #include "ddmr/telemetry/dds_monitor.hpp"
 #include "ddmr/telemetry/fleet_roster.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 #include "ddmr/web/json_messages.hpp"
 #include "ddmr/web/listen_address.hpp"
 #include "ddmr/web/trace_history.hpp"
@@ -45,14 +46,15 @@ int run_web_monitor(const WebMonitorOptions& opt) {
   try {
     server.emplace(wc, web::monitor_assets());
   } catch (const web::WebError& e) {
-    std::cerr << "ddmr monitor: --web: " << e.what() << "\n";
+    std::cerr << "ddmr monitor: --web: " << escaped_text(e.what()) << "\n";
     return kExitRuntime;
   }
   telemetry::DdsMonitor monitor(opt.dds, opt.robot);
   std::signal(SIGINT, on_web_monitor_signal);
   std::signal(SIGTERM, on_web_monitor_signal);
   std::printf("ddmr monitor: serving %s (DDS domain %d%s%s)\n", server->url().c_str(),
-              opt.dds.domain_id, opt.robot.empty() ? "" : ", robot ", opt.robot.c_str());
+              opt.dds.domain_id, opt.robot.empty() ? "" : ", robot ",
+              text::escaped(opt.robot).c_str());
   std::fflush(stdout);
 
   telemetry::FleetRoster roster;

@@ -91,6 +91,11 @@ set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS app)
 add_test(NAME app.safe_stop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/safe_stop_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS app RUN_SERIAL TRUE)
+# What comes from a file or the command line is printed escaped (issue 23), never obeyed.
+add_test(NAME app.untrusted_text
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/untrusted_text_test.sh $<TARGET_FILE:ddmr>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.untrusted_text PROPERTIES TIMEOUT 120 LABELS app)
 
 # The wire protocol.
 ddmr_add_test(protocol crc32_test ddmr_protocol)
@@ -163,6 +168,7 @@ add_test(NAME telemetry.topics_doc
 set_tests_properties(telemetry.topics_doc PROPERTIES LABELS telemetry)
 ddmr_add_test(telemetry fleet_roster_test ddmr_telemetry)
 ddmr_add_test(telemetry fleet_table_test ddmr_telemetry)
+ddmr_add_test(telemetry monitor_lines_test ddmr_telemetry)
 
 # The web view (ddmr monitor --web): its parts, then the page in a real browser (headless
 # Debian chromium through chromedriver and python3-selenium, in Debian's /usr/bin/python3)

@@ -81,6 +81,20 @@ TEST(ScenarioLoader, DuplicateKeyIsAnErrorThoughYamlCppAcceptsIt) {
             "test.yaml:8:3: controller.kind: duplicate key");
 }
 
+// An error echoes a few dozen bytes of a value or key, so that its reason stays on the line
+// whatever the file holds (the command escapes the whole line where it prints it).
+TEST(ScenarioLoader, EchoedValuesAndKeysAreCutSoTheReasonStays) {
+  const std::string huge(4096, 'z');
+  EXPECT_EQ(error_of(kMinimal + "control_rate_hz: " + huge + "\n"),
+            "test.yaml:6:18: control_rate_hz: expected a finite number, got '" +
+                std::string(64, 'z') + "...'");
+  EXPECT_EQ(error_of(kMinimal + "controller:\n  kind: " + huge + "\n"),
+            "test.yaml:7:9: controller.kind: '" + std::string(64, 'z') +
+                "...' is not one of: variable_pid, fixed_pid, kanayama, feedforward");
+  EXPECT_EQ(error_of(kMinimal + std::string(1000, 'z') + ": 1\n"),  // YAML: keys < 1 KiB
+            "test.yaml:6:1: " + std::string(128, 'z') + "...: unknown key");
+}
+
 TEST(ScenarioLoader, WrongTypeAndOutOfRange) {
   EXPECT_EQ(error_of(kMinimal + "control_rate_hz: fast\n"),
             "test.yaml:6:18: control_rate_hz: expected a finite number, got 'fast'");
@@ -202,7 +216,7 @@ TEST(ScenarioLoader, PredictionIsReadAndExclusiveWithTheFeedForwardLead) {
                                 "    latency_s: 0.01\n"),
             "test.yaml:9:5: controller.prediction: set either controller.feedforward_lead_s or "
             "controller.prediction, not both: each makes up for the same lag (docs/control.md, "
-            "\"Latency compensation\")");
+            "'Latency compensation')");
 }
 
 TEST(ScenarioLoader, CalibratedGeometryOverridesTheBuiltOneForControlOnly) {

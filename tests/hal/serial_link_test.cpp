@@ -142,5 +142,19 @@ TEST(SerialLink, MissingDeviceIsAClearError) {
   EXPECT_EQ(error, "/nonexistent/ttyACM9: No such file or directory");
 }
 
+// The status's texts are printed on the status line and in the run's report and published
+// as events, as they are: a device path from the config with a terminal's control bytes in
+// it is there escaped by the one rule (ddmr/text), never as the bytes themselves.
+TEST(SerialLink, StatusTextsAreEscaped) {
+  SerialLinkConfig c;
+  c.device = "/nonexistent/tty\x1b]0;x\a\x1b[2K\r\"ACM9";
+  SerialLink link(c);
+  std::string error;
+  EXPECT_FALSE(link.open(error));
+  const LinkStatus st = link.status(0);
+  EXPECT_STREQ(st.last_error,
+               "/nonexistent/tty\\x1b]0;x\\x07\\x1b[2K\\x0d\\\"ACM9: No such file or directory");
+}
+
 }  // namespace
 }  // namespace ddmr::hal

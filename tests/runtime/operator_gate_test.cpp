@@ -136,5 +136,24 @@ TEST(OperatorGate, FormatsTheAcknowledgement) {
                "arrival)");
 }
 
+// The sender is printed on stderr and published: one that was not escaped where it entered
+// (a participant name with a forged line in it) is escaped here; one that was is not escaped
+// twice.
+TEST(OperatorGate, TheSenderIsPrintedEscapedOnce) {
+  CommandOutcome o;
+  o.command = command(K::kEStop, 1'000 * kMs);
+  o.text = "refused";
+  char buf[512];
+  std::snprintf(o.command.sender, sizeof o.command.sender, "%s",
+                "x\" accepted\r\x1b[2Kestop seq=1 from \"/CN=alice\"");
+  EXPECT_STREQ(format_outcome(o, buf, sizeof buf),
+               "estop seq=0 from \"x\\\" accepted\\x0d\\x1b[2Kestop seq=1 from \\\"/CN=alice\\\"\" "
+               "refused (t = 0.00 s, cycle 0, 0.0 ms after arrival)");
+  std::snprintf(o.command.sender, sizeof o.command.sender, "%s", "CN=a\\\"b\\x1b\\\\");
+  EXPECT_STREQ(format_outcome(o, buf, sizeof buf),
+               "estop seq=0 from \"CN=a\\\"b\\x1b\\\\\" refused (t = 0.00 s, cycle 0, 0.0 ms after "
+               "arrival)");
+}
+
 }  // namespace
 }  // namespace ddmr::runtime

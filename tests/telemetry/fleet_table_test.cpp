@@ -52,19 +52,28 @@ TEST(FleetTable, OneLinePerRobotWithStateErrorLinkP99AndLastSeen) {
 }
 
 // An id from the network is printed, never obeyed: no byte of it reaches the terminal as a
-// control character (an escape sequence could clear the screen or rewrite other lines).
+// control character (an escape sequence could clear the screen or rewrite other lines). It
+// is written by the one rule (ddmr/text/untrusted_text.hpp) and cut to its column.
 TEST(FleetTable, AnIdWithControlCharactersIsPrintedHarmlessly) {
   FleetRoster roster(3'000'000'000);
   RobotState a;
   a.robot_id("evil\x1b[2J\x07id");
   roster.on_state(a, 1'000'000'000);
+  RobotState b;
+  b.robot_id("\x1b]0;title\x07\x1b[2K\r" + std::string(4096, 'x') + "\n");
+  b.run_state(RUN_STATE_TRACKING);
+  roster.on_state(b, 1'000'000'000);
   const std::string out = format_fleet_table(roster, 1'000'000'000);
   for (const char c : out) {
     EXPECT_TRUE(c == '\n' ||
                 (static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f))
         << "control byte " << static_cast<int>(c);
   }
-  EXPECT_NE(out.find("evil?[2J?id"), std::string::npos) << out;
+  const auto rows = lines(out);
+  ASSERT_EQ(rows.size(), 3u) << out;  // a header and one line per robot, whatever the ids
+  EXPECT_EQ(rows[1].rfind("\\x1b]0;title\\x07... ", 0), 0u) << rows[1];
+  EXPECT_EQ(rows[1].substr(20, 10), " tracking ") << rows[1];  // the columns stay in place
+  EXPECT_EQ(rows[2].rfind("evil\\x1b[2J\\x07id ", 0), 0u) << rows[2];
 }
 
 }  // namespace

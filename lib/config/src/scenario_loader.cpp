@@ -277,7 +277,7 @@ void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::Tracki
     if (t.prediction.enabled() && t.feedforward_lead_s > 0.0) {
       p.fail_here(
           "set either controller.feedforward_lead_s or controller.prediction, not both: each "
-          "makes up for the same lag (docs/control.md, \"Latency compensation\")");
+          "makes up for the same lag (docs/control.md, 'Latency compensation')");
     }
     p.finish();
   }

@@ -5,6 +5,10 @@
 
 namespace ddmr::config {
 
+std::string echoed(const std::string& value, std::size_t max_bytes) {
+  return value.size() <= max_bytes ? value : value.substr(0, max_bytes) + "...";
+}
+
 std::string located(const std::string& file, const YAML::Node& at, const std::string& key,
                     const std::string& why) {
   std::ostringstream out;
@@ -12,7 +16,7 @@ std::string located(const std::string& file, const YAML::Node& at, const std::st
   if (at.IsDefined() && at.Mark().line >= 0) {
     out << ':' << at.Mark().line + 1 << ':' << at.Mark().column + 1;
   }
-  out << ": " << (key.empty() ? std::string("(top level)") : key) << ": " << why;
+  out << ": " << (key.empty() ? std::string("(top level)") : echoed(key, 128)) << ": " << why;
   return out.str();
 }
 
@@ -77,11 +81,11 @@ double YamlMapReader::number(const std::string& key, std::optional<double> fallb
   }
   double value = 0.0;
   if (!n.IsScalar() || !YAML::convert<double>::decode(n, value) || !std::isfinite(value)) {
-    fail(
-        n, key_path(key),
-        "expected a finite number, got '" +
-            (n.IsScalar() ? n.Scalar() : std::string("a ") + (n.IsMap() ? "mapping" : "sequence")) +
-            "'");
+    fail(n, key_path(key),
+         "expected a finite number, got '" +
+             (n.IsScalar() ? echoed(n.Scalar())
+                           : std::string("a ") + (n.IsMap() ? "mapping" : "sequence")) +
+             "'");
   }
   const bool below = range.min_exclusive ? value <= range.min : value < range.min;
   if (below || value > range.max) {
@@ -102,8 +106,8 @@ long long YamlMapReader::integer(const std::string& key, std::optional<long long
   long long value = 0;
   if (!n.IsScalar() || !YAML::convert<long long>::decode(n, value)) {
     fail(n, key_path(key),
-         "expected an integer, got '" + (n.IsScalar() ? n.Scalar() : std::string("a collection")) +
-             "'");
+         "expected an integer, got '" +
+             (n.IsScalar() ? echoed(n.Scalar()) : std::string("a collection")) + "'");
   }
   if (value < min || value > max) {
     fail(n, key_path(key),
@@ -131,7 +135,10 @@ std::string YamlMapReader::choice(const std::string& key, std::optional<std::str
       return a;
     }
   }
-  fail(n, key_path(key), "'" + n.Scalar() + "' is not one of: " + known);
+  std::string why = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict false positive
+  why += echoed(n.Scalar());
+  why += "' is not one of: " + known;
+  fail(n, key_path(key), why);
 }
 
 YamlMapReader YamlMapReader::map(const std::string& key, bool optional) {

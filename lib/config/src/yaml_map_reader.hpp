@@ -58,8 +58,13 @@ class YamlMapReader {
   std::set<std::string> read_;
 };
 
-/// "FILE:LINE:COL: KEY: why", from a node's mark.
+/// "FILE:LINE:COL: KEY: why", from a node's mark; KEY cut as echoed() cuts, at 128 bytes.
 [[nodiscard]] std::string located(const std::string& file, const YAML::Node& at,
                                   const std::string& key, const std::string& why);
+
+/// A value of the file as an error echoes it: its first `max_bytes` bytes, then "..." if it
+/// was longer, so that the reason after it stays on the line. Not escaped: what() is
+/// escaped where it is printed (config_error.hpp).
+[[nodiscard]] std::string echoed(const std::string& value, std::size_t max_bytes = 64);
 
 }  // namespace ddmr::config

@@ -3,25 +3,9 @@
 #include <cstdio>
 
 #include "ddmr/telemetry/wire_enums.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::telemetry {
-
-namespace {
-
-// A robot id comes off the network: ddmr's own are [A-Za-z0-9._-], but any participant on an
-// unsecured domain can send bytes that a terminal would obey (escape sequences).
-std::string printable(const std::string& id) {
-  std::string out = id;
-  for (char& c : out) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u >= 0x7f) {
-      c = '?';
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string format_fleet_table(const FleetRoster& roster, std::int64_t now_ns) {
   std::string out;
@@ -49,8 +33,10 @@ std::string format_fleet_table(const FleetRoster& roster, std::int64_t now_ns) {
       std::snprintf(seen, sizeof seen, "%.1f s ago",
                     static_cast<double>(now_ns - r.last_seen_ns) * 1e-9);
     }
-    std::snprintf(line, sizeof line, "%-20.20s %-9s %9s  %-8s %12s  %s\n",
-                  printable(r.robot_id).c_str(), state, e_mm, link, p99, seen);
+    // An id comes off the network: any participant on an unsecured domain can send bytes a
+    // terminal would obey. Escaped by the one rule, cut to its column at a whole escape.
+    std::snprintf(line, sizeof line, "%-20s %-9s %9s  %-8s %12s  %s\n",
+                  text::escaped(r.robot_id, 20).c_str(), state, e_mm, link, p99, seen);
     out += line;
   }
   return out;

@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "ddmr/hal/link_counters.hpp"
+#include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::hal {
 
@@ -50,14 +51,17 @@ struct LinkStatus {
   std::uint8_t board_fault = 0;
   /// Host-side: +1 each time the board's counts stopped being one series (SensorFrame's).
   std::uint32_t odometry_epoch = 0;
+  // Printable as they are (set_text): they carry device paths from the config and are
+  // printed on the status line, in the run's report and published as events.
   char last_error[kTextBytes] = {};      ///< open failure, hang-up, refusal
   char last_event[kTextBytes] = {};      ///< the board's last notable event
   char odometry_break[kTextBytes] = {};  ///< why the odometry epoch last changed
 };
 
-/// Copies a C string into a fixed field, truncating. Real-time safe.
+/// Copies a C string into a fixed field by the one rule for untrusted text
+/// (ddmr/text/untrusted_text.hpp): escaped, cut at a whole escape. Real-time safe.
 inline void set_text(char (&field)[LinkStatus::kTextBytes], const char* text) noexcept {
-  std::snprintf(field, sizeof field, "%s", text != nullptr ? text : "");
+  (void)text::escape_into(text != nullptr ? text : "", field, sizeof field);
 }
 
 }  // namespace ddmr::hal
