@@ -94,7 +94,7 @@ set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS app RUN_SERIAL 
 # What comes from a file or the command line is printed escaped (issue 23), never obeyed.
 add_test(NAME app.untrusted_text
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/untrusted_text_test.sh $<TARGET_FILE:ddmr>
-                 ${PROJECT_SOURCE_DIR})
+                 $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.untrusted_text PROPERTIES TIMEOUT 120 LABELS app)
 
 # The wire protocol.

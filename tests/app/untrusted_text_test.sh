@@ -4,13 +4,14 @@
 # control bytes (a forged title, line erase and carriage return) reach stdout and stderr
 # escaped by the one rule (lib/text: "\x1b"), and an error stays one line. No byte below
 # 0x20 but '\t' and '\n', and no DEL, is printed.
-# Usage: untrusted_text_test.sh DDMR SOURCE_DIR
+# The same of the network: `ddmr monitor --count` prints a robot whose id holds them.
+# Usage: untrusted_text_test.sh DDMR PROBE SOURCE_DIR
 set -uo pipefail
 ddmr=$1
-src=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+probe=$2
+src=$3
+source "$src/tests/support/shell_test.sh"
+domain=$((222 + $$ % 9))  # the other DDS tests pick 10..221
 
 evil=$'\e]0;pwned\a\e[2K\r'                  # as bytes, in file names and arguments
 evil_yaml='\e]0;pwned\a\e[2K\r'              # as a YAML double-quoted string's escapes
@@ -85,7 +86,22 @@ one_line serial_device
 
 # 7. The monitor: the robot it waited for in vain, named escaped.
 check monitor_robot 1 "for robot ${shown}r1 within 1 s" \
-  -- "$ddmr" monitor --domain 219 --robot "${evil}r1" --count 1 --timeout 1
+  -- "$ddmr" monitor --domain $domain --robot "${evil}r1" --count 1 --timeout 1
 one_line monitor_robot
+
+# 8. A robot on the network whose id forges a terminal title, erases the line and quotes:
+#    each sample one line, its id one token (a space is \x20), its event text one field, and
+#    the CSV's id one field. 100 samples (2 s) let the events' history arrive too.
+"$probe" --domain $domain --robot "${evil}bot \"x\"" --events 2 --duration-s 60 \
+  >"$work/probe.txt" 2>&1 & bg_pids+=($!)  # .txt: its raw id is not shown on a failure
+id_shown="${shown}bot\\x20\\\"x\\\""
+check monitor_samples 0 "event robot=$id_shown number=1 kind=start text=\"probe event 1\"" \
+  "state robot=$id_shown cycle=" \
+  -- "$ddmr" monitor --domain $domain --count 100 --timeout 30 --csv "$work/mon.csv"
+[ "$(grep -c '^state robot=' "$work/monitor_samples.out")" -eq 100 ] ||
+  fail "monitor_samples: not one line per sample: $(head -3 "$work/monitor_samples.out")"
+[ "$(tail -n +2 "$work/mon.csv" | cut -d, -f1 | sort -u)" = "${shown}bot \\x22x\\x22" ] ||
+  fail "monitor_samples: the CSV's robot_id: $(sed -n 2p "$work/mon.csv" | cut -c1-80)"
+awk -F, 'NF != 25 { exit 1 }' "$work/mon.csv" || fail "monitor_samples: a CSV row is not 25 columns"
 
 echo "PASS"

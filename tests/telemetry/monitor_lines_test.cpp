@@ -86,7 +86,7 @@ TEST(MonitorLines, EventAndStatsTextsAreQuotedFields) {
   Event e;
   e.robot_id("robot-01");
   e.number(3);
-  e.kind(EVENT_KIND_BOARD_EVENT);
+  e.kind(EVENT_KIND_BOARD);
   e.text("board restarted (watchdog reset) at rest");
   EXPECT_EQ(format_event_line(e),
             "event robot=robot-01 number=3 kind=board text=\"board restarted (watchdog reset) "

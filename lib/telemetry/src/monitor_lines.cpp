@@ -1,5 +1,6 @@
 #include "ddmr/telemetry/monitor_lines.hpp"
 
+#include <algorithm>
 #include <cstdarg>
 #include <cstdio>
 #include <numbers>
