@@ -25,8 +25,12 @@ inline constexpr std::size_t kErrorTextMaxBytes = 1024;
 /// rule for untrusted text (ddmr/text/untrusted_text.hpp). Exception texts carry what came
 /// from outside (a config's values and keys, file and device paths, names from the network),
 /// so they are escaped where they are printed: shown, never obeyed, and the error stays one
-/// line. (A robot id is text::escaped as it is, at its own cap.)
+/// line. A text already in the rule's form (escaped where it entered, as the DDS boundary's
+/// names are) is printed as it is, not escaped twice. (A robot id is text::escaped.)
 [[nodiscard]] inline std::string escaped_text(std::string_view what) {
+  if (what.size() <= kErrorTextMaxBytes && text::is_escaped(what)) {
+    return std::string(what);
+  }
   return text::escaped(what, kErrorTextMaxBytes);
 }
 

@@ -4,7 +4,7 @@
 # control bytes (a forged title, line erase and carriage return) reach stdout and stderr
 # escaped by the one rule (lib/text: "\x1b"), and an error stays one line. No byte below
 # 0x20 but '\t' and '\n', and no DEL, is printed.
-# The same of the network: `ddmr monitor --count` prints a robot whose id holds them.
+# The same of the network: `ddmr monitor --count` prints a robot's event texts holding them.
 # Usage: untrusted_text_test.sh DDMR PROBE SOURCE_DIR
 set -uo pipefail
 ddmr=$1
@@ -75,8 +75,11 @@ check path_ok 0 "written to $work/${shown}p.csv" \
   -- "$ddmr" path --config "$work/${evil}ok.yaml" --csv "$work/${evil}p.csv"
 [ -s "$work/${evil}p.csv" ] || fail "path_ok: no CSV written"
 
-# 5. A command-line value CLI11 refuses and echoes.
-check bad_plant 2 "${shown}marble" -- "$ddmr" sim --config "$cfg" --plant "${evil}marble"
+# 5. Command-line values CLI11 refuses and echoes; one its validator escaped already is
+#    shown once, not escaped twice.
+check bad_plant 2 "--plant: ${shown}marble not in" -- "$ddmr" sim --config "$cfg" --plant "${evil}marble"
+check bad_robot_id 2 "--robot-id: '${shown}r1': character 0x1b at 0" \
+  -- "$ddmr" run --config "$cfg" --no-dds --robot-id "${evil}r1"
 
 # 6. A serial device that cannot be opened: the HAL's error, with the config's path in it.
 { cat "$cfg"; printf 'hal:\n  backend: serial\n  serial:\n    device: "/nonexistent/%s"\n' "${evil_yaml}tty"; } >"$work/serial.yaml"
@@ -89,19 +92,14 @@ check monitor_robot 1 "for robot ${shown}r1 within 1 s" \
   -- "$ddmr" monitor --domain $domain --robot "${evil}r1" --count 1 --timeout 1
 one_line monitor_robot
 
-# 8. A robot on the network whose id forges a terminal title, erases the line and quotes:
-#    each sample one line, its id one token (a space is \x20), its event text one field, and
-#    the CSV's id one field. 100 samples (2 s) let the events' history arrive too.
-"$probe" --domain $domain --robot "${evil}bot \"x\"" --events 2 --duration-s 60 \
-  >"$work/probe.txt" 2>&1 & bg_pids+=($!)  # .txt: its raw id is not shown on a failure
-id_shown="${shown}bot\\x20\\\"x\\\""
-check monitor_samples 0 "event robot=$id_shown number=1 kind=start text=\"probe event 1\"" \
-  "state robot=$id_shown cycle=" \
-  -- "$ddmr" monitor --domain $domain --count 100 --timeout 30 --csv "$work/mon.csv"
-[ "$(grep -c '^state robot=' "$work/monitor_samples.out")" -eq 100 ] ||
-  fail "monitor_samples: not one line per sample: $(head -3 "$work/monitor_samples.out")"
-[ "$(tail -n +2 "$work/mon.csv" | cut -d, -f1 | sort -u)" = "${shown}bot \\x22x\\x22" ] ||
-  fail "monitor_samples: the CSV's robot_id: $(sed -n 2p "$work/mon.csv" | cut -c1-80)"
-awk -F, 'NF != 25 { exit 1 }' "$work/mon.csv" || fail "monitor_samples: a CSV row is not 25 columns"
+# 8. A robot on the network whose event texts forge a terminal title, erase the line, return
+#    and quote (the receive boundary takes any text within its length bound): each sample is
+#    one line and each event's text one field. 100 samples (2 s) let the events arrive too.
+"$probe" --domain $domain --robot evil-text --events 2 --event-text "${evil}\" from \"x" \
+  --duration-s 60 >"$work/probe.txt" 2>&1 & bg_pids+=($!)  # .txt: not shown on a failure
+check monitor_events 0 "event robot=evil-text number=2 kind=link lost text=\"${shown}\\\" from \\\"x 2\"" \
+  -- "$ddmr" monitor --domain $domain --count 100 --timeout 30
+[ "$(grep -c '^state robot=evil-text cycle=' "$work/monitor_events.out")" -eq 100 ] ||
+  fail "monitor_events: not one line per sample: $(head -3 "$work/monitor_events.out")"
 
 echo "PASS"

@@ -45,5 +45,19 @@ TEST(UntrustedText, BufferFormMatchesAndTerminates) {
   EXPECT_STREQ(escape_into("abc", one, sizeof one), "");
 }
 
+// What escaped() writes is recognised, so that text escaped where it entered is printed once;
+// a bare quote, a lone or unknown escape, or a control byte is not.
+TEST(UntrustedText, EscapedOutputIsRecognisedAndNothingElse) {
+  for (const std::string& raw : {std::string("\x1b]0;x\a\x1b[2K\r\"a\" \\"),
+                                 std::string(300, '\x01'), std::string("plain"), std::string()}) {
+    EXPECT_TRUE(is_escaped(escaped(raw))) << escaped(raw);
+  }
+  EXPECT_TRUE(is_escaped(R"(CN=a\"b\x1b\\)"));
+  for (const char* not_escaped :
+       {"a\"b", R"(a\\")", "a\\", R"(\x1)", R"(\x1B)", R"(\n)", "a\rb", "\x7f"}) {
+    EXPECT_FALSE(is_escaped(not_escaped)) << not_escaped;
+  }
+}
+
 }  // namespace
 }  // namespace ddmr::text

@@ -8,37 +8,6 @@
 #include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::runtime {
-namespace {
-
-bool lower_hex(char c) noexcept {
-  return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
-}
-
-// Whether `s` is already in the rule's output (ddmr/text/untrusted_text.hpp): printable ASCII,
-// '\' only in "\\", "\"" or "\xHH", '"' only so escaped. The sender is escaped where it
-// enters (the DDS command reader); a sender that is not is escaped here, so that the line is
-// safe either way and never escaped twice.
-bool escaped_already(std::string_view s) noexcept {
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const auto u = static_cast<unsigned char>(s[i]);
-    if (u < 0x20 || u >= 0x7f || u == '"') {
-      return false;
-    }
-    if (u != '\\') {
-      continue;
-    }
-    if (i + 1 < s.size() && (s[i + 1] == '\\' || s[i + 1] == '"')) {
-      ++i;
-    } else if (i + 3 < s.size() && s[i + 1] == 'x' && lower_hex(s[i + 2]) && lower_hex(s[i + 3])) {
-      i += 3;
-    } else {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 const char* to_string(OperatorCommandKind k) noexcept {
   switch (k) {
@@ -84,10 +53,12 @@ const char* format_outcome(const CommandOutcome& o, char* out, std::size_t size)
   // took it was applied in that very period.
   const double after_ms =
       static_cast<double>(std::max<std::int64_t>(0, o.applied_ns - o.command.arrival_ns)) * 1e-6;
+  // The sender is escaped where it enters (the DDS command reader); one that is not is
+  // escaped here, so that the line is safe either way and never escaped twice.
   const std::string_view raw(o.command.sender, strnlen(o.command.sender, sizeof o.command.sender));
   char escaped[OperatorCommand::kSenderBytes];
   const std::string_view sender =
-      escaped_already(raw) ? raw : text::escape_into(raw, escaped, sizeof escaped);
+      text::is_escaped(raw) ? raw : text::escape_into(raw, escaped, sizeof escaped);
   std::snprintf(out, size,
                 "%s seq=%u from \"%.*s\" %s (t = %.2f s, cycle %llu, %.1f ms after arrival)",
                 to_string(o.command.kind), o.command.sequence, static_cast<int>(sender.size()),

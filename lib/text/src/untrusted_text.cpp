@@ -84,4 +84,25 @@ bool is_plain(std::string_view s) noexcept {
   return true;
 }
 
+bool is_escaped(std::string_view s) noexcept {
+  const auto hex = [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const auto u = static_cast<unsigned char>(s[i]);
+    if (u < 0x20 || u >= 0x7f || u == '"') {
+      return false;
+    }
+    if (u != '\\') {
+      continue;
+    }
+    if (i + 1 < s.size() && (s[i + 1] == '\\' || s[i + 1] == '"')) {
+      ++i;
+    } else if (i + 3 < s.size() && s[i + 1] == 'x' && hex(s[i + 2]) && hex(s[i + 3])) {
+      i += 3;
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace ddmr::text

@@ -27,4 +27,10 @@ const char* escape_into(std::string_view untrusted, char* out, std::size_t size)
 /// Whether `s` is already printable as it is (escaped(s) == s): no byte needs escaping.
 [[nodiscard]] bool is_plain(std::string_view s) noexcept;
 
+/// Whether `s` is in escaped()'s output: printable ASCII in which '\' only starts "\\",
+/// "\"" or "\xHH" (lower-case hex) and '"' only ends "\"". Printed as it is, it is as
+/// safe as escaped() output (a quoted field stays one field): text escaped where it entered
+/// is shown once, not escaped twice.
+[[nodiscard]] bool is_escaped(std::string_view s) noexcept;
+
 }  // namespace ddmr::text
