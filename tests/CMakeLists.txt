@@ -79,10 +79,15 @@ ddmr_add_test(rt latency_histogram_test ddmr_rt)
 ddmr_add_test(rt periodic_loop_test ddmr_rt)
 ddmr_add_test(rt wake_signal_test ddmr_rt)
 ddmr_add_test(rt rt_thread_test ddmr_rt)
+ddmr_add_test(rt last_word_test ddmr_rt)
 ddmr_add_test(runtime control_cycle_test ddmr_runtime)
 ddmr_add_test(runtime io_worker_test ddmr_runtime)
 ddmr_add_test(runtime operator_gate_test ddmr_runtime)
 ddmr_add_test(runtime control_cycle_operator_test ddmr_runtime)
+ddmr_add_test(runtime thread_failure_test ddmr_runtime)
+# run_session end to end on the simulated board: a thread that throws never aborts the run.
+ddmr_add_test(runtime run_session_test ddmr_runtime ddmr_config)
+target_compile_definitions(run_session_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_LIBS})
 target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -109,6 +114,17 @@ target_link_libraries(frame_decoder_corpus_replay PRIVATE ddmr_protocol)
 add_test(NAME fuzz.frame_decoder_corpus
          COMMAND frame_decoder_corpus_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/frame_decoder)
 set_tests_properties(fuzz.frame_decoder_corpus PROPERTIES LABELS protocol)
+# The DDS sample targets' corpora (scripts/fuzz): one replay per received type.
+foreach(type RobotState LoopStats Event Command)
+  string(REGEX REPLACE "([a-z])([A-Z])" "\\1_\\2" snake ${type})
+  string(TOLOWER "dds_${snake}" target)
+  add_executable(${target}_corpus_replay fuzz/dds_sample_fuzz.cpp fuzz/corpus_replay_main.cpp)
+  target_compile_definitions(${target}_corpus_replay PRIVATE DDMR_FUZZ_SAMPLE=${type})
+  target_link_libraries(${target}_corpus_replay PRIVATE ddmr_telemetry)
+  add_test(NAME fuzz.${target}_corpus
+           COMMAND ${target}_corpus_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+  set_tests_properties(fuzz.${target}_corpus PROPERTIES LABELS telemetry)
+endforeach()
 
 # The firmware's portable parts, on the host.
 add_library(ddmr_firmware_portable STATIC ${PROJECT_SOURCE_DIR}/firmware/src/wt61_parser.cpp)
@@ -126,6 +142,11 @@ add_test(NAME hal.serial_link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
+# A fatal signal mid-trajectory: the handler's zero command reaches the emulated board.
+add_test(NAME hal.last_word
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/last_word_test.sh $<TARGET_FILE:ddmr>
+                 $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
+set_tests_properties(hal.last_word PROPERTIES TIMEOUT 120 LABELS hal)
 add_test(NAME hal.fault_matrix
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/fault_matrix_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
@@ -167,6 +188,23 @@ add_test(NAME security.dds_security
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/dds_security_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS security)
+# Interoperability with Cyclone DDS (rmw_cyclonedds' DDS): a Cyclone reader, its type generated
+# by Cyclone's idlc from ddmr's IDL, reads a secured robot. Built when Debian's cyclonedds-dev
+# and cyclonedds-tools are there (scripts/install-deps installs them); the build works without.
+find_package(CycloneDDS QUIET)
+find_program(DDMR_CYCLONE_IDLC idlc)
+if(CycloneDDS_FOUND AND DDMR_CYCLONE_IDLC AND NOT CMAKE_CROSSCOMPILING)
+  enable_language(C)
+  idlc_generate(TARGET ddmr_cyclone_types FILES ${PROJECT_SOURCE_DIR}/lib/telemetry/idl/ddmr_telemetry.idl)
+  add_executable(cyclone_reader security/cyclone_reader.c)
+  target_link_libraries(cyclone_reader PRIVATE ddmr_cyclone_types CycloneDDS::ddsc ddmr_warnings)
+  add_test(NAME security.cyclone_interop
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/cyclone_interop_test.sh $<TARGET_FILE:ddmr>
+                   $<TARGET_FILE:cyclone_reader> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(security.cyclone_interop PROPERTIES TIMEOUT 240 LABELS security)
+else()
+  message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: no security.cyclone_interop")
+endif()
 ddmr_add_test(telemetry topics_test ddmr_telemetry)
 ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
 # docs/telemetry.md's topics table is the one lib/telemetry's table prints.
