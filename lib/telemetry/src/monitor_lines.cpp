@@ -48,6 +48,9 @@ std::string escaped_field(std::string_view untrusted, std::size_t max_bytes,
   std::size_t total = 0;
   for (const char c : untrusted) {
     total += piece(c, e).size();
+    if (total > max_bytes) {
+      break;  // it is cut: how much longer does not matter (4 KiB costs what 256 bytes do)
+    }
   }
   const bool cut = total > max_bytes;
   const std::size_t budget =
