@@ -31,7 +31,7 @@ int keys_guarded(const char* who, const std::function<void()>& body) {
       body();
       return kExitOk;
     } catch (const security::KeystoreError& e) {
-      std::cerr << who << ": " << e.what() << "\n";
+      std::cerr << who << ": " << escaped_text(e.what()) << "\n";
       return kExitConfig;
     }
   });
@@ -55,7 +55,8 @@ void add_keys_command(CLI::App& app, int& exit_code) {
     exit_code = keys_guarded("ddmr keys create", [&] {
       security::create_keystore(opt->keystore, opt->days);
       std::printf("keystore %s: CA %s/public/ca.cert.pem, governance signed (domains 0..%d)\n",
-                  opt->keystore.c_str(), opt->keystore.c_str(), security::kMaxSecuredDomain);
+                  escaped_text(opt->keystore).c_str(), escaped_text(opt->keystore).c_str(),
+                  security::kMaxSecuredDomain);
     });
   });
   CLI::App* enclave = keys->add_subcommand(
@@ -109,7 +110,7 @@ void add_keys_command(CLI::App& app, int& exit_code) {
         }
       }
       std::printf("enclave %s (%s%s): %s/enclaves/%s\n", opt->enclave.c_str(), opt->role.c_str(),
-                  scope.c_str(), opt->keystore.c_str(), opt->enclave.c_str());
+                  scope.c_str(), escaped_text(opt->keystore).c_str(), opt->enclave.c_str());
     });
   });
 }

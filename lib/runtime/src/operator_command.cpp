@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <string_view>
+
+#include "ddmr/text/untrusted_text.hpp"
 
 namespace ddmr::runtime {
 
@@ -49,10 +53,16 @@ const char* format_outcome(const CommandOutcome& o, char* out, std::size_t size)
   // took it was applied in that very period.
   const double after_ms =
       static_cast<double>(std::max<std::int64_t>(0, o.applied_ns - o.command.arrival_ns)) * 1e-6;
+  // The sender is escaped where it enters (the DDS command reader); one that is not is
+  // escaped here, so that the line is safe either way and never escaped twice.
+  const std::string_view raw(o.command.sender, strnlen(o.command.sender, sizeof o.command.sender));
+  char escaped[OperatorCommand::kSenderBytes];
+  const std::string_view sender =
+      text::is_escaped(raw) ? raw : text::escape_into(raw, escaped, sizeof escaped);
   std::snprintf(out, size,
-                "%s seq=%u from \"%s\" %s (t = %.2f s, cycle %llu, %.1f ms after arrival)",
-                to_string(o.command.kind), o.command.sequence, o.command.sender, o.text, o.t_s,
-                static_cast<unsigned long long>(o.cycle), after_ms);
+                "%s seq=%u from \"%.*s\" %s (t = %.2f s, cycle %llu, %.1f ms after arrival)",
+                to_string(o.command.kind), o.command.sequence, static_cast<int>(sender.size()),
+                sender.data(), o.text, o.t_s, static_cast<unsigned long long>(o.cycle), after_ms);
   return out;
 }
 
