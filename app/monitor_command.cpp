@@ -54,11 +54,21 @@ telemetry::DdsConfig dds_config(const MonitorOptions& opt) {
 }
 
 int run_monitor(const MonitorOptions& opt) {
+  // Before the participant: a signal while it is created is not lost.
+  std::signal(SIGINT, on_monitor_signal);
+  std::signal(SIGTERM, on_monitor_signal);
   telemetry::DdsMonitor monitor(dds_config(opt), opt.robot, [](const std::string& line) {
     std::fprintf(stderr, "ddmr monitor: %s\n", line.c_str());  // escaped by the boundary
   });
-  std::signal(SIGINT, on_monitor_signal);
-  std::signal(SIGTERM, on_monitor_signal);
+  // The count of what the boundary refused, said once at the end (each sender's first
+  // rejection was reported as it came).
+  const auto finish = [&monitor](int rc) {
+    if (const std::uint64_t n = monitor.rejected(); n > 0) {
+      std::fprintf(stderr, "ddmr monitor: %llu received samples rejected (docs/security.md)\n",
+                   static_cast<unsigned long long>(n));
+    }
+    return rc;
+  };
   std::ofstream csv;
   if (!opt.csv_path.empty()) {
     csv.open(opt.csv_path);
@@ -115,7 +125,7 @@ int run_monitor(const MonitorOptions& opt) {
       }
       if (opt.count > 0 && samples >= static_cast<std::uint64_t>(opt.count)) {
         std::fflush(stdout);
-        return kExitOk;
+        return finish(kExitOk);
       }
     }
     const auto now = std::chrono::steady_clock::now();
@@ -123,7 +133,7 @@ int run_monitor(const MonitorOptions& opt) {
       std::cerr << "ddmr monitor: nothing arrived on DDS domain " << opt.domain
                 << (opt.robot.empty() ? "" : " for robot " + text::escaped(opt.robot)) << " within "
                 << opt.timeout_s << " s (" << monitor.matched_writers() << " writers matched)\n";
-      return kExitRuntime;
+      return finish(kExitRuntime);
     }
     if (live && now - last_draw > std::chrono::milliseconds(250)) {
       (void)roster.expire(ns_of(now));
@@ -137,7 +147,7 @@ int run_monitor(const MonitorOptions& opt) {
       last_draw = now;
     }
   }
-  return anything ? kExitOk : kExitRuntime;
+  return finish(anything ? kExitOk : kExitRuntime);
 }
 
 }  // namespace

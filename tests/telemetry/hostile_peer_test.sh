@@ -93,5 +93,7 @@ grep -qi 'nan\|inf' "$work/monitor.log" && fail "a non-finite number reached the
 # Valid samples for the victim from a writer outside its partition: not believed.
 grep -q 'x=123.456\|forged motor fault' "$work/monitor.log" &&
   fail "a sample for robot victim from outside its partition reached the monitor"
-echo "ok: the monitors stayed up, printed only the two robots and no control byte"
+grep -q "^ddmr monitor: [1-9][0-9]* received samples rejected" "$work/monitor.err" ||
+  fail "the monitor did not count its rejections: $(tail -2 "$work/monitor.err")"
+echo "ok: the monitors stayed up, printed only the two robots and no control byte; $(grep 'received samples rejected' "$work/monitor.err")"
 echo "ok: $(grep -m1 'rejected a' "$work/monitor.err")"
