@@ -4,8 +4,8 @@
 
 namespace ddmr::app {
 
-/// `ddmr keys create` and `ddmr keys enclave NAME --role robot|monitor|operator`: the DDS
-/// Security keystore (docs/security.md).
+/// `ddmr keys create` and `ddmr keys enclave NAME --role robot --robot-id ID|monitor|operator
+/// [--robots A,B]`: the DDS Security keystore (docs/security.md).
 void add_keys_command(CLI::App& app, int& exit_code);
 
 }  // namespace ddmr::app

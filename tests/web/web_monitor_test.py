@@ -227,11 +227,12 @@ try:
 
     # 4. Under DDS Security: the monitor's identity reads a secured robot; no identity, nothing.
     keystore = os.path.join(work, "keys")
-    for argv in (["create"], ["enclave", "robot1", "--role", "robot"], ["enclave", "mon1", "--role", "monitor"]):
+    secured_id = f"web-secured-{os.getpid()}"
+    for argv in (["create"], ["enclave", "robot1", "--role", "robot", "--robot-id", secured_id],
+                 ["enclave", "mon1", "--role", "monitor"]):
         keys = subprocess.run([args.ddmr, "keys", *argv, "--keystore", keystore], capture_output=True, text=True)
         if keys.returncode != 0:
             fail(f"ddmr keys {' '.join(argv)}: {keys.stderr}")
-    secured_id = f"web-secured-{os.getpid()}"
     start("secured", [args.ddmr, "run", "--quiet", "--config",
                       config(secured_id, f"  security:\n    keystore: {keystore}\n    enclave: robot1\n")])
     secured_url = web_monitor("secured-monitor", "--keystore", keystore, "--enclave", "mon1")
