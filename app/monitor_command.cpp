@@ -157,7 +157,7 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "monitor", "Subscribe to a robot's DDS telemetry from any machine on the network");
   cmd->add_option("--domain", opt->domain, "DDS domain id")->check(CLI::Range(0, 232));
-  cmd->add_option("--robot", opt->robot, "Show only this robot id");
+  cmd->add_option("--robot", opt->robot, "Show only this robot id")->check(robot_id());
   cmd->add_option("--count", opt->count, "Print N state samples (one line each) and exit")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--csv", opt->csv_path, "Also write the state samples to a CSV file");

@@ -87,10 +87,9 @@ check serial_device 1 "/nonexistent/${shown}tty: No such file or directory" \
   -- "$ddmr" run --config "$work/serial.yaml" --no-dds --no-rt --quiet
 one_line serial_device
 
-# 7. The monitor: the robot it waited for in vain, named escaped.
-check monitor_robot 1 "for robot ${shown}r1 within 1 s" \
+# 7. The monitor: a robot id that breaks the id rule is refused, named escaped.
+check monitor_robot 2 "--robot: '${shown}r1': character 0x1b at 0" \
   -- "$ddmr" monitor --domain $domain --robot "${evil}r1" --count 1 --timeout 1
-one_line monitor_robot
 
 # 8. A robot on the network whose event texts forge a terminal title, erase the line, return
 #    and quote (the receive boundary takes any text within its length bound): each sample is
