@@ -109,35 +109,41 @@ void ControlCycle::push_holding_sample(const rt::CycleInfo& info, hal::LinkHealt
   (void)telemetry_.try_push(resting_sample(info, link, RunState::kHolding, Fault::kLinkLost));
 }
 
-bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
+bool ControlCycle::take_newest_frame(const rt::CycleInfo& info) noexcept {
   const std::int64_t now = info.woke_ns;
   if (info.index == 0) {
     first_cycle_ns_ = now;
   }
   const bool fresh = sensors_.pop_latest(sample_) > 0;
   fresh_ = fresh;
-  const hal::SensorFrame& frame = sample_.frame;
   have_frame_ = have_frame_ || fresh;
   if (fresh && config_.frame_age != nullptr) {
-    config_.frame_age->record_ns(now - frame.host_receive_ns);
+    config_.frame_age->record_ns(now - sample_.frame.host_receive_ns);
   }
-  take_operator_commands(info);
+  return fresh;
+}
+
+void ControlCycle::take_operator_stop() noexcept {
   if (gate_.stop_requested()) {
     stop_requested_.store(true, std::memory_order_relaxed);
   }
+}
 
+ControlCycle::Next ControlCycle::start_or_end(const rt::CycleInfo& info, bool fresh) noexcept {
+  const std::int64_t now = info.woke_ns;
+  const hal::SensorFrame& frame = sample_.frame;
   if (state_.load(std::memory_order_relaxed) == RunState::kWaitingForSensor) {
     if (stop_requested_.load(std::memory_order_relaxed)) {
       stopped_by_request_ = true;
       finish(RunState::kDone, Fault::kNone, info);
-      return false;
+      return Next::kEnd;
     }
     if (!have_frame_) {
       if (now - first_cycle_ns_ > config_.start_timeout_ns) {
         finish(RunState::kFault, Fault::kNoSensor, info);
-        return false;
+        return Next::kEnd;
       }
-      return true;
+      return Next::kWait;
     }
     tracking_.start(config_.initial_pose, to_input(frame));
     start_ns_ = now;
@@ -148,15 +154,15 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     // pose that is no longer known; stop and say so.
     estimate_lost_at_s_.store(t_s_.load(std::memory_order_relaxed), std::memory_order_relaxed);
     finish(RunState::kFault, Fault::kEstimateLost, info);
-    return false;
+    return Next::kEnd;
   }
   if (config_.link_refused != nullptr && config_.link_refused->load(std::memory_order_relaxed)) {
     finish(RunState::kFault, Fault::kLinkRefused, info);
-    return false;
+    return Next::kEnd;
   }
   if (fresh && (frame.status & hal::kStatusMotorFault) != 0) {
     finish(RunState::kFault, Fault::kMotorFault, info);
-    return false;
+    return Next::kEnd;
   }
 
   if (!fresh) {
@@ -166,9 +172,15 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (stop_requested_.load(std::memory_order_relaxed)) {
     stopped_by_request_ = true;
     finish(RunState::kDone, Fault::kNone, info);
-    return false;
+    return Next::kEnd;
   }
-  const hal::LinkHealth link = hal::link_health(now - frame.host_receive_ns, config_.link);
+  return Next::kControl;
+}
+
+ControlCycle::Next ControlCycle::judge_link(const rt::CycleInfo& info, bool fresh,
+                                            hal::LinkHealth& link) noexcept {
+  const std::int64_t now = info.woke_ns;
+  link = hal::link_health(now - sample_.frame.host_receive_ns, config_.link);
   if (state_.load(std::memory_order_relaxed) == RunState::kTracking &&
       link == hal::LinkHealth::kLost) {
     link_faults_.store(link_faults_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
@@ -179,21 +191,24 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (state_.load(std::memory_order_relaxed) == RunState::kHolding) {
     if (now - outage_start_ns_ > config_.max_outage_ns) {
       finish(RunState::kFault, Fault::kLinkLost, info);
-      return false;
+      return Next::kEnd;
     }
     if (!fresh || link != hal::LinkHealth::kOk) {
       send({}, now);  // keep the wheels stopped
       push_holding_sample(info, link);
-      return true;
+      return Next::kWait;
     }
-    // Frames flow again, in the same odometry epoch (checked above): the estimator takes the
-    // count deltas across the outage, so the motion made meanwhile is kept. Resume where the
-    // reference stopped, bumplessly.
+    // Frames flow again, in the same odometry epoch (checked in start_or_end): the estimator
+    // takes the count deltas across the outage, so the motion made meanwhile is kept. Resume
+    // where the reference stopped, bumplessly.
     tracking_.resume();
     paused_ns_ += now - outage_start_ns_;
     state_.store(RunState::kTracking, std::memory_order_release);
   }
+  return Next::kControl;
+}
 
+bool ControlCycle::held_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept {
   if (gate_.holding()) {
     hold_for_operator(info, link);
     return true;
@@ -202,15 +217,24 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     operator_held_ = false;
     tracking_.resume();  // bumpless, as after an outage
   }
+  return false;
+}
+
+double ControlCycle::reference_time(const rt::CycleInfo& info, hal::LinkHealth link) noexcept {
   if (link == hal::LinkHealth::kDegraded) {
     // Frames are late: hold the reference where it is rather than let it run away from a
     // robot whose pose is no longer being measured.
     paused_ns_ += info.since_last_ns;
   }
-  const double t = static_cast<double>(now - start_ns_ - paused_ns_) * 1e-9;
-  const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
+  const double t = static_cast<double>(info.woke_ns - start_ns_ - paused_ns_) * 1e-9;
   t_s_.store(t, std::memory_order_relaxed);
-  const std::int64_t age_ns = now - frame.host_receive_ns;
+  return t;
+}
+
+loop::TrackingResult ControlCycle::control(const rt::CycleInfo& info, double t) noexcept {
+  const hal::SensorFrame& frame = sample_.frame;
+  const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
+  const std::int64_t age_ns = info.woke_ns - frame.host_receive_ns;
   const double age = static_cast<double>(age_ns) * 1e-9;
   loop::TrackingResult r = tracking_.step(t, dt, to_input(frame), nullptr, age);
   const double scale = command_scale(age_ns, config_);
@@ -220,8 +244,13 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
     ramped_periods_.store(ramped_periods_.load(std::memory_order_relaxed) + 1,
                           std::memory_order_relaxed);
   }
-  send(r.wheel_command, now, frame.host_receive_ns);
+  return r;
+}
 
+void ControlCycle::push_tracking_sample(const rt::CycleInfo& info, double t,
+                                        const loop::TrackingResult& r,
+                                        hal::LinkHealth link) noexcept {
+  const hal::SensorFrame& frame = sample_.frame;
   StateSample sample;
   sample.cycle = info.index;
   // The ground truth, when the backend has one for this very frame, goes to the log only;
@@ -232,7 +261,7 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   // instant (a table lookup, no allocation), not of this cycle's.
   trajectory::ReferenceSample reference_then = r.reference;
   if (has_truth && truth.taken_ns > 0) {
-    const double t_then = t - static_cast<double>(now - truth.taken_ns) * 1e-9;
+    const double t_then = t - static_cast<double>(info.woke_ns - truth.taken_ns) * 1e-9;
     reference_then = tracking_.reference().sample(std::max(0.0, t_then));
   }
   sample.record =
@@ -245,7 +274,26 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   sample.run_state = static_cast<std::uint8_t>(RunState::kTracking);
   last_sample_ = sample;
   (void)telemetry_.try_push(sample);
+}
 
+bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
+  const bool fresh = take_newest_frame(info);
+  take_operator_commands(info);
+  take_operator_stop();
+  if (const Next n = start_or_end(info, fresh); n != Next::kControl) {
+    return n == Next::kWait;
+  }
+  hal::LinkHealth link = hal::LinkHealth::kOk;
+  if (const Next n = judge_link(info, fresh, link); n != Next::kControl) {
+    return n == Next::kWait;
+  }
+  if (held_for_operator(info, link)) {
+    return true;
+  }
+  const double t = reference_time(info, link);
+  const loop::TrackingResult r = control(info, t);
+  send(r.wheel_command, info.woke_ns, sample_.frame.host_receive_ns);
+  push_tracking_sample(info, t, r, link);
   if (t >= tracking_.reference().duration_s() + config_.settle_s) {
     finish(RunState::kDone, Fault::kNone, info, true);
     return false;

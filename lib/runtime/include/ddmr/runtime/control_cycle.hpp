@@ -117,6 +117,50 @@ class ControlCycle {
   StateSample resting_sample(const rt::CycleInfo& info, hal::LinkHealth link, RunState state,
                              Fault fault) noexcept;
   void push_holding_sample(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
+
+  // The period, step by step (operator() calls them in this order). Every step is real-time
+  // safe: no allocation, no lock, no log, no system call; queues only by try_push/try_pop.
+  // A step that can end the period says what comes next.
+  enum class Next {
+    kControl,  ///< go on to the next step
+    kWait,     ///< this period is over, the run goes on (operator() returns true)
+    kEnd,      ///< the run is over, its final zero command and sample pushed (returns false)
+  };
+  /// Newest frame: pops the newest sensor sample into sample_ (the older ones are dropped),
+  /// notes the first period's time and records the frame's age. Returns whether it is fresh.
+  /// Real-time safe (pop_latest, a histogram bucket).
+  bool take_newest_frame(const rt::CycleInfo& info) noexcept;
+  /// An operator's stop (ddmr ctl stop, taken by take_operator_commands) becomes the run's
+  /// stop request. Real-time safe (one relaxed store).
+  void take_operator_stop() noexcept;
+  /// The start and the ends a period can find before it looks at the link: waits for the
+  /// first frame (kWait; a fault after start_timeout_ns), starts the tracking on it; ends the
+  /// run on a stop request, a broken odometry epoch, a refused board or a motor fault (kEnd).
+  /// Counts a period without a fresh frame. Real-time safe (TrackingStep::start is noexcept
+  /// and allocates nothing).
+  Next start_or_end(const rt::CycleInfo& info, bool fresh) noexcept;
+  /// Link health: judges the link from the newest frame's age (the one place it is judged,
+  /// into `link`); a lost link holds the run (zero command, a holding sample: kWait) until
+  /// frames flow again, when the tracking resumes bumplessly, or max_outage_ns, when the run
+  /// ends (kEnd). Real-time safe.
+  Next judge_link(const rt::CycleInfo& info, bool fresh, hal::LinkHealth& link) noexcept;
+  /// The operator's pause or e-stop: holds this period (zero command, a resting sample) and
+  /// returns true; resumes the tracking bumplessly on the first period after one. Real-time
+  /// safe.
+  bool held_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
+  /// Reference: the trajectory time of this period, the time lost to outages, holds and late
+  /// frames (kDegraded) taken out; published for trajectory_time_s(). Real-time safe.
+  double reference_time(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
+  /// Estimate and control: one TrackingStep (the estimate from the frame, the reference
+  /// sample at t, the controller, the inverse kinematics and the wheel limits, in that call),
+  /// then the command ramped down by command_scale() when the frame is late. Real-time safe
+  /// (a table lookup and arithmetic; TrackingStep allocates nothing).
+  loop::TrackingResult control(const rt::CycleInfo& info, double t) noexcept;
+  /// Telemetry sample: this period's StateSample (the ground truth against the reference of
+  /// the instant it was taken, when the backend has it) becomes last_sample_ and is pushed;
+  /// a full queue is a counted drop. Real-time safe (try_push of a fixed-size value).
+  void push_tracking_sample(const rt::CycleInfo& info, double t, const loop::TrackingResult& r,
+                            hal::LinkHealth link) noexcept;
   // control_cycle_operator.cpp
   void take_operator_commands(const rt::CycleInfo& info) noexcept;
   void hold_for_operator(const rt::CycleInfo& info, hal::LinkHealth link) noexcept;
