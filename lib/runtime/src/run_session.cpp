@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <string>
 #include <thread>
 
 #include "ddmr/control/controller_factory.hpp"
@@ -36,56 +39,36 @@ std::string failure_line(const char* who, const ThreadFailure& f) {
   return line;
 }
 
-}  // namespace
-
-RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
-                       void (*on_warning)(const std::string&)) {
-  const scenario::RunConfig& rc = scenario.run;
-  const bool require_rt = options.require_rt || rc.require_rt;
-
-  // --- start-up: everything that allocates happens here ---
-  std::vector<std::string> curve_warnings;
-  const trajectory::NurbsCurve curve = scenario::build_curve(scenario.trajectory, curve_warnings);
-  const trajectory::ReferenceTable reference =
-      scenario::build_reference(curve, scenario.profile, scenario.robot);
-  scenario::ControlStack stack(scenario, reference);
-  loop::TrackingStep& tracking = stack.tracking();
-  const trajectory::ReferenceSample first = reference.sample(0.0);
-  const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
-
-  rt::SpscQueue<SensorSample> sensor_queue(256);
-  rt::SpscQueue<hal::WheelCommand> command_queue(256);
-  rt::SpscQueue<StateSample> telemetry_queue(rc.telemetry_queue);
-  rt::SpscQueue<hal::LinkStatus> status_queue(64);
+/// The three threads' queues (docs/realtime.md), the link's status snapshots and the operator
+/// answers, and the I/O thread's word that the board was refused. Built at start-up, never
+/// resized.
+struct Queues {
+  explicit Queues(std::size_t telemetry_capacity) : telemetry(telemetry_capacity) {}
+  rt::SpscQueue<SensorSample> sensor{256};
+  rt::SpscQueue<hal::WheelCommand> command{256};
+  rt::SpscQueue<StateSample> telemetry;
+  rt::SpscQueue<hal::LinkStatus> status{64};
   std::atomic<bool> link_refused{false};
-  rt::SpscQueue<CommandOutcome> outcome_queue(64);
+  rt::SpscQueue<CommandOutcome> outcome{64};
+};
 
-  ControlCycleConfig cc;
-  // The run's one set of link thresholds: the control cycle alone judges the link by them.
-  cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
-             static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
-  cc.start_timeout_ns = static_cast<std::int64_t>(rc.start_timeout_s * 1e9);
-  cc.settle_s = rc.settle_s;
-  cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
-  cc.initial_pose = start;
-  cc.link_refused = &link_refused;
-  rt::LatencyHistogram frame_age(100'000);  // 1 us buckets up to 100 ms
-  cc.frame_age = &frame_age;
-  rt::LatencyHistogram report_to_command(100'000);  // the I/O thread's, IoWorkerConfig
-  cc.operator_commands = options.operator_commands;
-  cc.operator_outcomes = &outcome_queue;
-  cc.operator_heartbeat_ns = static_cast<std::int64_t>(rc.operator_heartbeat_s * 1e9);
-  cc.unsecured_commands = rc.unsecured_commands == scenario::RunConfig::UnsecuredCommands::kAll
-                              ? UnsecuredCommands::kAll
-                              : UnsecuredCommands::kStopOnly;
+/// The histograms the summary reports beside the loop's own: the frame's age at the cycle
+/// that takes it (the control thread's) and a report to its command (the I/O thread's).
+struct Latencies {
+  rt::LatencyHistogram frame_age{100'000};          // 1 us buckets up to 100 ms
+  rt::LatencyHistogram report_to_command{100'000};  // the I/O thread's, IoWorkerConfig
+};
+
+/// The control period from control_rate_hz. Throws RunError for a rate above 1000 Hz and,
+/// with run.cycle: sensor, for one that is not the board's report rate.
+rt::PeriodicLoopConfig make_loop_config(const scenario::Scenario& scenario) {
   rt::PeriodicLoopConfig lc;
   if (!(scenario.control_rate_hz <= 1000.0)) {
     throw RunError("control_rate_hz " + std::to_string(scenario.control_rate_hz) +
                    " is above the 1000 Hz that ddmr run supports (" + scenario.source + ")");
   }
   lc.period_ns = static_cast<std::int64_t>(std::llround(1e9 / scenario.control_rate_hz));
-  const bool sensor_cycle = rc.cycle == scenario::RunConfig::Cycle::kSensor;
-  if (sensor_cycle) {
+  if (scenario.run.cycle == scenario::RunConfig::Cycle::kSensor) {
     // The board's reports release the cycle: its rate is the control rate, and the
     // controller's gains and filters are tuned for that period, so the two must agree (the
     // loader checks the file; this catches --rate-hz and scenarios built in code).
@@ -100,78 +83,252 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
           scenario.source + ")");
     }
   }
+  return lc;
+}
+
+/// The control cycle's configuration: the run's thresholds and timeouts (run.*), the start
+/// pose, and where it finds the queues and histograms it shares.
+ControlCycleConfig make_cycle_config(const scenario::RunConfig& rc, const RunOptions& options,
+                                     const kinematics::Pose2& start, std::int64_t period_ns,
+                                     Queues& queues, Latencies& latencies) {
+  ControlCycleConfig cc;
+  // The run's one set of link thresholds: the control cycle alone judges the link by them.
+  cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
+             static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
+  cc.start_timeout_ns = static_cast<std::int64_t>(rc.start_timeout_s * 1e9);
+  cc.settle_s = rc.settle_s;
+  cc.max_outage_ns = static_cast<std::int64_t>(rc.max_outage_s * 1e9);
+  cc.initial_pose = start;
+  cc.link_refused = &queues.link_refused;
+  cc.frame_age = &latencies.frame_age;
+  cc.operator_commands = options.operator_commands;
+  cc.operator_outcomes = &queues.outcome;
+  cc.operator_heartbeat_ns = static_cast<std::int64_t>(rc.operator_heartbeat_s * 1e9);
+  cc.unsecured_commands = rc.unsecured_commands == scenario::RunConfig::UnsecuredCommands::kAll
+                              ? UnsecuredCommands::kAll
+                              : UnsecuredCommands::kStopOnly;
   // The zero command leaves one period plus 10 ms (the way through the I/O thread and the
   // serial line) before the loss threshold, so that it is at the board within it.
-  cc.zero_margin_ns = lc.period_ns + 10'000'000;
-  ControlCycle cycle(tracking, sensor_queue, command_queue, telemetry_queue, cc);
+  cc.zero_margin_ns = period_ns + 10'000'000;
+  return cc;
+}
 
-  rt::PeriodicLoop loop(lc);
+/// The loop's figures so far, for LoopStats samples (the telemetry thread, during the run)
+/// and the summary (the main thread, after it). `link` may be null (not opened yet).
+LoopReport loop_report(const rt::PeriodicLoop& loop, bool sensor_cycle, const Latencies& lat,
+                       const Queues& queues, const TelemetrySink* sink, const ControlCycle& cycle,
+                       const hal::RobotLink* link) {
+  LoopReport lr;
+  lr.cycles = loop.cycles();
+  lr.sensor_cycle = sensor_cycle;
+  lr.triggered_cycles = loop.triggered_cycles();
+  lr.overruns = loop.overruns();
+  lr.exec_overruns = loop.exec_overruns();
+  lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
+  lr.wake_p99_us = loop.wake_latency().percentile_us(0.99);
+  lr.wake_p999_us = loop.wake_latency().percentile_us(0.999);
+  lr.wake_max_us = static_cast<double>(loop.wake_latency().max_ns()) / 1e3;
+  lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
+  lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
+  lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
+  lr.frame_age_p50_us = lat.frame_age.percentile_us(0.5);
+  lr.frame_age_p99_us = lat.frame_age.percentile_us(0.99);
+  lr.frame_age_max_us = static_cast<double>(lat.frame_age.max_ns()) / 1e3;
+  lr.report_to_command_p50_us = lat.report_to_command.percentile_us(0.5);
+  lr.report_to_command_p99_us = lat.report_to_command.percentile_us(0.99);
+  lr.report_to_command_p999_us = lat.report_to_command.percentile_us(0.999);
+  lr.report_to_command_max_us = static_cast<double>(lat.report_to_command.max_ns()) / 1e3;
+  lr.sensor_drops = queues.sensor.drops();
+  lr.command_drops = queues.command.drops();
+  lr.telemetry_drops = queues.telemetry.drops();
+  lr.dds_drops = sink != nullptr ? sink->dropped() : 0;
+  lr.dds_rejected = sink != nullptr ? sink->rejected() : 0;
+  lr.periods_without_frame = cycle.periods_without_frame();
+  lr.link_faults = cycle.link_faults();
+  lr.ramped_periods = cycle.ramped_periods();
+  if (link != nullptr) {
+    lr.link = link->counters();
+  }
+  return lr;
+}
 
+/// The telemetry thread's configuration: the CSV, the status line, the DDS sink and where it
+/// takes the loop's figures, the link's statuses and the operator answers from.
+TelemetryWorkerConfig make_telemetry_config(const scenario::RunConfig& rc,
+                                            const RunOptions& options,
+                                            const trajectory::ReferenceTable& reference,
+                                            std::function<LoopReport()> loop_stats,
+                                            Queues& queues) {
   TelemetryWorkerConfig tc;
   tc.csv_path = options.csv_path;
   tc.status_period_s = rc.status_period_s;
   tc.reference_duration_s = reference.duration_s();
   tc.reference_length_m = reference.length_m();
   tc.status_out = options.status_out;
-  std::unique_ptr<hal::RobotLink> link_holder;
-  // Whatever happens to the DDS side or the port, the last word is ready before anything
-  // moves: a fatal signal (a crash in any thread, an abort) writes the serial link's zero
-  // command to the port before the process dies of it (rt/include/ddmr/rt/last_word.hpp).
-  std::string last_word_error;
-  const bool last_word = rt::LastWord::install(last_word_error);
-  auto report = [&]() {
-    LoopReport lr;
-    lr.cycles = loop.cycles();
-    lr.sensor_cycle = sensor_cycle;
-    lr.triggered_cycles = loop.triggered_cycles();
-    lr.overruns = loop.overruns();
-    lr.exec_overruns = loop.exec_overruns();
-    lr.wake_p50_us = loop.wake_latency().percentile_us(0.5);
-    lr.wake_p99_us = loop.wake_latency().percentile_us(0.99);
-    lr.wake_p999_us = loop.wake_latency().percentile_us(0.999);
-    lr.wake_max_us = static_cast<double>(loop.wake_latency().max_ns()) / 1e3;
-    lr.exec_p50_us = loop.exec_time().percentile_us(0.5);
-    lr.exec_p99_us = loop.exec_time().percentile_us(0.99);
-    lr.exec_max_us = static_cast<double>(loop.exec_time().max_ns()) / 1e3;
-    lr.frame_age_p50_us = frame_age.percentile_us(0.5);
-    lr.frame_age_p99_us = frame_age.percentile_us(0.99);
-    lr.frame_age_max_us = static_cast<double>(frame_age.max_ns()) / 1e3;
-    lr.report_to_command_p50_us = report_to_command.percentile_us(0.5);
-    lr.report_to_command_p99_us = report_to_command.percentile_us(0.99);
-    lr.report_to_command_p999_us = report_to_command.percentile_us(0.999);
-    lr.report_to_command_max_us = static_cast<double>(report_to_command.max_ns()) / 1e3;
-    lr.sensor_drops = sensor_queue.drops();
-    lr.command_drops = command_queue.drops();
-    lr.telemetry_drops = telemetry_queue.drops();
-    lr.dds_drops = options.sink != nullptr ? options.sink->dropped() : 0;
-    lr.dds_rejected = options.sink != nullptr ? options.sink->rejected() : 0;
-    lr.periods_without_frame = cycle.periods_without_frame();
-    lr.link_faults = cycle.link_faults();
-    lr.ramped_periods = cycle.ramped_periods();
-    if (link_holder) {
-      lr.link = link_holder->counters();
-    }
-    return lr;
-  };
   tc.sink = options.sink;
   tc.state_every_n = options.state_every_n;
-  tc.loop_stats = report;
-  tc.link_status = &status_queue;
-  tc.operator_outcomes = &outcome_queue;
-  TelemetryWorker telemetry(telemetry_queue, loop, curve, tc);
+  tc.loop_stats = std::move(loop_stats);
+  tc.link_status = &queues.status;
+  tc.operator_outcomes = &queues.outcome;
+  return tc;
+}
 
-  link_holder = options.make_link != nullptr ? options.make_link({scenario, start})
+/// The robot link (the options' factory, else the configured backend), opened. Throws
+/// RunError when it cannot be opened.
+std::unique_ptr<hal::RobotLink> open_link(const scenario::Scenario& scenario,
+                                          const RunOptions& options,
+                                          const kinematics::Pose2& start) {
+  std::unique_ptr<hal::RobotLink> link = options.make_link != nullptr
+                                             ? options.make_link({scenario, start})
                                              : make_link({scenario, start});
-  hal::RobotLink* link = link_holder.get();
   std::string link_error;
   if (!link->open(link_error)) {
     throw RunError("cannot open the " + std::string(link->name()) + " link: " + link_error);
   }
+  return link;
+}
+
+/// "a; b": the process set-up's warnings, then the last word's when it is not installed.
+std::string setup_warning(const rt::ProcessSetup& process, bool last_word,
+                          const std::string& last_word_error) {
+  std::string warning;
+  for (const auto& w : process.warnings()) {
+    warning += (warning.empty() ? "" : "; ") + w;
+  }
+  if (!last_word) {
+    warning += (warning.empty() ? "" : "; ") + last_word_error;
+  }
+  return warning;
+}
+
+/// The control thread: SCHED_FIFO at run.control_priority on run.control_cpu (when the CPU
+/// exists) with options.realtime, else a normal thread.
+rt::ThreadSpec control_thread_spec(const scenario::RunConfig& rc, const RunOptions& options) {
+  rt::ThreadSpec spec;
+  spec.name = "ddmr-control";
+  spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
+  spec.priority = options.realtime ? rc.control_priority : 0;
+  spec.cpu =
+      options.realtime && rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency())
+          ? rc.control_cpu
+          : -1;
+  return spec;
+}
+
+/// The I/O thread feeds the control thread: real-time too when permitted, below it. If
+/// refused it runs at normal priority; the control thread's report already said why.
+rt::ThreadSpec io_thread_spec(const scenario::RunConfig& rc, const RunOptions& options) {
+  rt::ThreadSpec spec;
+  spec.name = "ddmr-io";
+  spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
+  spec.priority = options.realtime ? std::max(1, rc.control_priority - 10) : 0;
+  return spec;
+}
+
+/// The loop's histograms beside the log (`run.csv` -> `run.latency.csv`), for the report's
+/// latency figure: one row a 1 us bucket up to the last one used, then the overflow. Nothing
+/// is written when the file cannot be opened.
+void write_latency_csv(const std::string& csv_path, const rt::PeriodicLoop& loop) {
+  std::string path = csv_path;
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
+    path.resize(path.size() - 4);
+  }
+  if (std::FILE* f = std::fopen((path + ".latency.csv").c_str(), "w"); f != nullptr) {
+    std::fprintf(f, "bucket_us,wake_count,exec_count\n");
+    const auto& wake = loop.wake_latency();
+    const auto& exec = loop.exec_time();
+    std::size_t last = 0;
+    for (std::size_t i = 0; i <= wake.bucket_count(); ++i) {
+      if (wake.bucket(i) != 0 || exec.bucket(i) != 0)
+        last = i;
+    }
+    for (std::size_t i = 0; i <= last; ++i) {
+      std::fprintf(f, "%zu,%llu,%llu\n", i, static_cast<unsigned long long>(wake.bucket(i)),
+                   static_cast<unsigned long long>(exec.bucket(i)));
+    }
+    if (last < wake.bucket_count()) {
+      std::fprintf(f, "%zu,%llu,%llu\n", wake.bucket_count(),
+                   static_cast<unsigned long long>(wake.overflow()),
+                   static_cast<unsigned long long>(exec.overflow()));
+    }
+    std::fclose(f);
+  }
+}
+
+/// The outcome's record of how the run ended, from the joined threads: the cycle's state,
+/// the telemetry's summary, the loop's figures and the threads' failures.
+void record_end(RunOutcome& outcome, const ControlCycle& cycle, const TelemetryWorker& telemetry,
+                const scenario::ControlStack& stack, const hal::RobotLink& link,
+                const scenario::Scenario& scenario, const LoopReport& loop,
+                const ThreadFailure& io_failure, const ThreadFailure& telemetry_failure) {
+  outcome.state = cycle.state();
+  outcome.fault = cycle.fault();
+  outcome.stopped_by_request = cycle.stopped_by_request();
+  outcome.stopped_by_operator = cycle.stopped_by_operator();
+  outcome.status_output_failed = telemetry.status_output_failed();
+  outcome.summary = telemetry.summary();
+  outcome.ground_truth = telemetry.had_truth();
+  outcome.summary.controller = std::string(stack.controller().name());
+  outcome.summary.plant = std::string(link.name());
+  outcome.summary.rate_hz = scenario.control_rate_hz;
+  outcome.loop = loop;
+  outcome.estimate_lost_at_s = cycle.estimate_lost_at_s();
+  outcome.loop.link_status = outcome.link_status;
+  if (telemetry_failure.failed()) {
+    outcome.telemetry_stopped = failure_line("telemetry", telemetry_failure);
+  }
+  if (io_failure.failed()) {
+    outcome.io_failure = failure_line("the I/O thread", io_failure);
+  }
+}
+
+}  // namespace
+
+RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
+                       void (*on_warning)(const std::string&)) {
+  const scenario::RunConfig& rc = scenario.run;
+  const bool require_rt = options.require_rt || rc.require_rt;
+
+  // --- start-up: everything that allocates happens here ---
+  std::vector<std::string> curve_warnings;
+  const trajectory::NurbsCurve curve = scenario::build_curve(scenario.trajectory, curve_warnings);
+  const trajectory::ReferenceTable reference =
+      scenario::build_reference(curve, scenario.profile, scenario.robot);
+  scenario::ControlStack stack(scenario, reference);
+  const trajectory::ReferenceSample first = reference.sample(0.0);
+  const kinematics::Pose2 start{first.x_m, first.y_m, first.theta_rad};
+
+  // The queues and the control cycle.
+  Queues queues(rc.telemetry_queue);
+  Latencies latencies;
+  const rt::PeriodicLoopConfig lc = make_loop_config(scenario);
+  const bool sensor_cycle = rc.cycle == scenario::RunConfig::Cycle::kSensor;
+  ControlCycle cycle(stack.tracking(), queues.sensor, queues.command, queues.telemetry,
+                     make_cycle_config(rc, options, start, lc.period_ns, queues, latencies));
+  rt::PeriodicLoop loop(lc);
+
+  // The telemetry worker. Whatever happens to the DDS side or the port, the last word is
+  // ready before anything moves: a fatal signal (a crash in any thread, an abort) writes the
+  // serial link's zero command to the port before the process dies of it
+  // (rt/include/ddmr/rt/last_word.hpp).
+  std::unique_ptr<hal::RobotLink> link_holder;
+  std::string last_word_error;
+  const bool last_word = rt::LastWord::install(last_word_error);
+  auto report = [&]() {
+    return loop_report(loop, sensor_cycle, latencies, queues, options.sink, cycle,
+                       link_holder.get());
+  };
+  TelemetryWorker telemetry(queues.telemetry, loop, curve,
+                            make_telemetry_config(rc, options, reference, report, queues));
+
+  // The link and the I/O worker.
+  link_holder = open_link(scenario, options, start);
+  hal::RobotLink* link = link_holder.get();
   rt::WakeSignal release;
   IoWorkerConfig ic;
   ic.release = sensor_cycle ? &release : nullptr;
-  ic.report_to_command = &report_to_command;
-  IoWorker io(*link, sensor_queue, command_queue, &status_queue, &link_refused, ic);
+  ic.report_to_command = &latencies.report_to_command;
+  IoWorker io(*link, queues.sensor, queues.command, &queues.status, &queues.link_refused, ic);
   // A report later than this releases the cycle anyway (the watchdog), so that the link's
   // health is judged and the command ramped down as the timer cycle would. Releases are at
   // least half a period apart: the reports buffered while the host was held up come out of
@@ -185,13 +342,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
       {rc.lock_memory && options.realtime, rc.hold_cpu_dma_latency && options.realtime});
   RunOutcome outcome;
   outcome.memory_locked = process.memory_locked();
-  std::string warning;
-  for (const auto& w : process.warnings()) {
-    warning += (warning.empty() ? "" : "; ") + w;
-  }
-  if (!last_word) {
-    warning += (warning.empty() ? "" : "; ") + last_word_error;
-  }
+  std::string warning = setup_warning(process, last_word, last_word_error);
   if (require_rt && rc.lock_memory && !process.memory_locked()) {
     throw RunError("real-time set-up required (--require-rt) but refused: " + warning);
   }
@@ -200,17 +351,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   std::atomic<bool> control_done{false};
   std::atomic<bool> io_stop{false};
   std::atomic<bool> loop_stop{false};
-  rt::ThreadSpec control_spec;
-  control_spec.name = "ddmr-control";
-  control_spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
-  control_spec.priority = options.realtime ? rc.control_priority : 0;
-  control_spec.cpu =
-      options.realtime && rc.control_cpu < static_cast<int>(std::thread::hardware_concurrency())
-          ? rc.control_cpu
-          : -1;
   std::atomic<bool> go{false};
   rt::RtThread control_thread(
-      control_spec,
+      control_thread_spec(rc, options),
       [&] {
         const rt::LastWord::ThreadStack signal_stack;  // a stack overflow still says its word
         while (!go.load(std::memory_order_acquire)) {
@@ -219,7 +362,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
         if (sensor_cycle) {
           loop.run_triggered(
               release, watchdog_ns, lc.period_ns / 2,
-              [&] { return sensor_queue.size_approx() > 0; }, cycle, loop_stop);
+              [&] { return queues.sensor.size_approx() > 0; }, cycle, loop_stop);
         } else {
           loop.run(cycle, loop_stop);
         }
@@ -234,19 +377,13 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   if (!warning.empty() && on_warning != nullptr) {
     on_warning(warning);
   }
-  rt::ThreadSpec io_spec;
-  io_spec.name = "ddmr-io";
-  // The I/O thread feeds the control thread: real-time too when permitted, below it. If
-  // refused it runs at normal priority; the control thread's report already said why.
-  io_spec.policy = options.realtime ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
-  io_spec.priority = options.realtime ? std::max(1, rc.control_priority - 10) : 0;
   // Neither body lets an exception escape: std::terminate would abort the process with the
   // wheels at their last command. The time of a failure is the trajectory's.
   const auto trajectory_s = [&cycle] { return cycle.trajectory_time_s(); };
   ThreadFailure io_failure;
   ThreadFailure telemetry_failure;
   rt::RtThread io_thread(
-      io_spec,
+      io_thread_spec(rc, options),
       [&] {
         const rt::LastWord::ThreadStack signal_stack;
         if (!io_failure.guard([&] { io.run(io_stop); }, trajectory_s)) {
@@ -288,54 +425,14 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   io_stop.store(true, std::memory_order_release);
   io_thread.join();
   telemetry_thread.join();
+
+  // The outcome.
   outcome.link_status = link->status(rt::monotonic_ns());
   link->close();
-
-  outcome.state = cycle.state();
-  outcome.fault = cycle.fault();
-  outcome.stopped_by_request = cycle.stopped_by_request();
-  outcome.stopped_by_operator = cycle.stopped_by_operator();
-  outcome.status_output_failed = telemetry.status_output_failed();
-  outcome.summary = telemetry.summary();
-  outcome.ground_truth = telemetry.had_truth();
-  outcome.summary.controller = std::string(stack.controller().name());
-  outcome.summary.plant = std::string(link->name());
-  outcome.summary.rate_hz = scenario.control_rate_hz;
-  outcome.loop = report();
-  outcome.estimate_lost_at_s = cycle.estimate_lost_at_s();
-  outcome.loop.link_status = outcome.link_status;
-  if (telemetry_failure.failed()) {
-    outcome.telemetry_stopped = failure_line("telemetry", telemetry_failure);
-  }
-  if (io_failure.failed()) {
-    outcome.io_failure = failure_line("the I/O thread", io_failure);
-  }
+  record_end(outcome, cycle, telemetry, stack, *link, scenario, report(), io_failure,
+             telemetry_failure);
   if (!options.csv_path.empty()) {
-    // The loop's histograms beside the log, for the report's latency figure.
-    std::string path = options.csv_path;
-    if (path.size() > 4 && path.compare(path.size() - 4, 4, ".csv") == 0) {
-      path.resize(path.size() - 4);
-    }
-    if (std::FILE* f = std::fopen((path + ".latency.csv").c_str(), "w"); f != nullptr) {
-      std::fprintf(f, "bucket_us,wake_count,exec_count\n");
-      const auto& wake = loop.wake_latency();
-      const auto& exec = loop.exec_time();
-      std::size_t last = 0;
-      for (std::size_t i = 0; i <= wake.bucket_count(); ++i) {
-        if (wake.bucket(i) != 0 || exec.bucket(i) != 0)
-          last = i;
-      }
-      for (std::size_t i = 0; i <= last; ++i) {
-        std::fprintf(f, "%zu,%llu,%llu\n", i, static_cast<unsigned long long>(wake.bucket(i)),
-                     static_cast<unsigned long long>(exec.bucket(i)));
-      }
-      if (last < wake.bucket_count()) {
-        std::fprintf(f, "%zu,%llu,%llu\n", wake.bucket_count(),
-                     static_cast<unsigned long long>(wake.overflow()),
-                     static_cast<unsigned long long>(exec.overflow()));
-      }
-      std::fclose(f);
-    }
+    write_latency_csv(options.csv_path, loop);
   }
   if (!telemetry.csv_ok()) {
     throw RunError("error writing " + options.csv_path);
