@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -80,12 +81,9 @@ int finish_run(const RunCliOptions& opt, int code) {
   return code;
 }
 
-int run(RunCliOptions opt) {
-  if (!opt.report_dir.empty() && opt.csv_path.empty()) {
-    std::filesystem::create_directories(opt.report_dir);
-    opt.csv_path = opt.report_dir + "/run.csv";
-  }
-  scenario::Scenario scenario = opt.scenario.load();
+/// The command line's overrides of the scenario, and the checks of what it asks for. Returns
+/// the exit code when the run cannot start (an error printed), else nothing.
+std::optional<int> apply_command_line(const RunCliOptions& opt, scenario::Scenario& scenario) {
   if (opt.no_rt && (opt.require_rt || scenario.run.require_rt)) {
     std::cerr << "ddmr run: --no-rt contradicts "
               << (opt.require_rt ? "--require-rt"
@@ -131,17 +129,23 @@ int run(RunCliOptions opt) {
               << " Hz is above the 1000 Hz ddmr run supports\n";
     return kExitConfig;
   }
-  {  // The session builds the curve again; its load-time warnings are printed here.
-    std::vector<std::string> curve_warnings;
-    (void)scenario::build_curve(scenario.trajectory, curve_warnings);
-    for (const auto& w : curve_warnings) {
-      std::cerr << "ddmr run: warning: " << escaped_text(opt.scenario.config_path) << ": "
-                << escaped_text(w) << "\n";
-    }
+  return std::nullopt;
+}
+
+/// The session builds the curve again; its load-time warnings are printed here.
+void print_curve_warnings(const RunCliOptions& opt, const scenario::Scenario& scenario) {
+  std::vector<std::string> curve_warnings;
+  (void)scenario::build_curve(scenario.trajectory, curve_warnings);
+  for (const auto& w : curve_warnings) {
+    std::cerr << "ddmr run: warning: " << escaped_text(opt.scenario.config_path) << ": "
+              << escaped_text(w) << "\n";
   }
-  // Every way of stopping is a safe stop: the control thread commands zero, the CSV is
-  // flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an
-  // EPIPE on the next status line, not a SIGPIPE that would kill the run mid-command.
+}
+
+/// Every way of stopping is a safe stop: the control thread commands zero, the CSV is
+/// flushed and the summary printed (to stderr when stdout is gone). A closed stdout is an
+/// EPIPE on the next status line, not a SIGPIPE that would kill the run mid-command.
+void install_stop_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
@@ -149,77 +153,86 @@ int run(RunCliOptions opt) {
     sigaction(sig, &sa, nullptr);
   }
   std::signal(SIGPIPE, SIG_IGN);
+}
 
+/// The DDS side of a run: the participant, the queue of operator commands it feeds the
+/// control thread, and the look for a duplicate robot id beside the run. The members are
+/// destroyed in reverse: the look is joined before `dds` goes.
+struct DdsSide {
   std::unique_ptr<telemetry::DdsTelemetry> dds;
-  rt::SpscQueue<runtime::OperatorCommand> operator_commands(64);  // DDS -> control thread
-  std::jthread duplicate_watch;  // joined before `dds` goes: declared after it
+  rt::SpscQueue<runtime::OperatorCommand> operator_commands{64};  // DDS -> control thread
+  std::jthread duplicate_watch;
   int state_every_n = 1;
-  if (scenario.telemetry.dds && !opt.no_dds) {
-    telemetry::DdsConfig dc;
-    dc.domain_id = opt.domain >= 0 ? opt.domain : scenario.telemetry.domain_id;
-    dc.robot_id = scenario.telemetry.robot_id;
-    dc.profile_file = scenario.telemetry.profile_file;
-    dc.discovery_server = scenario.telemetry.discovery_server;
-    dc.ros2_compat = scenario.telemetry.ros2_compat;
-    dc.keystore = scenario.telemetry.keystore;
-    dc.enclave = scenario.telemetry.enclave;
-    try {
-      dds = std::make_unique<telemetry::DdsTelemetry>(dc, &operator_commands);
-    } catch (const telemetry::DdsSecurityError& e) {
-      // Fail closed: never plain DDS when security is configured.
-      std::cerr << "ddmr run: error: DDS Security: " << escaped_text(e.what()) << "\n";
-      return kExitConfig;
-    } catch (const telemetry::DdsError& e) {
-      std::cerr << "ddmr run: error: DDS telemetry: " << escaped_text(e.what()) << "\n";
-      return kExitRuntime;
-    }
-    // Two robots with one id: their states, events and commands would mix. Refused: the
-    // run waits for the answer; warned: the answer comes during the run, which starts at once.
-    if (!scenario.telemetry.warn_on_duplicate_robot_id) {
-      if (dds->robot_id_taken()) {
-        std::cerr << "ddmr run: error: robot id '" << text::escaped(dc.robot_id)
-                  << "' is already on DDS domain " << dc.domain_id
-                  << ": another robot publishes it; give this one its own telemetry.robot_id "
-                     "(or set telemetry.duplicate_robot_id: warn)\n";
-        return kExitConfig;
-      }
-    } else {
-      duplicate_watch = std::jthread([d = dds.get(), dc] {
-        if (d->robot_id_taken(3000, 10000)) {  // beside the run: no hurry, a longer look
-          std::fprintf(stderr,
-                       "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
-                       "robot publishes it; monitors will mix the two and both will obey ddmr "
-                       "ctl commands for it\n",
-                       text::escaped(dc.robot_id).c_str(), dc.domain_id);
-        }
-      });
-    }
-    const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
-    state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
+};
+
+/// Starts DDS telemetry when the scenario asks for it (and --no-dds does not refuse it).
+/// Returns the exit code when the run cannot start (an error printed), else nothing.
+std::optional<int> start_dds(const RunCliOptions& opt, const scenario::Scenario& scenario,
+                             DdsSide& side) {
+  if (!scenario.telemetry.dds || opt.no_dds) {
+    return std::nullopt;
   }
+  telemetry::DdsConfig dc;
+  dc.domain_id = opt.domain >= 0 ? opt.domain : scenario.telemetry.domain_id;
+  dc.robot_id = scenario.telemetry.robot_id;
+  dc.profile_file = scenario.telemetry.profile_file;
+  dc.discovery_server = scenario.telemetry.discovery_server;
+  dc.ros2_compat = scenario.telemetry.ros2_compat;
+  dc.keystore = scenario.telemetry.keystore;
+  dc.enclave = scenario.telemetry.enclave;
+  try {
+    side.dds = std::make_unique<telemetry::DdsTelemetry>(dc, &side.operator_commands);
+  } catch (const telemetry::DdsSecurityError& e) {
+    // Fail closed: never plain DDS when security is configured.
+    std::cerr << "ddmr run: error: DDS Security: " << escaped_text(e.what()) << "\n";
+    return kExitConfig;
+  } catch (const telemetry::DdsError& e) {
+    std::cerr << "ddmr run: error: DDS telemetry: " << escaped_text(e.what()) << "\n";
+    return kExitRuntime;
+  }
+  // Two robots with one id: their states, events and commands would mix. Refused: the
+  // run waits for the answer; warned: the answer comes during the run, which starts at once.
+  if (!scenario.telemetry.warn_on_duplicate_robot_id) {
+    if (side.dds->robot_id_taken()) {
+      std::cerr << "ddmr run: error: robot id '" << text::escaped(dc.robot_id)
+                << "' is already on DDS domain " << dc.domain_id
+                << ": another robot publishes it; give this one its own telemetry.robot_id "
+                   "(or set telemetry.duplicate_robot_id: warn)\n";
+      return kExitConfig;
+    }
+  } else {
+    side.duplicate_watch = std::jthread([d = side.dds.get(), dc] {
+      if (d->robot_id_taken(3000, 10000)) {  // beside the run: no hurry, a longer look
+        std::fprintf(stderr,
+                     "ddmr run: WARNING: robot id '%s' is already on DDS domain %d: another "
+                     "robot publishes it; monitors will mix the two and both will obey ddmr "
+                     "ctl commands for it\n",
+                     text::escaped(dc.robot_id).c_str(), dc.domain_id);
+      }
+    });
+  }
+  const double rate = std::min(scenario.telemetry.state_rate_hz, scenario.control_rate_hz);
+  side.state_every_n = std::max(1, static_cast<int>(std::lround(scenario.control_rate_hz / rate)));
+  return std::nullopt;
+}
+
+runtime::RunOptions session_options(const RunCliOptions& opt, DdsSide& side) {
   runtime::RunOptions ro;
-  ro.sink = dds.get();
-  ro.operator_commands = dds ? &operator_commands : nullptr;
-  ro.state_every_n = state_every_n;
+  ro.sink = side.dds.get();
+  ro.operator_commands = side.dds ? &side.operator_commands : nullptr;
+  ro.state_every_n = side.state_every_n;
   ro.csv_path = opt.csv_path;
   ro.require_rt = opt.require_rt;
   ro.realtime = !opt.no_rt;
   ro.status_out = opt.quiet ? nullptr : stdout;
   ro.stop_signal = &g_stop;
-  runtime::RunOutcome out;
-  try {
-    out = runtime::run_session(scenario, ro, print_warning);
-  } catch (const rt::RtError& e) {
-    std::cerr << "ddmr run: error: real-time set-up required (--require-rt) but refused: "
-              << escaped_text(e.what()) << "\n";
-    return kExitRuntime;
-  } catch (const runtime::RunError& e) {
-    std::cerr << "ddmr run: error: " << escaped_text(e.what()) << "\n";
-    return kExitRuntime;
-  }
-  // With stdout closed the summary still reaches the operator, on stderr.
-  std::FILE* out_file = out.status_output_failed ? stderr : stdout;
-  std::ostream& out_stream = out.status_output_failed ? std::cerr : std::cout;
+  return ro;
+}
+
+/// The summary, the loop's report, the board's last event, the scheduling and a stopped
+/// telemetry thread, on `out_file` (stdout, or stderr when stdout is gone); the summary JSON.
+void print_outcome(const RunCliOptions& opt, runtime::RunOutcome& out, std::FILE* out_file,
+                   std::ostream& out_stream) {
   if (out.state == runtime::RunState::kFault && out.fault == runtime::Fault::kEstimateLost) {
     char what[96];
     std::snprintf(what, sizeof what, "the estimate, lost at t = %.2f s (errors after it unknown)",
@@ -254,6 +267,12 @@ int run(RunCliOptions opt) {
     std::ofstream json(opt.summary_json_path);
     runlog::write_summary_json(json, out.summary);
   }
+}
+
+/// The result line and the exit code: a lost I/O thread, a fault, an operator's stop, a
+/// signal or a closed stdout, recovered link losses, or a completed run.
+int result_of(const runtime::RunOutcome& out, std::FILE* out_file) {
+  const hal::LinkStatus& ls = out.link_status;
   if (!out.io_failure.empty()) {
     // Whatever the control thread's state: without the I/O thread it had no link.
     std::fprintf(stderr,
@@ -262,7 +281,7 @@ int run(RunCliOptions opt) {
                  escaped_text(out.io_failure).c_str());
     std::fprintf(out_file, "result                fault: %s\n",
                  escaped_text(out.io_failure).c_str());
-    return finish_run(opt, kExitRuntime);
+    return kExitRuntime;
   }
   if (out.state == runtime::RunState::kFault) {
     if (out.fault == runtime::Fault::kEstimateLost) {
@@ -280,13 +299,13 @@ int run(RunCliOptions opt) {
                    runtime::describe(out.fault));
     }
     std::fprintf(out_file, "result                fault: %s\n", runtime::describe(out.fault));
-    return finish_run(opt, kExitRuntime);
+    return kExitRuntime;
   }
   if (out.stopped_by_operator) {
     std::fprintf(stderr,
                  "ddmr run: stopped by an operator (ddmr ctl stop) before the end of the "
                  "trajectory\n");
-    return finish_run(opt, kExitOperatorStop);
+    return kExitOperatorStop;
   }
   if (out.stopped_by_request) {
     const int sig = g_signal.load();
@@ -294,11 +313,11 @@ int run(RunCliOptions opt) {
       std::fprintf(stderr,
                    "ddmr run: stdout was closed (EPIPE): stopped safely before the end of the "
                    "trajectory\n");
-      return finish_run(opt, 128 + SIGPIPE);
+      return 128 + SIGPIPE;
     }
     std::fprintf(stderr, "ddmr run: stopped by %s before the end of the trajectory\n",
                  sig == 0 ? "SIGINT" : sigabbrev(sig));
-    return finish_run(opt, 128 + (sig == 0 ? SIGINT : sig));
+    return 128 + (sig == 0 ? SIGINT : sig);
   }
   if (out.loop.link_faults > 0) {
     std::fprintf(out_file,
@@ -306,10 +325,44 @@ int run(RunCliOptions opt) {
                  "odometry was continuous across %s)\n",
                  static_cast<unsigned long long>(out.loop.link_faults),
                  out.loop.link_faults == 1 ? "it" : "them");
-    return finish_run(opt, kExitRecoveredFault);
+    return kExitRecoveredFault;
   }
   std::fprintf(out_file, "result                completed\n");
-  return finish_run(opt, kExitOk);
+  return kExitOk;
+}
+
+int run(RunCliOptions opt) {
+  if (!opt.report_dir.empty() && opt.csv_path.empty()) {
+    std::filesystem::create_directories(opt.report_dir);
+    opt.csv_path = opt.report_dir + "/run.csv";
+  }
+  scenario::Scenario scenario = opt.scenario.load();
+  if (const std::optional<int> code = apply_command_line(opt, scenario)) {
+    return *code;
+  }
+  print_curve_warnings(opt, scenario);
+  install_stop_signals();
+
+  DdsSide dds;
+  if (const std::optional<int> code = start_dds(opt, scenario, dds)) {
+    return *code;
+  }
+  runtime::RunOutcome out;
+  try {
+    out = runtime::run_session(scenario, session_options(opt, dds), print_warning);
+  } catch (const rt::RtError& e) {
+    std::cerr << "ddmr run: error: real-time set-up required (--require-rt) but refused: "
+              << escaped_text(e.what()) << "\n";
+    return kExitRuntime;
+  } catch (const runtime::RunError& e) {
+    std::cerr << "ddmr run: error: " << escaped_text(e.what()) << "\n";
+    return kExitRuntime;
+  }
+  // With stdout closed the summary still reaches the operator, on stderr.
+  std::FILE* out_file = out.status_output_failed ? stderr : stdout;
+  std::ostream& out_stream = out.status_output_failed ? std::cerr : std::cout;
+  print_outcome(opt, out, out_file, out_stream);
+  return finish_run(opt, result_of(out, out_file));
 }
 
 }  // namespace
