@@ -48,10 +48,9 @@ struct Phase {
   }
 };
 
-}  // namespace
-
-ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& limits,
-                                    double period_s) {
+/// Every limit and the period positive and finite, else CurveError naming the first that is
+/// not.
+void require_valid(const SpeedLimits& limits, double period_s) {
   require_positive(limits.v_max_m_s, "v_max");
   require_positive(limits.a_max_m_s2, "a_max");
   require_positive(limits.a_lat_max_m_s2, "a_lat_max");
@@ -61,11 +60,11 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
   require_positive(limits.half_track_m, "half_track");
   require_positive(limits.ds_m, "ds");
   require_positive(period_s, "period");
+}
 
-  const ArcLength arc(curve);
-  const CurveBounds bounds(curve);
-  const double length = arc.total_m();
-
+/// The limits a motion segment keeps: the speed limits, the lateral one reduced by what the
+/// linear interpolation between two samples can add.
+MotionLimits motion_limits_of(const SpeedLimits& limits, double period_s) {
   MotionLimits ml;
   ml.v_max_m_s = limits.v_max_m_s;
   ml.a_max_m_s2 = limits.a_max_m_s2;
@@ -78,21 +77,33 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
   ml.wheel_radius_m = limits.wheel_radius_m;
   ml.half_track_m = limits.half_track_m;
   ml.ds_m = limits.ds_m;
-  const double turn_rate =
-      std::min(limits.omega_max_rad_s,
-               limits.wheel_speed_max_rad_s * limits.wheel_radius_m / limits.half_track_m);
-  const double turn_accel = limits.a_max_m_s2 / limits.half_track_m;
+  return ml;
+}
 
+/// The stops in order: the domain's start, every tangent break, the domain's end.
+std::vector<Stop> find_stops(const NurbsCurve& curve, const ArcLength& arc,
+                             const CurveBounds& bounds) {
   std::vector<Stop> stops;
   stops.push_back({curve.u_min(), 0.0, false, stalls_at_start(bounds.spans()), false, 0.0});
   for (const TangentBreak& b : find_tangent_breaks(bounds.spans())) {
     stops.push_back({b.u, arc.length_at(b.u), b.stalls_in, b.stalls_out, true, b.turn_rad});
   }
-  stops.push_back({curve.u_max(), length, stalls_at_end(bounds.spans()), false, false, 0.0});
+  stops.push_back({curve.u_max(), arc.total_m(), stalls_at_end(bounds.spans()), false, false, 0.0});
+  return stops;
+}
 
-  // Motion between consecutive stops; the turns between motions. A stop's turn is the sum
-  // of the breaks' turns since the last motion, corrected by the (small) heading change
-  // over the clearances and any stretch too short to move along.
+/// Motion between consecutive stops; the turns between motions. A stop's turn is the sum
+/// of the breaks' turns since the last motion, corrected by the (small) heading change
+/// over the clearances and any stretch too short to move along. Each phase's start time
+/// is set; `duration` is their sum.
+std::vector<Phase> plan_phases(const NurbsCurve& curve, const ArcLength& arc,
+                               const CurveBounds& bounds, const std::vector<Stop>& stops,
+                               const SpeedLimits& limits, const MotionLimits& ml,
+                               double& duration) {
+  const double turn_rate =
+      std::min(limits.omega_max_rad_s,
+               limits.wheel_speed_max_rad_s * limits.wheel_radius_m / limits.half_track_m);
+  const double turn_accel = limits.a_max_m_s2 / limits.half_track_m;
   std::vector<Phase> phases;
   double pending_turn = 0.0;
   constexpr std::size_t kNone = static_cast<std::size_t>(-1);
@@ -143,13 +154,43 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
     last_heading = curve_pose(curve, u_b).heading_rad;
     moved = true;
   }
-  double duration = 0.0;
+  duration = 0.0;
   for (Phase& p : phases) {
     p.t0_s = duration;
     duration += p.duration_s();
   }
+  return phases;
+}
 
-  // Resample on the uniform time grid.
+/// A turn in place's sample at `tau` into it, from the heading `turn_base` (unwrapped near
+/// the sample before the turn).
+void fill_turn(const Phase& p, double tau, double turn_base, ReferenceSample& s) {
+  s.x_m = p.point_m.x();
+  s.y_m = p.point_m.y();
+  s.theta_rad = turn_base + p.turn->angle_at(tau);
+  s.omega_rad_s = p.turn->rate_at(tau);
+  s.v_m_s = 0.0;
+  s.kappa_1_m = 0.0;
+  s.s_m = p.s_m;
+  s.u = p.u;
+}
+
+/// The first and the last sample: the exact ends of the curve (the motion may keep a
+/// clearance from them), at rest.
+void pin_to_end(const NurbsCurve& curve, bool first, double length, ReferenceSample& s) {
+  const double u_end = first ? curve.u_min() : curve.u_max();
+  const Eigen::Vector2d end = curve.point(u_end);
+  s.x_m = end.x();
+  s.y_m = end.y();
+  s.u = u_end;
+  s.s_m = first ? 0.0 : length;
+  s.v_m_s = 0.0;
+  s.omega_rad_s = 0.0;
+}
+
+/// The phases resampled on the uniform time grid of `period_s`, from 0 to `duration`.
+std::vector<ReferenceSample> resample(const NurbsCurve& curve, const std::vector<Phase>& phases,
+                                      double duration, double length, double period_s) {
   const auto steps = phases.empty()
                          ? std::size_t{0}
                          : static_cast<std::size_t>(std::ceil(duration / period_s - 1e-9));
@@ -179,34 +220,32 @@ ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& 
       s.omega_rad_s = pose.speed > 0.0 ? pose.heading_rate * s.v_m_s / pose.speed : 0.0;
       s.s_m = st.s_m;
     } else {
-      const double tau = t - p.t0_s;
       if (!have_turn_base) {  // the first sample of this turn: the heading it starts from
         turn_base = unwrap_near(p.heading_start_rad, previous.theta_rad);
         have_turn_base = true;
       }
-      s.x_m = p.point_m.x();
-      s.y_m = p.point_m.y();
-      s.theta_rad = turn_base + p.turn->angle_at(tau);
-      s.omega_rad_s = p.turn->rate_at(tau);
-      s.v_m_s = 0.0;
-      s.kappa_1_m = 0.0;
-      s.s_m = p.s_m;
-      s.u = p.u;
+      fill_turn(p, t - p.t0_s, turn_base, s);
     }
     if (k == 0 || k == steps) {
-      // The exact ends of the curve (the motion may keep a clearance from them), at rest.
-      const double u_end = k == 0 ? curve.u_min() : curve.u_max();
-      const Eigen::Vector2d end = curve.point(u_end);
-      s.x_m = end.x();
-      s.y_m = end.y();
-      s.u = u_end;
-      s.s_m = k == 0 ? 0.0 : length;
-      s.v_m_s = 0.0;
-      s.omega_rad_s = 0.0;
+      pin_to_end(curve, k == 0, length, s);
     }
     table.push_back(s);
   }
-  return ReferenceTable(std::move(table), period_s);
+  return table;
+}
+
+}  // namespace
+
+ReferenceTable make_limited_profile(const NurbsCurve& curve, const SpeedLimits& limits,
+                                    double period_s) {
+  require_valid(limits, period_s);
+  const ArcLength arc(curve);
+  const CurveBounds bounds(curve);
+  const std::vector<Stop> stops = find_stops(curve, arc, bounds);
+  double duration = 0.0;
+  const std::vector<Phase> phases =
+      plan_phases(curve, arc, bounds, stops, limits, motion_limits_of(limits, period_s), duration);
+  return ReferenceTable(resample(curve, phases, duration, arc.total_m(), period_s), period_s);
 }
 
 }  // namespace ddmr::trajectory
