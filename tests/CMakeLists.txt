@@ -72,6 +72,9 @@ add_test(NAME app.sim_outputs
 # Layering: each library includes only the layers below it.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
                                -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
+# One default per fact: a robot's number is written once, in the constant that names it.
+add_test(NAME one_default COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}
+                                  -P ${CMAKE_CURRENT_SOURCE_DIR}/one_default_test.cmake)
 
 # Real-time runtime.
 ddmr_add_test(rt spsc_queue_test ddmr_rt)

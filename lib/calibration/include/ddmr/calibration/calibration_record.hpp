@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ddmr/calibration/procedure.hpp"
+#include "ddmr/kinematics/robot_description.hpp"
 
 namespace ddmr::calibration {
 
@@ -35,7 +36,8 @@ struct CalibrationRecord {
   std::vector<RestRecord> rests;
   /// motions[i] is what the robot did between rests[i] and rests[i + 1] (kStraight or kSpin).
   std::vector<Segment::Kind> motions;
-  double encoder_counts_per_rev = 28000.0;
+  /// The robot's (ProcedureDriver copies robot.encoder_counts_per_rev in).
+  double encoder_counts_per_rev = kinematics::kDefaultEncoderCountsPerRev;
 };
 
 }  // namespace ddmr::calibration

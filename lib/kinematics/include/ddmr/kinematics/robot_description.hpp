@@ -20,12 +20,18 @@
 
 namespace ddmr::kinematics {
 
+/// Encoder counts per wheel revolution of the paper's robot: 500 CPR x 4 edges x 14:1
+/// gearbox. The one default of robot.encoder_counts_per_rev; everything else that needs a
+/// default takes this one (tests/one_default_test.cmake checks that the number is written
+/// nowhere else in lib/, app/ and rt/).
+inline constexpr double kDefaultEncoderCountsPerRev = 28000.0;
+
 struct RobotDescription {
   DiffDriveGeometry geometry;  ///< as built: r = 0.0475 m, 2l = 0.3 m (the paper's robot)
   double wheel_speed_max_rad_s = 10.0;
   double wheel_accel_max_rad_s2 = 40.0;
-  /// Encoder counts per wheel revolution: 500 CPR x 4 edges x 14:1 gearbox.
-  double encoder_counts_per_rev = 28000.0;
+  /// Encoder counts per wheel revolution.
+  double encoder_counts_per_rev = kDefaultEncoderCountsPerRev;
   /// Measured by `ddmr calibrate` (per-wheel radii, effective separation); none: as built.
   std::optional<DiffDriveGeometry> calibrated{};
 
