@@ -282,6 +282,114 @@ void record_end(RunOutcome& outcome, const ControlCycle& cycle, const TelemetryW
   }
 }
 
+/// What the threads run on: the parts run_session built, by reference (they outlive the
+/// threads, which run_threads joins before it returns).
+struct SessionParts {
+  const scenario::RunConfig& rc;
+  const RunOptions& options;
+  bool require_rt;
+  bool sensor_cycle;
+  std::int64_t period_ns;
+  std::int64_t watchdog_ns;
+  Queues& queues;
+  rt::WakeSignal& release;
+  rt::PeriodicLoop& loop;
+  ControlCycle& cycle;
+  TelemetryWorker& telemetry;
+  hal::RobotLink& link;
+  IoWorker& io;
+};
+
+/// The threads: the control thread (its real-time report and the start-up's `warning` into
+/// the outcome and to `on_warning`), then the I/O and the telemetry threads, all released
+/// together; the main thread watches for a stop until the control thread is done, then joins
+/// them in order (the I/O thread last sends the final zero). Throws rt::RtError when the
+/// control thread's real-time set-up is required and refused.
+void run_threads(const SessionParts& s, std::string warning, void (*on_warning)(const std::string&),
+                 RunOutcome& outcome, ThreadFailure& io_failure, ThreadFailure& telemetry_failure) {
+  const scenario::RunConfig& rc = s.rc;
+  const RunOptions& options = s.options;
+  ControlCycle& cycle = s.cycle;
+  rt::PeriodicLoop& loop = s.loop;
+  TelemetryWorker& telemetry = s.telemetry;
+  hal::RobotLink* link = &s.link;
+  std::atomic<bool> control_done{false};
+  std::atomic<bool> io_stop{false};
+  std::atomic<bool> loop_stop{false};
+  std::atomic<bool> go{false};
+  rt::RtThread control_thread(
+      control_thread_spec(rc, options),
+      [&] {
+        const rt::LastWord::ThreadStack signal_stack;  // a stack overflow still says its word
+        while (!go.load(std::memory_order_acquire)) {
+          std::this_thread::yield();
+        }
+        if (s.sensor_cycle) {
+          loop.run_triggered(
+              s.release, s.watchdog_ns, s.period_ns / 2,
+              [&] { return s.queues.sensor.size_approx() > 0; }, cycle, loop_stop);
+        } else {
+          loop.run(cycle, loop_stop);
+        }
+        control_done.store(true, std::memory_order_release);
+      },
+      s.require_rt);
+  outcome.realtime = control_thread.report().realtime;
+  if (!control_thread.report().warning.empty()) {
+    warning = control_thread.report().warning + (warning.empty() ? "" : "; " + warning);
+  }
+  outcome.rt_warning = warning;
+  if (!warning.empty() && on_warning != nullptr) {
+    on_warning(warning);
+  }
+  // Neither body lets an exception escape: std::terminate would abort the process with the
+  // wheels at their last command. The time of a failure is the trajectory's.
+  const auto trajectory_s = [&cycle] { return cycle.trajectory_time_s(); };
+  rt::RtThread io_thread(
+      io_thread_spec(rc, options),
+      [&] {
+        const rt::LastWord::ThreadStack signal_stack;
+        if (!io_failure.guard([&] { s.io.run(io_stop); }, trajectory_s)) {
+          // The link is in a state nobody knows: one zero command if it takes it (the
+          // control thread's zeros have no way out any more); the main thread stops the run.
+          (void)io_failure.guard(
+              [&] {
+                hal::WheelCommand zero;
+                (void)link->write_command(zero);
+              },
+              trajectory_s);
+        }
+      },
+      false);
+  rt::ThreadSpec telemetry_spec;
+  telemetry_spec.name = "ddmr-telemetry";
+  // A failed telemetry thread just ends: the control loop goes on, its samples, link
+  // statuses and operator answers counted as queue drops, never waited for.
+  rt::RtThread telemetry_thread(
+      telemetry_spec,
+      [&] {
+        const rt::LastWord::ThreadStack signal_stack;
+        (void)telemetry_failure.guard([&] { telemetry.run(control_done); }, trajectory_s);
+      },
+      false);
+  go.store(true, std::memory_order_release);
+
+  // The main thread watches for a stop signal, and for an I/O thread that is gone.
+  while (!control_done.load(std::memory_order_acquire)) {
+    if ((options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) ||
+        telemetry.status_output_failed() || io_failure.failed()) {
+      cycle.request_stop();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  control_thread.join();
+  // The I/O thread sends what is still queued (the control thread's final zero) and a
+  // zero of its own before it returns.
+  io_stop.store(true, std::memory_order_release);
+  io_thread.join();
+  telemetry_thread.join();
+}
+
 }  // namespace
 
 RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& options,
@@ -348,83 +456,11 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   }
 
   // --- the threads ---
-  std::atomic<bool> control_done{false};
-  std::atomic<bool> io_stop{false};
-  std::atomic<bool> loop_stop{false};
-  std::atomic<bool> go{false};
-  rt::RtThread control_thread(
-      control_thread_spec(rc, options),
-      [&] {
-        const rt::LastWord::ThreadStack signal_stack;  // a stack overflow still says its word
-        while (!go.load(std::memory_order_acquire)) {
-          std::this_thread::yield();
-        }
-        if (sensor_cycle) {
-          loop.run_triggered(
-              release, watchdog_ns, lc.period_ns / 2,
-              [&] { return queues.sensor.size_approx() > 0; }, cycle, loop_stop);
-        } else {
-          loop.run(cycle, loop_stop);
-        }
-        control_done.store(true, std::memory_order_release);
-      },
-      require_rt);
-  outcome.realtime = control_thread.report().realtime;
-  if (!control_thread.report().warning.empty()) {
-    warning = control_thread.report().warning + (warning.empty() ? "" : "; " + warning);
-  }
-  outcome.rt_warning = warning;
-  if (!warning.empty() && on_warning != nullptr) {
-    on_warning(warning);
-  }
-  // Neither body lets an exception escape: std::terminate would abort the process with the
-  // wheels at their last command. The time of a failure is the trajectory's.
-  const auto trajectory_s = [&cycle] { return cycle.trajectory_time_s(); };
   ThreadFailure io_failure;
   ThreadFailure telemetry_failure;
-  rt::RtThread io_thread(
-      io_thread_spec(rc, options),
-      [&] {
-        const rt::LastWord::ThreadStack signal_stack;
-        if (!io_failure.guard([&] { io.run(io_stop); }, trajectory_s)) {
-          // The link is in a state nobody knows: one zero command if it takes it (the
-          // control thread's zeros have no way out any more); the main thread stops the run.
-          (void)io_failure.guard(
-              [&] {
-                hal::WheelCommand zero;
-                (void)link->write_command(zero);
-              },
-              trajectory_s);
-        }
-      },
-      false);
-  rt::ThreadSpec telemetry_spec;
-  telemetry_spec.name = "ddmr-telemetry";
-  // A failed telemetry thread just ends: the control loop goes on, its samples, link
-  // statuses and operator answers counted as queue drops, never waited for.
-  rt::RtThread telemetry_thread(
-      telemetry_spec,
-      [&] {
-        const rt::LastWord::ThreadStack signal_stack;
-        (void)telemetry_failure.guard([&] { telemetry.run(control_done); }, trajectory_s);
-      },
-      false);
-  go.store(true, std::memory_order_release);
-
-  // The main thread watches for a stop signal, and for an I/O thread that is gone.
-  while (!control_done.load(std::memory_order_acquire)) {
-    if ((options.stop_signal != nullptr && options.stop_signal->load(std::memory_order_relaxed)) ||
-        telemetry.status_output_failed() || io_failure.failed()) {
-      cycle.request_stop();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  control_thread.join();
-  // The I/O thread sends what is still queued (the control thread's final zero) and a
-  // zero of its own before it returns.
-  io_stop.store(true, std::memory_order_release);
-  io_thread.join();
-  telemetry_thread.join();
+  run_threads({rc, options, require_rt, sensor_cycle, lc.period_ns, watchdog_ns, queues, release,
+               loop, cycle, telemetry, *link, io},
+              std::move(warning), on_warning, outcome, io_failure, telemetry_failure);
 
   // The outcome.
   outcome.link_status = link->status(rt::monotonic_ns());
