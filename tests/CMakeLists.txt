@@ -5,12 +5,38 @@ include(GoogleTest)
 set(DDMR_CORE_TEST_DIRS trajectory kinematics control plant estimation loop sim config rt runtime
                         protocol firmware calibration)
 
+# Labels beside the folder's (docs/testing.md):
+#   e2e   a long end-to-end run in wall-clock real time (ddmr run, the emulated or simavr
+#         board, DDS peers, a browser): the release pass runs it, scripts/test --quick and the
+#         quick preset leave it out.
+#   idle  timing-sensitive: it asserts on wall-clock deadlines (overruns, latencies, a
+#         simulated board keeping time), so it needs the machine alone: RUN_SERIAL (ctest runs
+#         it by itself, the others of the run waiting), and left out of --quick.
+# ddmr_gtest_labels(NAME LABEL... [RUN_SERIAL]): adds labels to every test discovered in the
+# GoogleTest executable NAME (gtest_discover_tests cannot take a list of labels: its
+# PROPERTIES flatten it), from an include file that ctest reads after the discovered list.
+set(DDMR_EXTRA_LABELS_FILE ${CMAKE_CURRENT_BINARY_DIR}/ddmr_extra_labels.cmake)
+file(WRITE ${DDMR_EXTRA_LABELS_FILE} "# Written by tests/CMakeLists.txt (ddmr_gtest_labels)\n")
+function(ddmr_gtest_labels name)
+  set(labels ${ARGN})
+  set(serial "")
+  if("RUN_SERIAL" IN_LIST labels)
+    list(REMOVE_ITEM labels RUN_SERIAL)
+    set(serial " RUN_SERIAL TRUE")
+  endif()
+  get_property(dir_labels DIRECTORY PROPERTY DDMR_LABELS_${name})
+  list(APPEND dir_labels ${labels})
+  file(APPEND ${DDMR_EXTRA_LABELS_FILE}
+       "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${dir_labels}\"${serial})\nendif()\n")
+endfunction()
+
 # ddmr_add_test(DIR NAME LIBS...): tests/DIR/NAME.cpp, one executable per concept.
 function(ddmr_add_test dir name)
   add_executable(${name} ${dir}/${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main ddmr_warnings)
   gtest_discover_tests(${name} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${dir}")
+  set_property(DIRECTORY PROPERTY DDMR_LABELS_${name} ${dir})
   set_property(GLOBAL APPEND PROPERTY DDMR_UNIT_TESTS ${name})
   if(dir IN_LIST DDMR_CORE_TEST_DIRS)
     set_property(GLOBAL APPEND PROPERTY DDMR_CORE_TESTS ${name})
@@ -95,10 +121,10 @@ ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_
 target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS app)
+set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS "app;e2e" COST 18)
 add_test(NAME app.safe_stop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/safe_stop_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS app RUN_SERIAL TRUE)
+set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS "app;e2e;idle" RUN_SERIAL TRUE)
 # What comes from a file or the command line is printed escaped (issue 23), never obeyed.
 add_test(NAME app.untrusted_text
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/untrusted_text_test.sh $<TARGET_FILE:ddmr>
@@ -144,16 +170,17 @@ add_subdirectory(${PROJECT_SOURCE_DIR}/firmware/sim ${CMAKE_CURRENT_BINARY_DIR}/
 add_test(NAME hal.serial_link_pty
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/serial_link_pty_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
-set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS hal)
+set_tests_properties(hal.serial_link_pty PROPERTIES TIMEOUT 240 LABELS "hal;e2e" COST 75)
 # A fatal signal mid-trajectory: the handler's zero command reaches the emulated board.
 add_test(NAME hal.last_word
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/last_word_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
-set_tests_properties(hal.last_word PROPERTIES TIMEOUT 120 LABELS hal)
+set_tests_properties(hal.last_word PROPERTIES TIMEOUT 120 LABELS "hal;e2e" COST 5)
 add_test(NAME hal.fault_matrix
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/fault_matrix_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-arduino-emulator> ${PROJECT_SOURCE_DIR})
-set_tests_properties(hal.fault_matrix PROPERTIES TIMEOUT 400 LABELS hal RUN_SERIAL TRUE)
+# Alone: its deadlines (250 ms link loss, command ages at the board) are wall-clock ones.
+set_tests_properties(hal.fault_matrix PROPERTIES TIMEOUT 400 LABELS "hal;e2e;idle" RUN_SERIAL TRUE)
 ddmr_add_test(hal serial_link_test ddmr_hal)
 ddmr_add_test(hal link_health_test ddmr_hal)
 ddmr_add_test(hal_sim simulated_link_test ddmr_hal_sim)
@@ -166,15 +193,16 @@ target_link_libraries(ddmr-telemetry-probe PRIVATE ddmr_telemetry CLI11::CLI11)
 add_test(NAME telemetry.dds_pubsub
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/dds_pubsub_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-telemetry-probe> ${PROJECT_SOURCE_DIR})
-set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS telemetry)
+# Alone: it asserts that no 1 kHz cycle overran on its own work (a 1 ms deadline).
+set_tests_properties(telemetry.dds_pubsub PROPERTIES TIMEOUT 180 LABELS "telemetry;e2e;idle" RUN_SERIAL TRUE)
 add_test(NAME telemetry.operator_commands
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/operator_commands_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(telemetry.operator_commands PROPERTIES TIMEOUT 240 LABELS telemetry)
+set_tests_properties(telemetry.operator_commands PROPERTIES TIMEOUT 240 LABELS "telemetry;e2e" COST 50)
 add_test(NAME telemetry.deployment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/deployment_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(telemetry.deployment PROPERTIES TIMEOUT 240 LABELS telemetry)
+set_tests_properties(telemetry.deployment PROPERTIES TIMEOUT 240 LABELS "telemetry;e2e" COST 31)
 # The receive boundary (issue 23): a hostile peer on every topic while a robot runs and
 # monitors listen; a second robot starts under the flood.
 add_executable(ddmr-hostile-peer tools/hostile_peer.cpp)
@@ -182,7 +210,7 @@ target_link_libraries(ddmr-hostile-peer PRIVATE ddmr_telemetry CLI11::CLI11)
 add_test(NAME telemetry.hostile_peer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/hostile_peer_test.sh $<TARGET_FILE:ddmr>
                  $<TARGET_FILE:ddmr-hostile-peer> ${PROJECT_SOURCE_DIR})
-set_tests_properties(telemetry.hostile_peer PROPERTIES TIMEOUT 240 LABELS telemetry)
+set_tests_properties(telemetry.hostile_peer PROPERTIES TIMEOUT 240 LABELS "telemetry;e2e" COST 31)
 ddmr_add_test(telemetry sample_check_test ddmr_telemetry)
 ddmr_add_test(telemetry peer_identities_test ddmr_telemetry)
 # DDS Security (docs/security.md).
@@ -190,7 +218,7 @@ ddmr_add_test(security keystore_test ddmr_security ddmr_telemetry)
 add_test(NAME security.dds_security
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/dds_security_test.sh $<TARGET_FILE:ddmr>
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:ddmr-hostile-peer>)
-set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS security)
+set_tests_properties(security.dds_security PROPERTIES TIMEOUT 300 LABELS "security;e2e" COST 55)
 # Interoperability with Cyclone DDS (rmw_cyclonedds' DDS): a Cyclone reader, its type generated
 # by Cyclone's idlc from ddmr's IDL, reads a secured robot. Built when Debian's cyclonedds-dev
 # and cyclonedds-tools are there (scripts/install-deps installs them); the build works without.
@@ -204,7 +232,7 @@ if(CycloneDDS_FOUND AND DDMR_CYCLONE_IDLC AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME security.cyclone_interop
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security/cyclone_interop_test.sh $<TARGET_FILE:ddmr>
                    $<TARGET_FILE:cyclone_reader> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(security.cyclone_interop PROPERTIES TIMEOUT 240 LABELS security)
+  set_tests_properties(security.cyclone_interop PROPERTIES TIMEOUT 240 LABELS "security;e2e" COST 22)
 else()
   message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: no security.cyclone_interop")
 endif()
@@ -235,14 +263,14 @@ add_test(NAME web.browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
                  --ddmr $<TARGET_FILE:ddmr> --source ${PROJECT_SOURCE_DIR}
                  --out ${CMAKE_CURRENT_BINARY_DIR}/web_monitor)
-set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS web)
+set_tests_properties(web.browser PROPERTIES TIMEOUT 300 LABELS "web;e2e" COST 42)
 
 # A fleet: 12 robots with simple discovery, 8 through a Discovery Server, one monitor each
 # (docs/fleet.md).
 add_test(NAME fleet.fleet
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet/fleet_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 # Alone: twelve robots on two cores beside other tests would starve their simulated boards.
-set_tests_properties(fleet.fleet PROPERTIES TIMEOUT 300 LABELS fleet RUN_SERIAL TRUE)
+set_tests_properties(fleet.fleet PROPERTIES TIMEOUT 300 LABELS "fleet;e2e;idle" RUN_SERIAL TRUE)
 
 # Tuning.
 ddmr_add_test(tune tuner_test ddmr_tune ddmr_config)
@@ -253,7 +281,11 @@ add_test(NAME app.calibrate
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/calibrate_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.calibrate PROPERTIES TIMEOUT 120 LABELS app)
 add_test(NAME app.report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/report_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
-set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS app)
+set_tests_properties(app.report PROPERTIES TIMEOUT 120 LABELS "app;e2e" COST 46)
+
+# run_session end to end in wall-clock time, for seconds. (ControlCycleRt runs the real loop
+# too, but asserts no deadline: it stays in the quick set, for edits of the control cycle.)
+ddmr_gtest_labels(run_session_test e2e)
 
 # Build targets for the sanitizer and cross builds, which need the unit tests but not the
 # end-to-end tools (emulator, probe, simavr harness) or the benchmarks:
@@ -267,3 +299,7 @@ add_dependencies(unit_tests frame_decoder_corpus_replay dds_robot_state_corpus_r
                  ${unit_targets})
 add_custom_target(core_tests)
 add_dependencies(core_tests frame_decoder_corpus_replay ${core_targets})
+
+# Read by ctest after every discovered list (gtest_discover_tests appends each as it is
+# called), so ddmr_gtest_labels' lines see the test names.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${DDMR_EXTRA_LABELS_FILE})

@@ -21,7 +21,7 @@ start_harness() {  # NAME ELF
     --summary "$work/$1.summary" --pwm-log "$work/$1-pwm.csv" >"$work/$1-harness.log" 2>&1 &
   harness_pid=$!
   bg_pids+=($harness_pid)
-  for _ in $(seq 100); do [ -L "$dev" ] && return; sleep 0.02; done
+  wait_until 30 test -L "$dev" && return  # 30 s: a loaded machine is slow to start it
   fail "the harness did not create $dev"
 }
 stop_harness() {

@@ -21,7 +21,7 @@ start_emulator() {
     "$@" >"$work/emulator.log" 2>&1 &
   emu_pid=$!
   bg_pids+=($emu_pid)
-  for _ in $(seq 250); do [ -L "$dev" ] && return; sleep 0.02; done
+  wait_until 30 test -L "$dev" && return  # 30 s: a loaded machine is slow to start it
   fail "the emulator did not create $dev"
 }
 stop_emulator() { kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=""; }
@@ -97,7 +97,7 @@ cp "$work/dds.yaml" "$work/matrix.yaml"
 # before it opens the port, so the board is up and driving by then.
 run_case "watchdog reset, moving" 1 --watchdog-reset-at 3.5 --boot-s 0.2
 cp "$work/matrix.plain.yaml" "$work/matrix.yaml"
-for _ in $(seq 100); do grep -q "kind=estimate lost" "$work/monitor.txt" && break; sleep 0.1; done
+wait_until 30 grep -q "kind=estimate lost" "$work/monitor.txt" || true  # asserted below
 kill -INT $mon_pid
 wait $mon_pid
 grep -q 'kind=estimate lost text="fault at t = ' "$work/monitor.txt" || fail "DDS: no estimate-lost event: $(grep event "$work/monitor.txt")"

@@ -14,7 +14,7 @@ start_emulator() {
   "$emulator" --link "$dev" "$@" >"$work/emulator.log" 2>&1 &
   emu_pid=$!
   bg_pids+=($emu_pid)
-  for _ in $(seq 50); do [ -L "$dev" ] && return; sleep 0.02; done
+  wait_until 30 test -L "$dev" && return  # 30 s: a loaded machine is slow to start it
   fail "the emulator did not create $dev"
 }
 stop_emulator() { kill "$emu_pid" 2>/dev/null; wait "$emu_pid" 2>/dev/null; emu_pid=""; }
