@@ -12,10 +12,11 @@
 // unauthenticated. Every name is escaped (ddmr/text). Fast DDS calls it on its own threads:
 // guarded by a mutex (never the control thread's).
 
-#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/rtps/common/Guid.h>
-#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/common/GuidPrefix_t.hpp>
 #include <map>
 #include <mutex>
 #include <string>

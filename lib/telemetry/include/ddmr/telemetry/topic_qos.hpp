@@ -5,9 +5,9 @@
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
 #include <string>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "ddmr/telemetry/topics.hpp"
 
