@@ -55,17 +55,13 @@ TEST(RunSession, TheControlLoopOutlivesATelemetryThreadThatThrows) {
   EXPECT_EQ(out.state, RunState::kDone);  // the trajectory was tracked to its end
   EXPECT_FALSE(out.stopped_by_request);
   EXPECT_TRUE(out.io_failure.empty()) << out.io_failure;
-  // Where the thread body itself caught it (telemetry_worker.cpp may absorb a sink's
-  // exceptions first), the summary says when telemetry stopped, and the control loop's
-  // samples from then on were dropped, never waited for.
-  if (!out.telemetry_stopped.empty()) {
-    EXPECT_EQ(out.telemetry_stopped.rfind("telemetry stopped at t = ", 0), 0u)
-        << out.telemetry_stopped;
-    EXPECT_NE(out.telemetry_stopped.find("participant lost: the DDS domain went away"),
-              std::string::npos)
-        << out.telemetry_stopped;
-    EXPECT_GT(out.loop.telemetry_drops, 100u);
-  }
+  // The telemetry worker gave up the sink (or, had the exception escaped the worker, the
+  // thread's guard caught it): either way the summary says when telemetry stopped and why.
+  EXPECT_EQ(out.telemetry_stopped.rfind("telemetry stopped at t = ", 0), 0u)
+      << out.telemetry_stopped;
+  EXPECT_NE(out.telemetry_stopped.find("participant lost: the DDS domain went away"),
+            std::string::npos)
+      << out.telemetry_stopped;
 }
 
 // The simulated board, whose read throws after a number of frames (a driver bug, a

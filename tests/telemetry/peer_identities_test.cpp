@@ -18,6 +18,14 @@
 #include "ddmr/telemetry/topic_grants.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 
+// Under AddressSanitizer: deleting a participant that had a writer trips a new/delete size
+// mismatch inside Debian's Fast DDS 2.9.1 (its StatisticsWriterImpl is allocated as 88 bytes
+// and deleted as its 56-byte base), not in ddmr's code; this executable only asks ASan not to
+// stop there.
+extern "C" const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
+
 namespace ddmr::telemetry {
 namespace {
 

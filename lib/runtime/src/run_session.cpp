@@ -276,6 +276,8 @@ void record_end(RunOutcome& outcome, const ControlCycle& cycle, const TelemetryW
   outcome.loop.link_status = outcome.link_status;
   if (telemetry_failure.failed()) {
     outcome.telemetry_stopped = failure_line("telemetry", telemetry_failure);
+  } else if (!telemetry.sink_error().empty()) {
+    outcome.telemetry_stopped = telemetry.sink_error();  // the worker gave up its sink
   }
   if (io_failure.failed()) {
     outcome.io_failure = failure_line("the I/O thread", io_failure);

@@ -38,23 +38,23 @@ void TelemetryWorker::to_sink(Send&& send) noexcept {
   if (sink_ == nullptr) {
     return;
   }
-  const char* why = "an unknown exception";
+  // The exception's text is copied inside its handler: it dies with the exception.
+  char why[160] = "an unknown exception";
   try {
     send(*sink_);
     return;
   } catch (const std::exception& e) {
-    why = e.what();
+    text::escape_into(e.what(), why, sizeof why);
   } catch (...) {
   }
   sink_ = nullptr;
+  char line[256];
+  std::snprintf(line, sizeof line, "telemetry stopped at t = %.2f s: %s", last_.record.t_s, why);
   try {
-    char t[32];
-    std::snprintf(t, sizeof t, "%.2f", last_.record.t_s);
-    sink_error_ = std::string("telemetry stopped at t = ") + t + " s: " + text::escaped(why);
+    sink_error_ = line;
   } catch (...) {
-    sink_error_ = "telemetry stopped";
   }
-  std::fprintf(stderr, "ddmr run: %s; the run goes on without it\n", sink_error_.c_str());
+  std::fprintf(stderr, "ddmr run: %s; the run goes on without it\n", line);
 }
 
 void TelemetryWorker::derive_events(const StateSample& s) {
