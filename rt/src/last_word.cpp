@@ -117,13 +117,13 @@ bool LastWord::publish(int fd, const std::uint8_t* bytes, std::size_t n) noexcep
   }
   const std::uint32_t s = g_state.load(std::memory_order_relaxed);  // even: one writer
   Slot& slot = g_slots[((s >> 1) + 1) & 1];
-  g_state.store(s + 1, std::memory_order_release);
-  // The mark is ordered before the slot's bytes: a reader that sees any of them sees it.
-  std::atomic_thread_fence(std::memory_order_release);
-  slot.fd.store(n > 0 ? fd : -1, std::memory_order_relaxed);
-  slot.length.store(static_cast<std::uint32_t>(n), std::memory_order_relaxed);
+  g_state.store(s + 1, std::memory_order_relaxed);
+  // Every store of the slot is a release after the mark: a reader whose acquire load sees
+  // any of them sees the mark too (no fence: ThreadSanitizer does not model fences).
+  slot.fd.store(n > 0 ? fd : -1, std::memory_order_release);
+  slot.length.store(static_cast<std::uint32_t>(n), std::memory_order_release);
   for (std::size_t i = 0; i < n; ++i) {
-    slot.bytes[i].store(bytes[i], std::memory_order_relaxed);
+    slot.bytes[i].store(bytes[i], std::memory_order_release);
   }
   g_state.store(s + 2, std::memory_order_release);
   return true;
@@ -139,13 +139,14 @@ std::size_t LastWord::snapshot(int& fd, std::uint8_t* out) noexcept {
   for (int attempt = 0; attempt < 8; ++attempt) {
     const std::uint32_t s1 = g_state.load(std::memory_order_acquire);
     const Slot& slot = g_slots[(s1 >> 1) & 1];
-    const int f = slot.fd.load(std::memory_order_relaxed);
+    // Acquire loads: the state read after them is at least the mark of any writer whose bytes
+    // they saw.
+    const int f = slot.fd.load(std::memory_order_acquire);
     const std::size_t n =
-        std::min<std::size_t>(slot.length.load(std::memory_order_relaxed), kMaxBytes);
+        std::min<std::size_t>(slot.length.load(std::memory_order_acquire), kMaxBytes);
     for (std::size_t i = 0; i < n; ++i) {
-      out[i] = slot.bytes[i].load(std::memory_order_relaxed);
+      out[i] = slot.bytes[i].load(std::memory_order_acquire);
     }
-    std::atomic_thread_fence(std::memory_order_acquire);
     const std::uint32_t s2 = g_state.load(std::memory_order_relaxed);
     if (s2 - (s1 & ~1u) <= 2) {  // the slot was not started on again: the copy is whole
       fd = n > 0 ? f : -1;
