@@ -361,10 +361,15 @@ ddmr_gtest_labels(run_session_test e2e)
 
 # Build targets for the sanitizer and cross builds, which need the unit tests but not the
 # end-to-end tools (emulator, probe, simavr harness) or the benchmarks:
-#   unit_tests  every GoogleTest executable and the corpus replay (scripts/test, ASan)
+#   unit_tests  the GoogleTest executables the ASan pass runs, and the corpus replays (scripts/test)
 #   core_tests  those of the core and rt layers (scripts/test-arm64, under qemu)
 get_property(unit_targets GLOBAL PROPERTY DDMR_UNIT_TESTS)
 get_property(core_targets GLOBAL PROPERTY DDMR_CORE_TESTS)
+# Not in unit_tests: every test of these is outside the asan test preset's filter (the sim
+# label; ControlCycleRt, whose probe interposes malloc, which ASan owns), so the ASan tree would
+# build them for nothing. ctest lists an executable not built as NAME_NOT_BUILT, which that
+# filter leaves out.
+list(REMOVE_ITEM unit_targets simulation_test control_cycle_rt_test)
 add_custom_target(unit_tests)
 add_dependencies(unit_tests frame_decoder_corpus_replay dds_robot_state_corpus_replay
                  dds_loop_stats_corpus_replay dds_event_corpus_replay dds_command_corpus_replay
