@@ -83,6 +83,19 @@ if(DDMR_PCH)  # its own precompiled header: Fast DDS's headers cost 2.5 s of par
     <fastdds/dds/topic/TypeSupport.hpp>)
 endif()
 
+# The Foxglove channels (docs/foxglove.md), shared by `ddmr monitor --foxglove` and the MCAP
+# recorder. The omgidl schema of ddmr's own types is the telemetry IDL, embedded at build time.
+set(ddmr_foxglove_gen ${CMAKE_CURRENT_BINARY_DIR}/foxglove_gen/telemetry_idl.cpp)
+add_custom_command(
+  OUTPUT ${ddmr_foxglove_gen}
+  COMMAND ${CMAKE_COMMAND} -DIN=${ddmr_idl_dir}/ddmr_telemetry.idl -DOUT=${ddmr_foxglove_gen}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/embed_idl.cmake
+  DEPENDS ${ddmr_idl_dir}/ddmr_telemetry.idl ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/embed_idl.cmake
+  COMMENT "embedding the telemetry IDL as the Foxglove schema"
+  VERBATIM)
+ddmr_add_library(ddmr_foxglove foxglove ddmr_telemetry)
+target_sources(ddmr_foxglove PRIVATE ${ddmr_foxglove_gen})
+
 # `ddmr tune`: NLopt over the simulator.
 find_package(NLopt REQUIRED)
 ddmr_add_library(ddmr_tune tune ddmr_sim ddmr_config ${NLOPT_LIBRARIES} Threads::Threads)

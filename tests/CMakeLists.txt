@@ -322,6 +322,26 @@ ddmr_add_test(telemetry monitor_lines_test ddmr_telemetry)
 # The web view (ddmr monitor --web): its parts, then the page in a real browser (headless
 # Debian chromium through chromedriver and python3-selenium, in Debian's /usr/bin/python3)
 # against ddmr run.
+ddmr_add_test(foxglove channel_spec_test ddmr_foxglove)
+ddmr_add_test(foxglove channel_encoder_test ddmr_foxglove)
+ddmr_add_test(foxglove schema_texts_test ddmr_foxglove)
+target_compile_definitions(schema_texts_test
+  PRIVATE DDMR_TELEMETRY_IDL="${PROJECT_SOURCE_DIR}/lib/telemetry/idl/ddmr_telemetry.idl")
+# Every channel's schema and CDR read by Foxglove's own parsers (tests/clients, npm ci by
+# scripts/install-deps).
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(ddmr-foxglove-samples tools/foxglove_samples.cpp)
+target_link_libraries(ddmr-foxglove-samples PRIVATE ddmr_foxglove nlohmann_json::nlohmann_json
+                                                     ddmr_warnings)
+find_program(DDMR_NODE node)
+if(DDMR_NODE)
+  add_test(NAME foxglove.official_decoders
+           COMMAND ${DDMR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/official_decoders_test.js
+                   $<TARGET_FILE:ddmr-foxglove-samples> ${CMAKE_CURRENT_SOURCE_DIR}/clients)
+  set_tests_properties(foxglove.official_decoders PROPERTIES LABELS foxglove TIMEOUT 60)
+else()
+  message(STATUS "node (nodejs) not found: no foxglove.official_decoders")
+endif()
 ddmr_add_test(web listen_address_test ddmr_web)
 ddmr_add_test(web outgoing_queue_test ddmr_web)
 ddmr_add_test(web trace_history_test ddmr_web)
