@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ddmr/telemetry/dds_monitor.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
@@ -40,6 +41,8 @@ struct MonitorOptions {
   std::string keystore;
   std::string enclave;
   std::string web;  ///< --web [ADDR:]PORT
+  std::string foxglove;  ///< --foxglove [ADDR:]PORT
+  std::vector<std::string> foxglove_origins;
 };
 
 // The one place the monitor's options become its DDS participant's, for both views.
@@ -212,14 +215,25 @@ void add_monitor_command(CLI::App& app, int& exit_code) {
                               "Serve the web view on [ADDR:]PORT (127.0.0.1 unless ADDR; port 0 "
                               "picks a free one) until interrupted");
   web->excludes(cmd->get_option("--count"))->excludes(cmd->get_option("--csv"));
+  auto* fox = cmd->add_option("--foxglove", opt->foxglove,
+                              "Serve every robot to Foxglove or Lichtblick (Foxglove WebSocket) on "
+                              "[ADDR:]PORT (127.0.0.1 unless ADDR; port 0 picks a free one), with "
+                              "or beside --web");
+  fox->excludes(cmd->get_option("--count"))->excludes(cmd->get_option("--csv"));
+  cmd->add_option("--foxglove-origin", opt->foxglove_origins,
+                  "A web app allowed to connect to --foxglove (its exact origin, e.g. "
+                  "https://app.foxglove.dev); repeatable")
+      ->needs(fox);
   cmd->callback([opt, &exit_code] {
     exit_code = guarded("ddmr monitor", [&] {
       return run_dds_command("ddmr monitor", opt->keystore, opt->enclave, [&] {
-        if (!opt->web.empty()) {
+        if (!opt->web.empty() || !opt->foxglove.empty()) {
           WebMonitorOptions w;
           w.dds = dds_config(*opt);
           w.robot = opt->robot;
           w.listen = opt->web;
+          w.foxglove = opt->foxglove;
+          w.foxglove_origins = opt->foxglove_origins;
           return run_web_monitor(w);
         }
         return run_monitor(*opt);

@@ -18,6 +18,7 @@
 #include "ddmr/web/trace_history.hpp"
 #include "ddmr/web/web_server.hpp"
 #include "exit_codes.hpp"
+#include "foxglove_monitor.hpp"
 
 namespace ddmr::app {
 namespace {
@@ -33,22 +34,53 @@ std::int64_t steady_ns() {
       .count();
 }
 
+std::uint64_t realtime_ns() {
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::system_clock::now().time_since_epoch())
+                                        .count());
+}
+
 // What the page is told: the fleet and each robot's trace so far.
 struct WebFleet {
   telemetry::FleetRoster roster;
   std::map<std::string, web::TraceHistory, std::less<>> histories;
 };
 
-// The server's configuration for --web [ADDR:]PORT; throws std::invalid_argument, naming
-// --web, on a malformed address.
-web::WebServerConfig server_config(const std::string& listen) {
-  web::WebServerConfig wc;
+// [ADDR:]PORT of `option`; throws std::invalid_argument, naming the option, when malformed.
+web::ListenAddress listen_address(const char* option, const std::string& listen) {
   try {
-    wc.listen = web::parse_listen_address(listen);
+    return web::parse_listen_address(listen);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("--web: ") + e.what());
+    throw std::invalid_argument(std::string(option) + ": " + e.what());
   }
-  return wc;
+}
+
+// The servers asked for; each empty when not. Prints why one could not start.
+struct Servers {
+  std::optional<web::WebServer> web;
+  std::optional<FoxgloveMonitor> foxglove;
+};
+bool start_servers(const WebMonitorOptions& opt, Servers& servers) {
+  web::WebServerConfig wc;
+  web::FoxgloveServerConfig fc;
+  if (!opt.listen.empty())
+    wc.listen = listen_address("--web", opt.listen);
+  if (!opt.foxglove.empty()) {
+    fc.listen = listen_address("--foxglove", opt.foxglove);
+    fc.allowed_origins = opt.foxglove_origins;
+  }
+  const char* which = "--foxglove";
+  try {
+    if (!opt.foxglove.empty())
+      servers.foxglove.emplace(fc);
+    which = "--web";
+    if (!opt.listen.empty())
+      servers.web.emplace(wc, web::monitor_assets());
+  } catch (const web::WebError& e) {
+    std::cerr << "ddmr monitor: " << which << ": " << escaped_text(e.what()) << "\n";
+    return false;
+  }
+  return true;
 }
 
 // The roster message as of now_ns (what /api/robots serves and the pages get).
@@ -57,21 +89,33 @@ std::string roster_now(const WebFleet& fleet, std::int64_t now_ns, int domain_id
   return web::roster_message(fleet.roster, now_ns, domain_id, server.stats());
 }
 
-// Takes every sample waiting into the fleet, and broadcasts each to the pages.
+// Takes every sample waiting into the fleet, and hands each to the servers: broadcast to the
+// pages, published on the robot's Foxglove channels.
 void forward_samples(telemetry::DdsMonitor& monitor, std::int64_t now_ns, WebFleet& fleet,
-                     web::WebServer& server) {
+                     Servers& servers) {
+  const std::uint64_t wall_ns = realtime_ns();
   while (auto e = monitor.take_event()) {
     fleet.roster.on_event(*e, now_ns);
-    server.broadcast(web::event_message(*e));
+    if (servers.web)
+      servers.web->broadcast(web::event_message(*e));
+    if (servers.foxglove)
+      servers.foxglove->on_event(*e, fleet.roster, wall_ns);
   }
   while (auto l = monitor.take_stats()) {
     fleet.roster.on_stats(*l, now_ns);
-    server.broadcast(web::stats_message(*l));
+    if (servers.web)
+      servers.web->broadcast(web::stats_message(*l));
+    if (servers.foxglove)
+      servers.foxglove->on_stats(*l, fleet.roster, wall_ns);
   }
   while (auto s = monitor.take_state()) {
     fleet.roster.on_state(*s, now_ns);
-    fleet.histories.try_emplace(s->robot_id()).first->second.add(*s);
-    server.broadcast(web::state_message(*s));
+    if (servers.web) {
+      fleet.histories.try_emplace(s->robot_id()).first->second.add(*s);
+      servers.web->broadcast(web::state_message(*s));
+    }
+    if (servers.foxglove)
+      servers.foxglove->on_state(*s, fleet.roster, wall_ns);
   }
 }
 
@@ -98,49 +142,65 @@ void welcome_new_clients(const WebFleet& fleet, std::int64_t now_ns, int domain_
   }
 }
 
+void print_stats(const char* which, const web::WebServerStats& st) {
+  std::fprintf(stderr, "ddmr monitor: %s: %llu messages sent, %llu dropped, %llu clients closed\n",
+               which, static_cast<unsigned long long>(st.sent),
+               static_cast<unsigned long long>(st.dropped),
+               static_cast<unsigned long long>(st.closed));
+}
+
+void print_urls(const WebMonitorOptions& opt, const Servers& servers) {
+  const std::string where = std::string(" (DDS domain ") + std::to_string(opt.dds.domain_id) +
+                            (opt.robot.empty() ? "" : ", robot " + text::escaped(opt.robot)) +
+                            ")";
+  if (servers.foxglove)
+    std::printf("ddmr monitor: foxglove %s%s\n", servers.foxglove->url().c_str(), where.c_str());
+  if (servers.web)
+    std::printf("ddmr monitor: serving %s%s\n", servers.web->url().c_str(), where.c_str());
+  std::fflush(stdout);
+}
+
 }  // namespace
 
 int run_web_monitor(const WebMonitorOptions& opt) {
-  const web::WebServerConfig wc = server_config(opt.listen);
-  std::optional<web::WebServer> server;
-  try {
-    server.emplace(wc, web::monitor_assets());
-  } catch (const web::WebError& e) {
-    std::cerr << "ddmr monitor: --web: " << escaped_text(e.what()) << "\n";
+  Servers servers;
+  if (!start_servers(opt, servers))
     return kExitRuntime;
-  }
   telemetry::DdsMonitor monitor(opt.dds, opt.robot, [](const std::string& line) {
     std::fprintf(stderr, "ddmr monitor: %s\n", line.c_str());  // escaped by the boundary
   });
   std::signal(SIGINT, on_web_monitor_signal);
   std::signal(SIGTERM, on_web_monitor_signal);
-  std::printf("ddmr monitor: serving %s (DDS domain %d%s%s)\n", server->url().c_str(),
-              opt.dds.domain_id, opt.robot.empty() ? "" : ", robot ",
-              text::escaped(opt.robot).c_str());
-  std::fflush(stdout);
+  print_urls(opt, servers);
 
   WebFleet fleet;
-  server->set_json("/api/robots", roster_now(fleet, steady_ns(), opt.dds.domain_id, *server));
+  if (servers.web)
+    servers.web->set_json("/api/robots",
+                          roster_now(fleet, steady_ns(), opt.dds.domain_id, *servers.web));
   std::int64_t last_roster = 0;
   constexpr std::int64_t kRosterPeriodNs = 500'000'000;
   while (!g_web_interrupted.load()) {
     (void)monitor.wait(100);
     const std::int64_t now = steady_ns();
-    forward_samples(monitor, now, fleet, *server);
-    welcome_new_clients(fleet, now, opt.dds.domain_id, *server);
+    forward_samples(monitor, now, fleet, servers);
+    if (servers.web)
+      welcome_new_clients(fleet, now, opt.dds.domain_id, *servers.web);
     if (now - last_roster >= kRosterPeriodNs) {
       last_roster = now;
       (void)fleet.roster.expire(now);
-      std::string m = roster_now(fleet, now, opt.dds.domain_id, *server);
-      server->set_json("/api/robots", m);
-      server->broadcast(std::move(m));
+      if (servers.web) {
+        std::string m = roster_now(fleet, now, opt.dds.domain_id, *servers.web);
+        servers.web->set_json("/api/robots", m);
+        servers.web->broadcast(std::move(m));
+      }
     }
+    if (servers.foxglove)
+      servers.foxglove->sync(fleet.roster, realtime_ns());
   }
-  const web::WebServerStats st = server->stats();
-  std::fprintf(stderr, "ddmr monitor: web: %llu messages sent, %llu dropped, %llu clients closed\n",
-               static_cast<unsigned long long>(st.sent),
-               static_cast<unsigned long long>(st.dropped),
-               static_cast<unsigned long long>(st.closed));
+  if (servers.web)
+    print_stats("web", servers.web->stats());
+  if (servers.foxglove)
+    print_stats("foxglove", servers.foxglove->stats());
   return kExitOk;
 }
 

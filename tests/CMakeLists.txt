@@ -339,6 +339,12 @@ if(DDMR_NODE)
            COMMAND ${DDMR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/official_decoders_test.js
                    $<TARGET_FILE:ddmr-foxglove-samples> ${CMAKE_CURRENT_SOURCE_DIR}/clients)
   set_tests_properties(foxglove.official_decoders PROPERTIES LABELS foxglove TIMEOUT 60)
+  # `ddmr monitor --foxglove` read by FoxgloveClient while two `ddmr run`s publish.
+  add_test(NAME foxglove.monitor
+           COMMAND ${DDMR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove_monitor_test.js
+                   $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/clients
+                   ${CMAKE_CURRENT_BINARY_DIR}/foxglove_monitor)
+  set_tests_properties(foxglove.monitor PROPERTIES LABELS "foxglove;e2e" TIMEOUT 240 COST 40)
 else()
   message(STATUS "node (nodejs) not found: no foxglove.official_decoders")
 endif()
