@@ -7,9 +7,11 @@ namespace {
 
 using foxglove::ChannelKind;
 
-constexpr double kPathStepM = 0.005;
-constexpr std::size_t kMaxPathPoints = 4096;
+constexpr double kPathStepM = 0.02;
+constexpr std::size_t kMaxPathPoints = 2048;
 constexpr std::uint64_t kSecondNs = 1'000'000'000;
+// A path of 500 poses is 40 KB: sent again only this often while it grows.
+constexpr std::uint64_t kPathPeriodNs = 5'000'000'000;
 
 std::size_t kind_index(ChannelKind kind) { return static_cast<std::size_t>(kind); }
 
@@ -112,9 +114,10 @@ void FoxgloveMonitor::sync(const telemetry::FleetRoster& roster, std::uint64_t n
   last_second_ns_ = now_ns;
   server_.broadcast_time(now_ns);
   for (auto& [id, r] : robots_) {
-    if (!r.path_grew)
+    if (!r.path_grew || (r.path_sent_ns != 0 && now_ns - r.path_sent_ns < kPathPeriodNs))
       continue;
     r.path_grew = false;
+    r.path_sent_ns = now_ns;
     foxglove::encode_path(r.path, now_ns, buffer_);
     server_.publish_latched(r.channel_ids[kind_index(ChannelKind::kPath)], now_ns, buffer_);
   }

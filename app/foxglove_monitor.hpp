@@ -8,8 +8,8 @@
 // server's I/O thread does the sending.
 //
 // The path: DDS carries no desired path, so /<id>/path is the reference the robot has
-// followed so far (RobotState's ref_x_m, ref_y_m, ref_theta_rad, a point per 5 mm, at most
-// 4096), latched and sent again at most once a second while it grows. The newest event
+// followed so far (RobotState's ref_x_m, ref_y_m, ref_theta_rad, a point per 2 cm, at most
+// 2048), latched, first sent within a second and then at most every 5 s while it grows. The newest event
 // is latched too: a client that subscribes late gets it first (the run's start). Message Data's log
 // time and the Time messages are this machine's CLOCK_REALTIME at receipt; the messages'
 // header stamps are the robot's.
@@ -41,8 +41,8 @@ class FoxgloveMonitor {
                 std::uint64_t now_ns);
   void on_event(const telemetry::Event& e, const telemetry::FleetRoster& roster,
                 std::uint64_t now_ns);
-  /// Unadvertises the robots the roster has gone, advertises those back; sends the time and
-  /// the paths that grew (at most once a second). Call after each batch of samples.
+  /// Unadvertises the robots the roster has gone; sends the time (once a second) and the
+  /// paths that grew. Call after each batch of samples.
   void sync(const telemetry::FleetRoster& roster, std::uint64_t now_ns);
 
  private:
@@ -50,6 +50,7 @@ class FoxgloveMonitor {
     std::vector<std::uint32_t> channel_ids;  // by foxglove::ChannelKind
     std::vector<foxglove::PathPose> path;
     bool path_grew = false;
+    std::uint64_t path_sent_ns = 0;
   };
   /// Null for a robot gone and no longer advertised.
   Robot* robot(const std::string& robot_id, const telemetry::FleetRoster& roster);
