@@ -45,6 +45,14 @@ expect_error(web_bad_address 2 "--web: bad address in 'robot.local:8080'"
                monitor --web robot.local:8080)
 expect_error(web_foreign_address 1 "--web: cannot listen on 192.0.2.1:8080: Cannot assign requested address"
                monitor --web 192.0.2.1:8080)
+# --foxglove: the same rules (docs/foxglove.md); --foxglove-origin only with it.
+expect_error(foxglove_bad_port 2 "--foxglove: bad port in '87x5'" monitor --foxglove 87x5)
+expect_error(foxglove_foreign_address 1
+               "--foxglove: cannot listen on 192.0.2.1:8765: Cannot assign requested address"
+               monitor --foxglove 192.0.2.1:8765)
+expect_error(foxglove_origin_alone 2 "--foxglove-origin requires --foxglove"
+               monitor --foxglove-origin https://app.foxglove.dev)
+expect_error(foxglove_count 2 "--count excludes --foxglove" monitor --foxglove 0 --count 3)
 # --no-rt (a fleet on one host) asks for no real-time set-up; --require-rt demands it.
 expect_error(no_rt_require_rt 2 "ddmr run: --no-rt contradicts --require-rt"
                run --config ${SRC}/tests/data/short-run.yaml --no-rt --require-rt --no-dds)
