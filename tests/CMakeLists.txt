@@ -355,6 +355,7 @@ ddmr_add_test(web json_messages_test ddmr_web)
 ddmr_add_test(web web_server_test ddmr_web)
 ddmr_add_test(web same_origin_test ddmr_web)
 ddmr_add_test(web foxglove_protocol_test ddmr_web)
+ddmr_add_test(web foxglove_queue_test ddmr_web)
 ddmr_add_test(web foxglove_server_test ddmr_web)
 target_compile_definitions(web_server_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME web.browser

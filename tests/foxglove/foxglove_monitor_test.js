@@ -115,10 +115,14 @@ function connect(url) {
       if (c) seen.unadvertised.push(c.topic);
       seen.channels.delete(id);
     }
+    for (const [sub, c] of subs) if (ids.includes(c.id)) subs.delete(sub);
   });
   client.on("message", ({ subscriptionId, timestamp, data }) => {
     const c = subs.get(subscriptionId);
-    if (!c) return;  // already unsubscribed or unadvertised
+    if (!c) {  // Foxglove reports it as a problem: no data may follow its channel's Unadvertise
+      seen.errors.push(`a message on subscription ${subscriptionId}, not (or no longer) subscribed`);
+      return;
+    }
     seen.messages += 1;
     seen.bytes += data.byteLength + 13;
     try {

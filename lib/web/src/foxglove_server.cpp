@@ -9,14 +9,13 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <cstdio>
-#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
 #include <type_traits>
 
-#include "ddmr/web/outgoing_queue.hpp"
+#include "ddmr/web/foxglove_queue.hpp"
 #include "ddmr/web/same_origin.hpp"
 
 namespace ddmr::web {
@@ -57,7 +56,7 @@ struct FoxgloveServer::Impl {
   std::thread thread;
 
   void do_accept();
-  void remove(std::uint64_t id, const OutgoingQueue& queue);
+  void remove(std::uint64_t id, const FoxgloveQueue& queue);
 };
 
 namespace {
@@ -65,7 +64,9 @@ namespace {
 class FoxSession : public std::enable_shared_from_this<FoxSession> {
  public:
   FoxSession(tcp::socket&& socket, FoxgloveServer::Impl& server)
-      : ws_(std::move(socket)), server_(server), data_(server.config.queue_depth) {}
+      : ws_(std::move(socket)),
+        server_(server),
+        queue_(server.config.queue_depth, kMaxControlMessages) {}
 
   void start(const http::request<http::string_body>& req) {
     ws_.set_option(websocket::stream_base::timeout{std::chrono::seconds(10),
@@ -80,15 +81,14 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
 
   // The members below with "locked": the caller holds server_.mutex.
   void control_locked(std::string m) {
-    if (control_.size() >= kMaxControlMessages) {
+    if (!queue_.push_control(std::make_shared<const std::string>(std::move(m)))) {
       net::post(ws_.get_executor(), [self = shared_from_this()] { self->fail(); });
       return;
     }
-    control_.push_back(std::move(m));
     kick();
   }
   void data(std::string m) {
-    data_.push(std::make_shared<const std::string>(std::move(m)));
+    queue_.push_data(std::make_shared<const std::string>(std::move(m)));
     kick();
   }
   [[nodiscard]] std::optional<std::uint32_t> subscription_locked(std::uint32_t channel) const {
@@ -101,8 +101,7 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
       by_channel_.erase(it);
     }
   }
-  [[nodiscard]] const OutgoingQueue& queue() const { return data_; }
-  [[nodiscard]] std::uint64_t dropped() const { return data_.dropped(); }
+  [[nodiscard]] std::uint64_t dropped() const { return queue_.dropped(); }
 
  private:
   void kick() {
@@ -187,34 +186,21 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
     }
   }
 
-  // I/O thread. writing_ is true while a write is in flight or scheduled. Advertisements
-  // and statuses first (text frames), then the data (binary frames).
+  // I/O thread. writing_ is true while a write is in flight or scheduled.
   void write_next() {
     if (failed_)
       return;
     for (;;) {
-      bool text = false;
-      {
-        std::lock_guard lock(server_.mutex);
-        if (!control_.empty()) {
-          current_ = std::make_shared<const std::string>(std::move(control_.front()));
-          control_.pop_front();
-          text = true;
-        }
-      }
-      if (current_ || (current_ = data_.pop())) {
-        ws_.text(text);
+      if (auto frame = queue_.pop()) {
+        current_ = std::move(frame->bytes);
+        ws_.text(frame->text);
         ws_.async_write(net::buffer(*current_),
                         beast::bind_front_handler(&FoxSession::on_write, shared_from_this()));
         return;
       }
       writing_.store(false);
-      bool more = data_.size() > 0;
-      {
-        std::lock_guard lock(server_.mutex);
-        more = more || !control_.empty();
-      }
-      if (!more || writing_.exchange(true))
+      // A push between pop() and the store saw writing_ true and scheduled nothing.
+      if (queue_.size() == 0 || writing_.exchange(true))
         return;
     }
   }
@@ -234,13 +220,12 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
     failed_ = true;
     beast::get_lowest_layer(ws_).close();
     if (id_ != 0)
-      server_.remove(id_, data_);
+      server_.remove(id_, queue_);
   }
 
   websocket::stream<beast::tcp_stream> ws_;
   FoxgloveServer::Impl& server_;
-  OutgoingQueue data_;
-  std::deque<std::string> control_;                    // locked
+  FoxgloveQueue queue_;
   std::map<std::uint32_t, std::uint32_t> subscriptions_;  // locked: id -> channel
   std::map<std::uint32_t, std::uint32_t> by_channel_;     // locked: channel -> id
   std::atomic<bool> writing_{false};
@@ -350,7 +335,7 @@ class FoxHttpSession : public std::enable_shared_from_this<FoxHttpSession> {
 
 }  // namespace
 
-void FoxgloveServer::Impl::remove(std::uint64_t id, const OutgoingQueue& queue) {
+void FoxgloveServer::Impl::remove(std::uint64_t id, const FoxgloveQueue& queue) {
   std::lock_guard lock(mutex);
   if (sessions.erase(id) > 0) {
     dropped_by_closed += queue.dropped();

@@ -11,8 +11,9 @@
 // client without an Origin (not a browser page), or the page of the same host, or one of
 // `allowed_origins` (the Foxglove or Lichtblick web app's). The caller (the monitor's DDS
 // reading thread) never waits for a client: each client's messages go to a bounded queue
-// that drops its oldest message when full, and counts it (advertisements and statuses are
-// never dropped: a client that lets 1024 of them pile up is closed). A client that sends
+// (FoxgloveQueue) that drops its oldest data message when full, and counts it; advertisements
+// and statuses keep their place in the order and are never dropped (a client that lets 1024
+// of them pile up is closed). A client that sends
 // nothing, not even the answer to a ping, for `idle_timeout` is closed.
 
 #include <chrono>
@@ -32,7 +33,7 @@ namespace ddmr::web {
 
 struct FoxgloveServerConfig {
   ListenAddress listen;
-  std::size_t queue_depth = 1024;  ///< messages per client
+  std::size_t queue_depth = 1024;  ///< data messages per client
   std::chrono::milliseconds idle_timeout{10'000};
   std::vector<std::string> allowed_origins;  ///< exact, "https://app.example"
   std::string name = "ddmr";                 ///< Server Info's name
