@@ -10,6 +10,9 @@ using foxglove::ChannelKind;
 constexpr double kPathStepM = 0.02;
 constexpr std::size_t kMaxPathPoints = 2048;
 constexpr std::uint64_t kSecondNs = 1'000'000'000;
+// With the time capability Foxglove's current time is the newest Time message: 10 Hz keeps
+// its clock within 0.1 s of the messages' log times.
+constexpr std::uint64_t kTimePeriodNs = 100'000'000;
 // A path of 500 poses is 40 KB: sent again only this often while it grows.
 constexpr std::uint64_t kPathPeriodNs = 5'000'000'000;
 
@@ -109,10 +112,13 @@ void FoxgloveMonitor::sync(const telemetry::FleetRoster& roster, std::uint64_t n
       robots_.erase(it);
     }
   }
+  if (now_ns - last_time_ns_ >= kTimePeriodNs) {
+    last_time_ns_ = now_ns;
+    server_.broadcast_time(now_ns);
+  }
   if (now_ns - last_second_ns_ < kSecondNs)
     return;
   last_second_ns_ = now_ns;
-  server_.broadcast_time(now_ns);
   for (auto& [id, r] : robots_) {
     if (!r.path_grew || (r.path_sent_ns != 0 && now_ns - r.path_sent_ns < kPathPeriodNs))
       continue;

@@ -41,8 +41,8 @@ class FoxgloveMonitor {
                 std::uint64_t now_ns);
   void on_event(const telemetry::Event& e, const telemetry::FleetRoster& roster,
                 std::uint64_t now_ns);
-  /// Unadvertises the robots the roster has gone; sends the time (once a second) and the
-  /// paths that grew. Call after each batch of samples.
+  /// Unadvertises the robots the roster has gone; sends the time (10 Hz) and the paths that
+  /// grew. Call after each batch of samples.
   void sync(const telemetry::FleetRoster& roster, std::uint64_t now_ns);
 
  private:
@@ -62,6 +62,7 @@ class FoxgloveMonitor {
   std::map<std::string, Robot, std::less<>> robots_;  // advertised
   foxglove::CdrBuffer buffer_;
   std::uint64_t last_second_ns_ = 0;
+  std::uint64_t last_time_ns_ = 0;
 };
 
 }  // namespace ddmr::app

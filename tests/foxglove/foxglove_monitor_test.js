@@ -96,7 +96,8 @@ function connect(url) {
   client.on("error", (e) => seen.errors.push(`socket: ${e.message}`));
   client.on("serverInfo", (info) => { seen.serverInfo = info; });
   client.on("status", (s) => seen.statuses.push(s));
-  client.on("time", () => { seen.times += 1; });
+  // Message Data's log time and Time are one clock (the spec's rule for the time capability).
+  client.on("time", ({ timestamp }) => { seen.times += 1; seen.lastTime = timestamp; });
   client.on("advertise", (channels) => {
     for (const c of channels) {
       try {
@@ -125,6 +126,10 @@ function connect(url) {
     }
     seen.messages += 1;
     seen.bytes += data.byteLength + 13;
+    if (seen.lastTime !== undefined) {
+      const skew = Math.abs(Number(timestamp - seen.lastTime)) / 1e9;
+      seen.maxSkewS = Math.max(seen.maxSkewS || 0, skew);
+    }
     try {
       const m = c.reader.readMessage(new Uint8Array(data.buffer, data.byteOffset, data.byteLength));
       if (!seen.byTopic.has(c.topic)) seen.byTopic.set(c.topic, []);
@@ -269,7 +274,8 @@ async function main() {
   const code = await exitOf(runA);
   if (code !== 0) fail(`alpha's run exited ${code}`);
   await until("alpha unadvertised when done", () => topicsOf(alpha).every((t) => seen.unadvertised.includes(t)));
-  if (seen.times === 0) fail("no Time message");
+  if (seen.times < 10) fail(`${seen.times} Time messages (10 a second expected)`);
+  if (!(seen.maxSkewS < 2)) fail(`log times ${seen.maxSkewS} s from the server's Time`);
   const { compared, counts, diffs } = compareWithCsv(seen, csvRows(csv));
   if (seen.errors.length > 0) fail(`${seen.errors.length} errors: ${seen.errors.slice(0, 5).join("; ")}`);
   if (compared < 100) fail(`only ${compared} states matched a CSV row`);
@@ -280,7 +286,8 @@ async function main() {
   monitor.kill("SIGINT");
   const monitorCode = await exitOf(monitor);
   if (monitorCode !== 0) fail(`the monitor exited ${monitorCode}`);
-  console.log(`${seen.messages} messages decoded (${seen.bytes} bytes), 0 errors; ${compared} states ` +
+  console.log(`${seen.messages} messages decoded (${seen.bytes} bytes), 0 errors; ${seen.times} Time, ` +
+    `log times within ${seen.maxSkewS.toFixed(3)} s of it; ${compared} states ` +
     `and ${JSON.stringify(counts)} equal to the CSV; ${seen.unadvertised.length} channels unadvertised`);
   console.log("1 passed, 0 failed");
 }
