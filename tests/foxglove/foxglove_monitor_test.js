@@ -1,4 +1,5 @@
-// foxglove.monitor (docs/foxglove.md): `ddmr monitor --foxglove 127.0.0.1:0` read by the
+// foxglove.monitor (docs/foxglove.md): `ddmr monitor --foxglove 127.0.0.1:0` (with --web
+// beside it, whose roster lists the robot too) read by the
 // official client, @foxglove/ws-protocol's FoxgloveClient, while `ddmr run` drives the
 // simulated robot (config/sim.yaml) on a private domain: every channel of the robot is
 // advertised with a schema that Foxglove's own parsers parse, every message decodes (0
@@ -73,16 +74,29 @@ function until(what, condition, ms = DEADLINE_MS) {
   });
 }
 
-// The monitor's first stdout line: "ddmr monitor: foxglove ws://127.0.0.1:PORT (...)".
-function monitorUrl(child) {
+// The monitor's stdout: first "ddmr monitor: foxglove ws://127.0.0.1:PORT (...)", then the
+// web view's "ddmr monitor: serving http://127.0.0.1:PORT/ (...)".
+function monitorUrls(child) {
   return new Promise((resolve) => {
     let out = "";
     child.stdout.on("data", (d) => {
       out += d;
       const m = out.match(/^ddmr monitor: foxglove (ws:\/\/127\.0\.0\.1:\d+) \(DDS domain \d+\)\n/);
-      if (m) resolve(m[1]);
-      else if (out.includes("\n")) fail(`the first line is not the ws:// URL: ${out}`);
+      if (!m && out.includes("\n")) fail(`the first line is not the ws:// URL: ${out}`);
+      const w = out.match(/\nddmr monitor: serving (http:\/\/127\.0\.0\.1:\d+\/) \(DDS domain \d+\)\n/);
+      if (m && w) resolve({ ws: m[1], web: w[1] });
     });
+  });
+}
+
+// GET url (the web view beside it); resolves to the body.
+function get(url) {
+  return new Promise((resolve) => {
+    http.get(url, (res) => {
+      let body = "";
+      res.on("data", (d) => { body += d; });
+      res.on("end", () => resolve(body));
+    }).on("error", (e) => fail(`GET ${url}: ${e.message}`));
   });
 }
 
@@ -241,8 +255,9 @@ async function refusals(url, client, seen) {
 }
 
 async function main() {
-  const monitor = start("monitor", ["monitor", "--foxglove", "127.0.0.1:0", "--domain", `${domain}`]);
-  const url = await monitorUrl(monitor);
+  const monitor = start("monitor", ["monitor", "--foxglove", "127.0.0.1:0", "--web", "127.0.0.1:0",
+    "--domain", `${domain}`]);
+  const { ws: url, web } = await monitorUrls(monitor);
   const { client, seen } = connect(url);
   await until("Server Info", () => seen.serverInfo !== null);
   if (JSON.stringify(seen.serverInfo.capabilities) !== '["time"]')
@@ -253,6 +268,8 @@ async function main() {
   await until("alpha's nine channels advertised", () => topicsOf(alpha).every((t) => advertised(seen, t)));
   await until("a message on every channel of alpha",
     () => topicsOf(alpha).every((t) => seen.byTopic.has(t)));
+  const roster = await get(`${web}api/robots`);  // the web view beside it, from the one reader
+  if (!roster.includes(`"${alpha}"`)) fail(`the web view's /api/robots lacks ${alpha}: ${roster}`);
   const ctl = (action) => exitOf(start(`ctl-${action}`, ["ctl", "--domain", `${domain}`,
     "--robot", alpha, action]));
   for (const action of ["pause", "resume"]) {
