@@ -13,6 +13,18 @@ void OdometryEstimator::reset(const kinematics::Pose2& pose, const EstimatorInpu
   last_ = first;
   imu_offset_rad_ = kinematics::wrap_angle(pose.theta_rad - first.imu_yaw_rad);
   filter_.reset(pose);
+  dead_reckoning_.reset();
+  report_covariance();
+}
+
+double OdometryEstimator::count_m(double radius_m) const noexcept {
+  return 2.0 * std::numbers::pi * radius_m / counts_per_rev_;
+}
+
+void OdometryEstimator::report_covariance() noexcept {
+  state_.pose_covariance = config_.kind == EstimatorConfig::Kind::kFilter
+                               ? to_pose_covariance(filter_.covariance().topLeftCorner<3, 3>())
+                               : dead_reckoning_.covariance(state_.pose.theta_rad);
 }
 
 void OdometryEstimator::update_filter(const EstimatorInput& in, double d_left_rad,
@@ -23,6 +35,7 @@ void OdometryEstimator::update_filter(const EstimatorInput& in, double d_left_ra
     (void)filter_.correct_yaw(kinematics::wrap_angle(in.imu_yaw_rad + imu_offset_rad_));
   }
   state_.pose = filter_.pose();
+  report_covariance();
   if (dt > 0.0) {
     // The twist of the corrected wheel distances.
     const double e = filter_.state()(PoseFilter::kAsymmetry);
@@ -41,6 +54,8 @@ EstimatedState OdometryEstimator::extrapolated(double age_s) const noexcept {
   EstimatedState out = state_;
   const double dt = age_s > kMaxExtrapolation_s ? kMaxExtrapolation_s : age_s;
   if (dt > 0.0) {
+    out.pose_covariance = carried(out.pose_covariance, out.twist.v_m_s * dt,
+                                  out.pose.theta_rad + 0.5 * out.twist.omega_rad_s * dt);
     out.pose = kinematics::integrate_arc(out.pose, out.twist, dt);
   }
   return out;
@@ -59,6 +74,8 @@ const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexce
   const kinematics::Twist moved = kinematics::forward_kinematics(geometry_, {d_left, d_right});
   const double distance = moved.v_m_s;
   const double turn = moved.omega_rad_s;
+  dead_reckoning_.predict(geometry_.left_radius_m() * d_left, geometry_.right_radius_m() * d_right,
+                          state_.pose.theta_rad);
   state_.pose = kinematics::integrate_displacement(state_.pose, distance, turn);
 
   const double dt = in.t_s - last_.t_s;
@@ -71,8 +88,11 @@ const EstimatedState& OdometryEstimator::update(const EstimatorInput& in) noexce
       const double imu_yaw = kinematics::wrap_angle(in.imu_yaw_rad + imu_offset_rad_);
       state_.pose.theta_rad = kinematics::wrap_angle(
           state_.pose.theta_rad + gain * kinematics::wrap_angle(imu_yaw - state_.pose.theta_rad));
+      const double imu_noise_rad = config_.filter.imu_yaw_noise_rad;
+      dead_reckoning_.blend_heading(gain, imu_noise_rad * imu_noise_rad);
     }
   }
+  report_covariance();
   last_ = in;
   return state_;
 }

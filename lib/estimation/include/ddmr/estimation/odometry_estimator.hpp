@@ -8,6 +8,8 @@
 
 #include <cstdint>
 
+#include "ddmr/estimation/dead_reckoning_covariance.hpp"
+#include "ddmr/estimation/pose_covariance.hpp"
 #include "ddmr/estimation/pose_filter.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
@@ -38,6 +40,9 @@ struct EstimatedState {
   kinematics::Pose2 pose;
   kinematics::Twist twist;               ///< from the last count deltas
   kinematics::WheelSpeeds wheel_speeds;  ///< measured, from the last count deltas
+  /// Of `pose`, every update: the filter's own (kind: filter), else dead reckoning's
+  /// (dead_reckoning_covariance.hpp). Zero at reset (a known start) but for the quantisation.
+  PoseCovariance pose_covariance;
 };
 
 class OdometryEstimator {
@@ -49,7 +54,9 @@ class OdometryEstimator {
         config_(config),
         filter_(geometry_, config.filter,
                 robot.calibrated ? EstimatorConfig::kCalibratedAsymmetryPrior
-                                 : config.filter.wheel_asymmetry_prior) {}
+                                 : config.filter.wheel_asymmetry_prior),
+        dead_reckoning_(config.filter.wheel_slip_fraction, count_m(geometry_.left_radius_m()),
+                        count_m(geometry_.right_radius_m()), geometry_.half_track_m()) {}
 
   /// Start at a known pose. The first reading's counts and IMU yaw become the zero
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
@@ -67,18 +74,22 @@ class OdometryEstimator {
   [[nodiscard]] const PoseFilter& filter() const noexcept { return filter_; }
 
   /// The state carried forward by `age_s` seconds at the last measured twist (capped at
-  /// kMaxExtrapolation_s), for a control period whose newest frame is that old. The stored
-  /// state is unchanged. Real-time safe.
+  /// kMaxExtrapolation_s), for a control period whose newest frame is that old; its covariance
+  /// is carried along that motion (the heading's variance spreads into position) with no noise
+  /// added. The stored state is unchanged. Real-time safe.
   [[nodiscard]] EstimatedState extrapolated(double age_s) const noexcept;
   static constexpr double kMaxExtrapolation_s = 0.1;
 
  private:
   void update_filter(const EstimatorInput& in, double d_left_rad, double d_right_rad) noexcept;
+  void report_covariance() noexcept;
+  [[nodiscard]] double count_m(double radius_m) const noexcept;
 
   kinematics::DiffDriveGeometry geometry_;
   double counts_per_rev_;
   EstimatorConfig config_;
   PoseFilter filter_;
+  DeadReckoningCovariance dead_reckoning_;  ///< kinds without a covariance of their own
   EstimatedState state_;
   EstimatorInput last_;
   double imu_offset_rad_ = 0.0;
