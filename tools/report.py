@@ -26,6 +26,12 @@ def load(path):
     return cols
 
 
+def position_3sigma(xx, xy, yy):
+    """Semi-axes (m) of the 3-sigma position ellipse: the 2x2's eigenvalues in closed form."""
+    mean, radius = (xx + yy) / 2, math.hypot((xx - yy) / 2, xy)
+    return 3 * math.sqrt(max(mean + radius, 0.0)), 3 * math.sqrt(max(mean - radius, 0.0))
+
+
 def motion_end_index(c):
     """Last row of the motion: where the reference's arc length stops growing."""
     s = c["s_ref"]
@@ -243,7 +249,12 @@ def main():
              f"| final position error | {c['e'][-1] * 1e3:.4f} mm |",
              f"| peak wheel speed | {wheel:.3f} rad/s |",
              f"| path length (desired) | {c['s_ref'][end]:.3f} m |",
-             f"| duration of the motion | {t[end]:.2f} s |", "",
+             f"| duration of the motion | {t[end]:.2f} s |"]
+    if "cov_xx" in c:  # a log from before the covariance columns has none
+        major, minor = position_3sigma(c["cov_xx"][-1], c["cov_xy"][-1], c["cov_yy"][-1])
+        lines.append(f"| estimate's 3-sigma at the end | {major * 1e3:.3f} mm x {minor * 1e3:.3f} mm, "
+                     f"heading {math.degrees(3 * math.sqrt(max(c['cov_tt'][-1], 0.0))):.4f} deg |")
+    lines += ["",
              "## Errors at the numbered points (as the paper's Table III)", "",
              "| point | t (s) | e_x (mm) | e_y (mm) | e_theta (deg) | e (mm) |",
              "|---:|---:|---:|---:|---:|---:|"]

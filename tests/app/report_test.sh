@@ -14,6 +14,12 @@ cfg=$src/tests/data/short-run.yaml
   fail "ddmr run --report: $(tail -3 "$work/run.log")"
 grep -q "report                $work/run/summary.md" "$work/run.log" || fail "run did not say where the report is"
 "$ddmr" report "$work/sim/run.csv" --out "$work/again" || fail "ddmr report"
+# A log from before the covariance columns (the first 28) is still read.
+cut -d, -f1-28 "$work/sim/run.csv" >"$work/old.csv"
+"$ddmr" report "$work/old.csv" --out "$work/old" || fail "ddmr report on a log without the covariance"
+grep -q "3-sigma" "$work/old/summary.md" && fail "a log without the covariance has a 3-sigma"
+grep -q "| estimate's 3-sigma at the end | [0-9.]* mm x [0-9.]* mm, heading [0-9.]* deg |" \
+  "$work/again/summary.md" || fail "no 3-sigma in summary.md: $(cat "$work/again/summary.md")"
 "$ddmr" report /nonexistent.csv --out "$work/x" 2>/dev/null && fail "a missing log was accepted"
 
 figures="trajectory curvature_radius desired_velocities gains errors velocities wheel_speeds"

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <string>
+#include <vector>
+
 namespace ddmr::runlog {
 namespace {
 
@@ -24,6 +28,37 @@ TEST(StepRecord, TheTruthIsComparedWithTheReferenceOfItsOwnInstant) {
   EXPECT_DOUBLE_EQ(same.position_error_m, 0.003);
   const kinematics::Pose2 turned{0.0, 0.0, 0.1};
   EXPECT_DOUBLE_EQ(make_record(1.0, r, turned, {}, &then).heading_error_rad, -0.1);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) {
+    out.push_back(field);
+  }
+  return out;
+}
+
+// The estimate's covariance is the last six columns, by name, each in its own unit, after the
+// columns an older log has (which keep their positions).
+TEST(StepRecord, TheCovarianceColumnsComeLast) {
+  const std::vector<std::string> header = split(std::string(csv_header()));
+  ASSERT_GE(header.size(), 34u);
+  EXPECT_EQ(header[27], "wheel_right") << "an older log's last column keeps its place";
+  const std::vector<std::string> tail(header.end() - 6, header.end());
+  EXPECT_EQ(tail,
+            (std::vector<std::string>{"cov_xx", "cov_xy", "cov_yy", "cov_xt", "cov_yt", "cov_tt"}));
+  loop::TrackingResult r;
+  r.estimate.pose_covariance = {1e-6, -2e-7, 3e-6, 4e-8, -5e-8, 6e-5};
+  const StepRecord rec = make_record(1.0, r, {}, {});
+  std::ostringstream row;
+  write_csv_row(row, rec);
+  const std::vector<std::string> fields = split(row.str());
+  ASSERT_EQ(fields.size(), header.size());
+  const std::vector<double> expected{1e-6, -2e-7, 3e-6, 4e-8, -5e-8, 6e-5};
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_DOUBLE_EQ(std::stod(fields[header.size() - 6 + i]), expected[i]) << tail[i];
+  }
 }
 
 }  // namespace

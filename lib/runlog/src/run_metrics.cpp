@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "ddmr/estimation/position_ellipse.hpp"
 #include "ddmr/kinematics/angle.hpp"
 #include "ddmr/trajectory/closest_point.hpp"
 
@@ -33,6 +34,7 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
     }
   }
   last_truth_ = r.truth;
+  last_covariance_ = r.estimate_covariance;
   last_command_ = r.wheel_command;
   last_t_ = r.t_s;
   have_last_ = true;
@@ -78,6 +80,10 @@ RunSummary RunMetrics::summary() const {
   out.e_rms_m = in_motion_ > 0 ? std::sqrt(sum_e2_ / static_cast<double>(in_motion_)) : 0.0;
   out.e_rms_estimate_m =
       in_motion_ > 0 ? std::sqrt(sum_estimate_e2_ / static_cast<double>(in_motion_)) : 0.0;
+  const estimation::PositionEllipse ellipse = estimation::position_ellipse(last_covariance_, 3.0);
+  out.final_position_3sigma_major_m = ellipse.major_m;
+  out.final_position_3sigma_minor_m = ellipse.minor_m;
+  out.final_heading_3sigma_rad = 3.0 * std::sqrt(std::max(0.0, last_covariance_.theta_theta_rad2));
   out.command_rate_rms_rad_s2 =
       in_motion_ > 1 ? std::sqrt(sum_rate2_ / static_cast<double>(in_motion_ - 1)) : 0.0;
   return out;
@@ -87,7 +93,7 @@ void print_summary(std::ostream& out, const RunSummary& s) {
   if (!s.measured_against.empty()) {
     out << "errors measured from   " << s.measured_against << '\n';
   }
-  char buf[1024];
+  char buf[1536];
   std::snprintf(buf, sizeof buf,
                 "controller            %s\n"
                 "plant                 %s at %.0f Hz\n"
@@ -99,13 +105,17 @@ void print_summary(std::ostream& out, const RunSummary& s) {
                 "final position error  %.4f mm\n"
                 "peak wheel speed      %.3f rad/s\n"
                 "path length           %.3f m travelled, %.3f m desired\n"
-                "duration              %.2f s (%ld steps, %ld wheel-saturated)\n",
+                "duration              %.2f s (%ld steps, %ld wheel-saturated)\n"
+                "final 3-sigma         position %.3f mm x %.3f mm, heading %.4f deg "
+                "(the estimate's own)\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m * 1e3, s.e_rms_m * 1e3,
                 s.heading_err_max_rad * 180.0 / std::numbers::pi, s.contour_err_max_m * 1e3,
                 RunSummary::kSettledFrom_s, s.e_max_settled_m * 1e3,
                 s.heading_err_max_settled_rad * 180.0 / std::numbers::pi, s.final_error_m * 1e3,
                 s.wheel_speed_max_rad_s, s.path_length_m, s.reference_length_m, s.duration_s,
-                s.steps, s.saturated_steps);
+                s.steps, s.saturated_steps, s.final_position_3sigma_major_m * 1e3,
+                s.final_position_3sigma_minor_m * 1e3,
+                s.final_heading_3sigma_rad * 180.0 / std::numbers::pi);
   out << buf;
   // Saturated periods are periods in which the wheels, not the controller's law, decided the
   // motion: the printed errors are then not the controller's to claim, and a reader of the
@@ -130,11 +140,16 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
                 "  \"path_length_m\": %.17g,\n  \"reference_length_m\": %.17g,\n"
                 "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n"
                 "  \"e_max_settled_m\": %.17g,\n  \"heading_err_max_settled_rad\": %.17g,\n"
+                "  \"final_position_3sigma_major_m\": %.17g,\n"
+                "  \"final_position_3sigma_minor_m\": %.17g,\n"
+                "  \"final_heading_3sigma_rad\": %.17g,\n"
                 "  \"steps\": %ld,\n  \"saturated_steps\": %ld\n}\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m, s.e_rms_m,
                 s.heading_err_max_rad, s.contour_err_max_m, s.wheel_speed_max_rad_s,
                 s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m,
-                s.e_max_settled_m, s.heading_err_max_settled_rad, s.steps, s.saturated_steps);
+                s.e_max_settled_m, s.heading_err_max_settled_rad, s.final_position_3sigma_major_m,
+                s.final_position_3sigma_minor_m, s.final_heading_3sigma_rad, s.steps,
+                s.saturated_steps);
   out << buf;
 }
 

@@ -41,6 +41,11 @@ struct RunSummary {
   double heading_err_max_estimate_settled_rad = 0.0;
   long steps = 0;
   long saturated_steps = 0;
+  /// The estimate's own uncertainty at the last step: the 3-sigma semi-axes of its position
+  /// ellipse and its heading's 3-sigma (estimation::position_ellipse).
+  double final_position_3sigma_major_m = 0.0;
+  double final_position_3sigma_minor_m = 0.0;
+  double final_heading_3sigma_rad = 0.0;
   /// RMS of the wheel-command rate of change over the motion: the control effort.
   double command_rate_rms_rad_s2 = 0.0;
   /// What the errors are measured against ("the simulated robot's ground truth", "the
@@ -66,6 +71,7 @@ class RunMetrics {
   bool have_last_ = false;
   bool contour_ = true;
   kinematics::Pose2 last_truth_;
+  estimation::PoseCovariance last_covariance_;
   kinematics::WheelSpeeds last_command_;
   double last_t_ = 0.0;
   double sum_rate2_ = 0.0;

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string_view>
 
+#include "ddmr/estimation/pose_covariance.hpp"
 #include "ddmr/loop/tracking_step.hpp"
 
 namespace ddmr::runlog {
@@ -14,6 +15,7 @@ struct StepRecord {
   double t_s = 0.0;
   trajectory::ReferenceSample reference;
   kinematics::Pose2 estimate;
+  estimation::PoseCovariance estimate_covariance;  ///< of `estimate`
   kinematics::Pose2 truth;
   kinematics::TrackingError error;  ///< robot frame, as the controller saw it
   double position_error_m = 0.0;    ///< |reference - truth|
@@ -35,7 +37,9 @@ struct StepRecord {
     const kinematics::WheelSpeeds& wheel_measured,
     const trajectory::ReferenceSample* reference_at_truth = nullptr) noexcept;
 
-/// The CSV header line (no newline) and one row (no newline).
+/// The CSV header line (no newline) and one row (no newline). The estimate's covariance is
+/// the last six columns (cov_xx, cov_xy, cov_yy in m^2, cov_xt, cov_yt in m rad, cov_tt in
+/// rad^2), after every column an older log has, so readers by position or name read both.
 [[nodiscard]] std::string_view csv_header() noexcept;
 void write_csv_row(std::ostream& out, const StepRecord& r);
 
