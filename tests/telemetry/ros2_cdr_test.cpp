@@ -6,6 +6,7 @@
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -81,6 +82,39 @@ TEST(Ros2Messages, OdometryFromAState) {
   EXPECT_NEAR(odom.pose().pose().orientation().w(), std::sqrt(0.5), 1e-12);
   EXPECT_EQ(odom.twist().twist().linear().x(), 0.3);
   EXPECT_EQ(odom.twist().twist().angular().z(), -0.1);
+}
+
+// geometry_msgs/PoseWithCovariance: "Row-major representation of the 6x6 covariance matrix",
+// over (x, y, z, rotation about X, about Y, about Z): (i, j) is element 6 i + j.
+TEST(Ros2Messages, OdometryCovarianceIsRowMajorOverXYZRollPitchYaw) {
+  runtime::StateSample s;
+  s.record.estimate_covariance = {1e-6, 2e-7, 3e-6, 4e-8, 5e-8, 6e-5};
+  const auto odom = to_odometry(s, 0);
+  const std::array<double, 36>& c = odom.pose().covariance();
+  EXPECT_EQ(c[0], 1e-6);   // (x, x)
+  EXPECT_EQ(c[1], 2e-7);   // (x, y)
+  EXPECT_EQ(c[6], 2e-7);   // (y, x)
+  EXPECT_EQ(c[7], 3e-6);   // (y, y)
+  EXPECT_EQ(c[5], 4e-8);   // (x, yaw)
+  EXPECT_EQ(c[30], 4e-8);  // (yaw, x)
+  EXPECT_EQ(c[11], 5e-8);  // (y, yaw)
+  EXPECT_EQ(c[31], 5e-8);  // (yaw, y)
+  EXPECT_EQ(c[35], 6e-5);  // (yaw, yaw)
+  // z, roll, pitch: not estimated, a large variance on the diagonal.
+  EXPECT_EQ(c[14], kUnestimatedVariance);
+  EXPECT_EQ(c[21], kUnestimatedVariance);
+  EXPECT_EQ(c[28], kUnestimatedVariance);
+  int others = 0;
+  for (int i = 0; i < 36; ++i) {
+    others += (i == 0 || i == 1 || i == 5 || i == 6 || i == 7 || i == 11 || i == 14 || i == 21 ||
+               i == 28 || i == 30 || i == 31 || i == 35)
+                  ? 0
+                  : (c[i] != 0.0);
+  }
+  EXPECT_EQ(others, 0) << "every other cross term is 0";
+  // The twist is the command: unknown covariance, -1 in element 0.
+  EXPECT_EQ(odom.twist().covariance()[0], -1.0);
+  EXPECT_EQ(odom.twist().covariance()[7], 0.0);
 }
 
 }  // namespace

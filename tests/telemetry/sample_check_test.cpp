@@ -105,5 +105,51 @@ TEST(SampleCheck, EventTextsAreBounded) {
   EXPECT_EQ(sample_problem(e, kNow), "text: a NUL byte at 2");
 }
 
+// A plausible covariance: 2 mm and 1 mm, 10 mrad, correlated but positive definite.
+RobotState with_covariance() {
+  RobotState s = good_state();
+  s.cov_xx_m2(4e-6);
+  s.cov_yy_m2(1e-6);
+  s.cov_theta_theta_rad2(1e-4);
+  s.cov_xy_m2(1e-6);           // correlation 0.5
+  s.cov_x_theta_m_rad(-1e-5);  // -0.5
+  s.cov_y_theta_m_rad(0.0);
+  return s;
+}
+
+TEST(SampleCheck, ACovarianceMustBeFiniteAndPositiveSemiDefinite) {
+  EXPECT_EQ(sample_problem(with_covariance(), kNow), "");
+  RobotState s = with_covariance();
+  s.cov_yy_m2(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(sample_problem(s, kNow), "cov_yy_m2: not a finite number");
+  s = with_covariance();
+  s.cov_theta_theta_rad2(-1e-12);
+  EXPECT_EQ(sample_problem(s, kNow), "cov_theta_theta_rad2: a negative variance");
+  // |xy| > sqrt(xx yy): a correlation of 1.5.
+  s = with_covariance();
+  s.cov_xy_m2(3e-6);
+  EXPECT_EQ(sample_problem(s, kNow),
+            "covariance: not positive semi-definite (an entry beyond its two variances)");
+  // Each correlation 0.9 but x, y, theta pairwise 0.9, 0.9 and -0.9: det = 1 - 3 (0.81)
+  // - 2 (0.729) < 0, though each 2x2 is positive.
+  s = with_covariance();
+  s.cov_xy_m2(0.9 * 2e-3 * 1e-3);
+  s.cov_x_theta_m_rad(0.9 * 2e-3 * 1e-2);
+  s.cov_y_theta_m_rad(-0.9 * 1e-3 * 1e-2);
+  EXPECT_EQ(sample_problem(s, kNow),
+            "covariance: not positive semi-definite (a negative determinant)");
+  // A zero variance admits no covariance with it; all zero (a known start) is fine.
+  s = with_covariance();
+  s.cov_yy_m2(0.0);
+  s.cov_xy_m2(1e-7);
+  EXPECT_NE(sample_problem(s, kNow), "");
+  EXPECT_EQ(sample_problem(good_state(), kNow), "");
+  // Rounding: a correlation of exactly 1 (a singular, valid covariance) passes.
+  s = with_covariance();
+  s.cov_xy_m2(2e-6);
+  s.cov_x_theta_m_rad(0.0);
+  EXPECT_EQ(sample_problem(s, kNow), "");
+}
+
 }  // namespace
 }  // namespace ddmr::telemetry

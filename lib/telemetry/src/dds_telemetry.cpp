@@ -371,6 +371,13 @@ void DdsTelemetry::write_state(const runtime::StateSample& s, double progress) {
   m.wheel_right_rad_s(s.record.wheel_measured.right_rad_s);
   m.link_health(to_wire(s.link));
   m.run_state(run_state_to_wire(s));
+  const estimation::PoseCovariance& cov = s.record.estimate_covariance;
+  m.cov_xx_m2(cov.xx_m2);
+  m.cov_xy_m2(cov.xy_m2);
+  m.cov_yy_m2(cov.yy_m2);
+  m.cov_x_theta_m_rad(cov.x_theta_m_rad);
+  m.cov_y_theta_m_rad(cov.y_theta_m_rad);
+  m.cov_theta_theta_rad2(cov.theta_theta_rad2);
   auto count = [this](bool ok) {
     (ok ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
   };

@@ -51,6 +51,37 @@ std::string length_problem(const char* name, const std::string& s, std::size_t m
   return {};
 }
 
+// The six entries of RobotState's covariance as a PSD 3x3 (sample_check.hpp). A zero
+// variance admits only zero covariances with it (within the slack of the largest entry).
+std::string covariance_problem(const RobotState& s) {
+  const double var[3] = {s.cov_xx_m2(), s.cov_yy_m2(), s.cov_theta_theta_rad2()};
+  const char* var_name[3] = {"cov_xx_m2", "cov_yy_m2", "cov_theta_theta_rad2"};
+  for (int i = 0; i < 3; ++i) {
+    if (var[i] < 0.0) {
+      return std::string(var_name[i]) + ": a negative variance";
+    }
+  }
+  // (i, j) pairs: xy, x theta, y theta.
+  const double cov[3] = {s.cov_xy_m2(), s.cov_x_theta_m_rad(), s.cov_y_theta_m_rad()};
+  const int pair[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  const double largest = std::fmax(std::fmax(var[0], var[1]), var[2]);
+  double r[3] = {0.0, 0.0, 0.0};
+  for (int k = 0; k < 3; ++k) {
+    const double scale = std::sqrt(var[pair[k][0]] * var[pair[k][1]]);
+    const bool degenerate = scale == 0.0;
+    r[k] = degenerate ? 0.0 : cov[k] / scale;
+    if ((degenerate && std::abs(cov[k]) > kCovarianceSlack * largest) ||
+        std::abs(r[k]) > 1.0 + kCovarianceSlack) {
+      return "covariance: not positive semi-definite (an entry beyond its two variances)";
+    }
+  }
+  const double det = 1.0 + 2.0 * r[0] * r[1] * r[2] - r[0] * r[0] - r[1] * r[1] - r[2] * r[2];
+  if (det < -kCovarianceSlack) {
+    return "covariance: not positive semi-definite (a negative determinant)";
+  }
+  return {};
+}
+
 // The first problem of several, in order.
 template <typename... Problems>
 std::string first(Problems&&... problems) {
@@ -89,9 +120,16 @@ std::string sample_problem(const RobotState& s, std::uint64_t now_wall_ns) {
                       {"wheel_left_cmd_rad_s", s.wheel_left_cmd_rad_s()},
                       {"wheel_right_cmd_rad_s", s.wheel_right_cmd_rad_s()},
                       {"wheel_left_rad_s", s.wheel_left_rad_s()},
-                      {"wheel_right_rad_s", s.wheel_right_rad_s()}}),
+                      {"wheel_right_rad_s", s.wheel_right_rad_s()},
+                      {"cov_xx_m2", s.cov_xx_m2()},
+                      {"cov_xy_m2", s.cov_xy_m2()},
+                      {"cov_yy_m2", s.cov_yy_m2()},
+                      {"cov_x_theta_m_rad", s.cov_x_theta_m_rad()},
+                      {"cov_y_theta_m_rad", s.cov_y_theta_m_rad()},
+                      {"cov_theta_theta_rad2", s.cov_theta_theta_rad2()}}),
       enum_problem("link_health", static_cast<std::uint32_t>(s.link_health()), LINK_HEALTH_LOST),
-      enum_problem("run_state", static_cast<std::uint32_t>(s.run_state()), RUN_STATE_STOPPED));
+      enum_problem("run_state", static_cast<std::uint32_t>(s.run_state()), RUN_STATE_STOPPED),
+      covariance_problem(s));
 }
 
 std::string sample_problem(const LoopStats& s, std::uint64_t now_wall_ns) {

@@ -3,6 +3,7 @@
 // ddmr's state as ROS 2 messages (nav_msgs/Odometry for the estimate, geometry_msgs/
 // PoseStamped for the reference), in the IDL layouts of rosidl (lib/telemetry/idl).
 
+#include <array>
 #include <cstdint>
 
 #include "ddmr/runtime/state_sample.hpp"
@@ -16,7 +17,15 @@ namespace ddmr::telemetry {
 /// A planar yaw as a unit quaternion about z.
 [[nodiscard]] geometry_msgs::msg::dds_::Quaternion_ yaw_quaternion(double yaw_rad);
 
-/// The estimate in frame "odom", child "base_link"; the twist is the commanded body twist.
+/// The variance given to what a planar robot does not estimate (z, roll, pitch): 1e6 (m^2,
+/// rad^2), as diff_drive controllers commonly publish, so a consumer fusing the pose ignores them.
+inline constexpr double kUnestimatedVariance = 1e6;
+
+/// `c` as geometry_msgs' 6x6 row-major covariance over (x, y, z, rot_x, rot_y, rot_z).
+void fill_pose_covariance(std::array<double, 36>& out, const estimation::PoseCovariance& c);
+
+/// The estimate in frame "odom", child "base_link", with its covariance (fill_pose_covariance);
+/// the twist is the commanded body twist, its covariance unknown (-1 in element 0).
 [[nodiscard]] nav_msgs::msg::dds_::Odometry_ to_odometry(const runtime::StateSample& s,
                                                          std::uint64_t stamp_ns);
 

@@ -22,6 +22,11 @@ inline constexpr std::size_t kEventTextMaxBytes = 1024;
 /// with an old time until NTP sets it.
 inline constexpr std::uint64_t kStampAheadMaxNs = 24ull * 3600 * 1'000'000'000;
 
+/// A state's covariance (six entries, so symmetric by construction) must have variances >= 0
+/// and be positive semi-definite: its correlations at most 1 and its correlation matrix's
+/// determinant at least 0, each within this slack (the rounding of a propagated covariance).
+inline constexpr double kCovarianceSlack = 1e-6;
+
 /// Empty when the sample may be used, else why not ("robot_id: ...", "e_m: not finite").
 /// `now_wall_ns`: the receiver's CLOCK_REALTIME.
 [[nodiscard]] std::string sample_problem(const RobotState& s, std::uint64_t now_wall_ns);
