@@ -35,6 +35,12 @@ telemetry::RobotState sample() {
   s.wheel_right_rad_s(3.4);
   s.link_health(telemetry::LINK_HEALTH_DEGRADED);
   s.run_state(telemetry::RUN_STATE_HOLDING);
+  s.cov_xx_m2(1.23456789e-6);
+  s.cov_xy_m2(-2.5e-7);
+  s.cov_yy_m2(3.25e-6);
+  s.cov_x_theta_m_rad(-4.123456789e-8);
+  s.cov_y_theta_m_rad(5.5e-8);
+  s.cov_theta_theta_rad2(6.0e-5);
   return s;
 }
 
@@ -80,6 +86,18 @@ TEST(JsonMessages, AStateCarriesEveryFieldTheViewDraws) {
   }
   EXPECT_LT(state_message(sample()).size(), 800u);
   EXPECT_EQ(json::parse(latest_state_message(sample()))["type"], "latest");
+}
+
+// The estimate's covariance, for the page's 3-sigma ellipse: the IDL's six entries by their
+// names, seven significant digits as every number.
+TEST(JsonMessages, AStateCarriesTheCovariance) {
+  const json j = json::parse(state_message(sample()));
+  EXPECT_DOUBLE_EQ(j["cov_xx_m2"].get<double>(), 1.234568e-6);
+  EXPECT_DOUBLE_EQ(j["cov_xy_m2"].get<double>(), -2.5e-7);
+  EXPECT_DOUBLE_EQ(j["cov_yy_m2"].get<double>(), 3.25e-6);
+  EXPECT_DOUBLE_EQ(j["cov_x_theta_m_rad"].get<double>(), -4.123457e-8);
+  EXPECT_DOUBLE_EQ(j["cov_y_theta_m_rad"].get<double>(), 5.5e-8);
+  EXPECT_DOUBLE_EQ(j["cov_theta_theta_rad2"].get<double>(), 6.0e-5);
 }
 
 TEST(JsonMessages, StatsAndEventsUseTheMonitorsWords) {

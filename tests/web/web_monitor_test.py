@@ -16,6 +16,8 @@ Every wait is on a condition with a generous deadline. Usage:
 """
 import argparse
 import json
+
+import numpy
 import os
 import pty
 import re
@@ -193,6 +195,37 @@ try:
          lambda: driver.find_element(By.ID, "e-mm").text not in (e_first, "-"))
     print(f"ok: {alpha} listed; trace {first_points} -> {path.get_attribute('data-points')} points; "
           f"e {e_first} -> {driver.find_element(By.ID, 'e-mm').text} mm", flush=True)
+
+    # The estimate's 3-sigma position ellipse around the robot: the semi-axes the page drew
+    # against numpy's eigen-decomposition of the covariance it drew them from, and the
+    # ellipse's colour on the canvas at the end of its major axis (read in one script, between
+    # two frames, so the attributes and the pixels are of one drawing).
+    wait("the 3-sigma ellipse is drawn", lambda: path.get_attribute("data-ellipse") == "drawn")
+    drawn = driver.execute_script("""
+        const c = document.getElementById('path'), d = c.dataset;
+        const a = +d.ellipseAngleRad, rx = +d.ellipseRxPx;
+        // Both ends of the major axis (canvas y points down); those on the canvas.
+        const ends = [1, -1].map(k => [Math.round(+d.ellipseCx + k * rx * Math.cos(a)),
+                                       Math.round(+d.ellipseCy - k * rx * Math.sin(a))])
+            .filter(([x, y]) => x >= 3 && y >= 3 && x < c.width - 3 && y < c.height - 3);
+        const g = c.getContext('2d');
+        return {d: Object.assign({}, d),
+                ends: ends.map(([x, y]) => Array.from(g.getImageData(x - 2, y - 2, 5, 5).data))};""")
+    d = drawn["d"]
+    cov = numpy.array([[float(d["covXx"]), float(d["covXy"])], [float(d["covXy"]), float(d["covYy"])]])
+    eig = numpy.linalg.eigvalsh(cov)  # ascending
+    major_mm, minor_mm = 3e3 * numpy.sqrt(max(eig[1], 0.0)), 3e3 * numpy.sqrt(max(eig[0], 0.0))
+    if not (0 < major_mm < 1e3) or abs(float(d["ellipseMajorMm"]) - major_mm) > 1e-6 * major_mm \
+            or abs(float(d["ellipseMinorMm"]) - minor_mm) > 1e-6 * major_mm:
+        fail(f"the 3-sigma ellipse: drawn {d}, numpy's semi-axes {major_mm:.6f} mm, {minor_mm:.6f} mm")
+    def orange(px):
+        return sum(1 for i in range(0, len(px), 4)
+                   if px[i] > 200 and 60 < px[i + 1] < 170 and px[i + 2] < 90 and px[i + 3] > 100)
+    if not drawn["ends"] or not all(orange(px) for px in drawn["ends"]):
+        fail(f"no ellipse colour at an end of its major axis on the canvas: {drawn['ends']}, drawn {d}")
+    print(f"ok: the 3-sigma ellipse {float(d['ellipseMajorMm']):.3f} x {float(d['ellipseMinorMm']):.3f} mm "
+          f"(drawn x{d['ellipseScale']}) as numpy's {major_mm:.3f} x {minor_mm:.3f} mm; "
+          f"its colour at {len(drawn['ends'])} end(s) of its major axis", flush=True)
 
     # 2. A second robot appears, then is marked gone when stopped.
     second = start("beta", [args.ddmr, "run", "--config", config(beta), "--quiet"])

@@ -205,8 +205,43 @@ function timeChart(canvas, t, series, yLog) {
   g.fillText('t (s)', box.x1, box.y1 - 2);
 }
 
-// The path as Fig. 7: desired and actual x-y with one scale on both axes.
-function pathChart(canvas, tr) {
+// The estimate's 3-sigma position ellipse: the eigen-decomposition of the 2x2 (x, y) block in
+// closed form (eigenvalues m +- r, m the mean of the diagonal, r = hypot((a - d) / 2, b); the
+// major axis at atan2(2b, a - d) / 2), as estimation::position_ellipse. Null when unknown.
+function ellipse3Sigma(s) {
+  if (!s) return null;
+  const a = s.cov_xx_m2, b = s.cov_xy_m2, d = s.cov_yy_m2;
+  if (![a, b, d].every(Number.isFinite)) return null;
+  const m = (a + d) / 2, r = Math.hypot((a - d) / 2, b);
+  return { major_m: 3 * Math.sqrt(Math.max(0, m + r)), minor_m: 3 * Math.sqrt(Math.max(0, m - r)),
+    angle_rad: 0.5 * Math.atan2(2 * b, a - d) };
+}
+
+const ELLIPSE_COLOR = '#ff6f00';
+
+// The ellipse around the robot at (cx, cy) px. A few millimetres are a pixel on a path of
+// metres: then it is drawn magnified by a power of ten, and the chart says by how much. What
+// was drawn is in the canvas's data-ellipse-* attributes (the browser test reads them).
+function drawEllipse(g, canvas, s, cx, cy, scale) {
+  const e = ellipse3Sigma(s);
+  const d = canvas.dataset;
+  if (!e || !(e.major_m > 0)) { d.ellipse = 'none'; return; }
+  let mag = 1;
+  while (e.major_m * scale * mag < 12 && mag < 1e6) mag *= 10;
+  const rx = e.major_m * scale * mag, ry = e.minor_m * scale * mag;
+  g.strokeStyle = ELLIPSE_COLOR; g.lineWidth = 2; g.setLineDash([]);
+  g.beginPath(); g.ellipse(cx, cy, rx, Math.max(ry, 0.5), -e.angle_rad, 0, 2 * Math.PI); g.stroke();
+  g.fillStyle = ELLIPSE_COLOR; g.textAlign = 'left'; g.textBaseline = 'bottom';
+  g.fillText(mag > 1 ? `3σ ×${mag}` : '3σ', cx + rx + 4, cy - 4);
+  Object.assign(d, { ellipse: 'drawn', ellipseMajorMm: String(e.major_m * 1e3),
+    ellipseMinorMm: String(e.minor_m * 1e3), ellipseAngleRad: String(e.angle_rad),
+    ellipseScale: String(mag), ellipseCx: String(cx), ellipseCy: String(cy), ellipseRxPx: String(rx),
+    covXx: String(s.cov_xx_m2), covXy: String(s.cov_xy_m2), covYy: String(s.cov_yy_m2) });
+}
+
+// The path as Fig. 7: desired and actual x-y with one scale on both axes, and the estimate's
+// 3-sigma position ellipse around the robot.
+function pathChart(canvas, tr, s) {
   const g = prepare(canvas);
   const box = { x0: 40, y0: 8, x1: canvas.width - 8, y1: canvas.height - 20 };
   let xr = range([tr.ref_x_m, tr.x_m]), yr = range([tr.ref_y_m, tr.y_m]);
@@ -227,8 +262,10 @@ function pathChart(canvas, tr) {
     g.beginPath(); g.arc(sx(tr.x_m[n]), sy(tr.y_m[n]), 4, 0, 2 * Math.PI); g.fill();
     g.strokeStyle = '#888';
     g.beginPath(); g.arc(sx(tr.ref_x_m[n]), sy(tr.ref_y_m[n]), 5, 0, 2 * Math.PI); g.stroke();
+    drawEllipse(g, canvas, s, sx(tr.x_m[n]), sy(tr.y_m[n]), scale);
   }
-  legend(g, box, [{ color: '#888', dash: [6, 4], label: 'desired' }, { color: '#1565c0', label: 'actual' }]);
+  legend(g, box, [{ color: '#888', dash: [6, 4], label: 'desired' }, { color: '#1565c0', label: 'actual' },
+    { color: ELLIPSE_COLOR, label: 'estimate 3σ' }]);
   g.fillStyle = '#666'; g.textAlign = 'right'; g.textBaseline = 'bottom';
   g.fillText('x (m)', box.x1, box.y1 - 2);
 }
@@ -281,7 +318,7 @@ function renderDetail() {
   const tr = r.trace;
   const path = document.getElementById('path');
   path.dataset.points = String(tr.x_m.length);
-  pathChart(path, tr);
+  pathChart(path, tr, s);
   const mm = a => a.map(v => scaled(v, 1e3));
   timeChart(document.getElementById('errors'), tr.t_s, [
     { ys: mm(tr.e_x_m), color: '#1565c0', label: 'e_x mm' },

@@ -55,7 +55,13 @@ json to_json(const telemetry::RobotState& s) {
               {"wheel_left_rad_s", r(s.wheel_left_rad_s())},
               {"wheel_right_rad_s", r(s.wheel_right_rad_s())},
               {"link_health", telemetry::to_string(s.link_health())},
-              {"run_state", telemetry::to_string(s.run_state())}};
+              {"run_state", telemetry::to_string(s.run_state())},
+              {"cov_xx_m2", r(s.cov_xx_m2())},
+              {"cov_xy_m2", r(s.cov_xy_m2())},
+              {"cov_yy_m2", r(s.cov_yy_m2())},
+              {"cov_x_theta_m_rad", r(s.cov_x_theta_m_rad())},
+              {"cov_y_theta_m_rad", r(s.cov_y_theta_m_rad())},
+              {"cov_theta_theta_rad2", r(s.cov_theta_theta_rad2())}};
 }
 
 json to_json(const telemetry::LoopStats& l) {
