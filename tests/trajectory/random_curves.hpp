@@ -75,4 +75,22 @@ inline RandomCurve random_curve(std::mt19937_64& rng, int index) {
   return {NurbsCurve::create(degree, points, weights, knots), what.str()};
 }
 
+/// Curve `index` of random_curve with a near-cusp: one control point moved to within
+/// 1e-4 .. 1e-9 m (log-uniform) of its predecessor, in a random direction. The curve stays
+/// regular, but |C'| nearly vanishes there and |kappa| reaches 1e6 .. 1e15 /m over a stretch
+/// far shorter than any grid: no tangent break, so the profile must crawl through it.
+inline RandomCurve random_near_cusp_curve(std::mt19937_64& rng, int index) {
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const RandomCurve rc = random_curve(rng, index);
+  std::vector<Eigen::Vector2d> points = rc.curve.control_points();
+  const int j = 1 + static_cast<int>(uni(rng) * static_cast<double>(points.size() - 2));
+  const double offset_m = std::pow(10.0, -4.0 - 5.0 * uni(rng));
+  const double direction = 2.0 * 3.141592653589793 * uni(rng);
+  points[j] = points[j - 1] + offset_m * Eigen::Vector2d(std::cos(direction), std::sin(direction));
+  std::ostringstream what;
+  what << rc.description << ", point " << j << " within " << offset_m << " m of the one before";
+  return {NurbsCurve::create(rc.curve.degree(), points, rc.curve.weights(), rc.curve.knots()),
+          what.str()};
+}
+
 }  // namespace ddmr::trajectory::test

@@ -217,8 +217,10 @@ std::vector<ReferenceSample> resample(const NurbsCurve& curve, const std::vector
       const MotionSegment::State st = p.motion->at(t - p.t0_s, cursor);
       const CurvePose pose = fill_curve_pose(curve, st.u, k == 0, previous, s);
       s.v_m_s = st.v_m_s;
-      // omega = v kappa = heading_rate * du/dt.
-      s.omega_rad_s = pose.speed > 0.0 ? pose.heading_rate * s.v_m_s / pose.speed : 0.0;
+      // omega = v kappa, of the sample's own kappa: heading_rate * du/dt is the same where C'
+      // is resolvable, but where it nearly vanishes (NurbsCurve's fall-backs) the two come
+      // from different points, and their ratio reached 17 rad/s at v = 4e-12 m/s.
+      s.omega_rad_s = s.v_m_s * pose.kappa_1_m;
       s.s_m = st.s_m;
     } else {
       if (!have_turn_base) {  // the first sample of this turn: the heading it starts from
