@@ -312,7 +312,7 @@ TEST(LimitedProfile, KeepsEveryLimitOnRandomCurves) {
 // over less than a grid step, and no tangent break to stop at. Every sample keeps every limit,
 // or the plan is refused as too long. Before the fix, curve 24 (kappa 4.45e7 /m at v 4.5e-8
 // m/s) had |omega| 2.017 rad/s against 2.0: the hull bound of kappa rounded below the
-// pointwise kappa the samples use (issue 26 item 6: 2.24 rad/s for 0.67 s on another curve).
+// pointwise kappa the samples use (issue 26 item 6 reported 2.24 rad/s for 0.67 s).
 // Not checked here, and not fixed: the heading's step between samples, which at 13 of these
 // 48 curves is up to 11 % more than omega_max dt for a sample where the crawl crosses a node
 // (the node's arc length and the 5-point rule's u(s) disagree there, docs/control.md).

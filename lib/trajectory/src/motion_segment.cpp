@@ -178,8 +178,8 @@ void MotionSegment::refine(const Node& a, const Node& b, int depth, std::vector<
   }
   // The hull bound is of kappa's polynomial form, whose products cancel near a near-cusp (|C'|
   // small, |kappa| ~ 1e6 /m) and round otherwise than the pointwise kappa the samples' omega
-  // is made of: it fell up to 12 % below it there, and omega above omega_max. So it is never
-  // below that kappa at the interval's ends and midpoint (the interval turns by 0.02 at most).
+  // is made of: it fell 1 % below it there, and omega above omega_max. So it is never below
+  // that kappa at the interval's ends and midpoint (docs/control.md, "Near-cusps").
   for (const double u : {a.u, 0.5 * (a.u + b.u), b.u}) {
     k = std::max(k, std::abs(arc_->curve().curvature(u)));
   }
