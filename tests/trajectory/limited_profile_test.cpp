@@ -314,8 +314,8 @@ TEST(LimitedProfile, KeepsEveryLimitOnRandomCurves) {
 // m/s) had |omega| 2.017 rad/s against 2.0: the hull bound of kappa rounded below the
 // pointwise kappa the samples use (issue 26 item 6 reported 2.24 rad/s for 0.67 s).
 // Not checked here, and not fixed: the heading's step between samples, which at 13 of these
-// 48 curves is up to 11 % more than omega_max dt for a sample where the crawl crosses a node
-// (the node's arc length and the 5-point rule's u(s) disagree there, docs/control.md).
+// 48 curves is up to 11 % more than omega_max dt for a sample of the crawl (the cause is not
+// established, docs/control.md, "Near-cusps").
 TEST(LimitedProfile, KeepsEveryLimitOnRandomCurvesWithNearCusps) {
   std::mt19937_64 rng(1);
   int planned = 0;
