@@ -18,7 +18,7 @@ namespace ddmr::telemetry {
 [[nodiscard]] geometry_msgs::msg::dds_::Quaternion_ yaw_quaternion(double yaw_rad);
 
 /// The variance given to what a planar robot does not estimate (z, roll, pitch): 1e6 (m^2,
-/// rad^2), as diff_drive controllers commonly publish, so a consumer fusing the pose ignores them.
+/// rad^2), common in planar robots' drivers, so a consumer fusing the pose ignores them.
 inline constexpr double kUnestimatedVariance = 1e6;
 
 /// `c` as geometry_msgs' 6x6 row-major covariance over (x, y, z, rot_x, rot_y, rot_z).
