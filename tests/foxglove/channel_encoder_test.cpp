@@ -62,6 +62,12 @@ telemetry::RobotState known_state() {
   s.wheel_right_rad_s(3.5);
   s.link_health(telemetry::LINK_HEALTH_DEGRADED);
   s.run_state(telemetry::RUN_STATE_TRACKING);
+  s.cov_xx_m2(4e-6);
+  s.cov_xy_m2(-1e-6);
+  s.cov_yy_m2(9e-6);
+  s.cov_x_theta_m_rad(2e-7);
+  s.cov_y_theta_m_rad(-3e-7);
+  s.cov_theta_theta_rad2(1e-5);
   return s;
 }
 
@@ -83,6 +89,8 @@ TEST(ChannelEncoder, RobotStateIsTheIdlStructInOrder) {
   e.f64(3.5);
   e.u32(1);  // LINK_HEALTH_DEGRADED
   e.u32(1);  // RUN_STATE_TRACKING
+  for (double v : {4e-6, -1e-6, 9e-6, 2e-7, -3e-7, 1e-5})
+    e.f64(v);  // cov_xx, xy, yy, x_theta, y_theta, theta_theta
   CdrBuffer out;
   encode_state(s, out);
   EXPECT_EQ(out, e.bytes());
