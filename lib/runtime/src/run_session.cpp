@@ -164,6 +164,7 @@ TelemetryWorkerConfig make_telemetry_config(const scenario::RunConfig& rc,
   tc.status_out = options.status_out;
   tc.sink = options.sink;
   tc.state_every_n = options.state_every_n;
+  tc.recorder = options.recorder;
   tc.loop_stats = std::move(loop_stats);
   tc.link_status = &queues.status;
   tc.operator_outcomes = &queues.outcome;
@@ -276,6 +277,7 @@ void record_end(RunOutcome& outcome, const ControlCycle& cycle, const TelemetryW
   } else if (!telemetry.sink_error().empty()) {
     outcome.telemetry_stopped = telemetry.sink_error();  // the worker gave up its sink
   }
+  outcome.recording_stopped = telemetry.recorder_error();
   if (io_failure.failed()) {
     outcome.io_failure = failure_line("the I/O thread", io_failure);
   }

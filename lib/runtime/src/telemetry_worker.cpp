@@ -22,6 +22,7 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::
       loop_(loop),
       config_(config),
       sink_(config.sink),
+      recorder_(config.recorder),
       metrics_(curve, config.reference_duration_s, config.reference_length_m) {
   if (!config_.csv_path.empty()) {
     csv_.open(config_.csv_path);
@@ -35,30 +36,37 @@ TelemetryWorker::TelemetryWorker(rt::SpscQueue<StateSample>& samples, const rt::
 
 template <typename Send>
 void TelemetryWorker::to_sink(Send&& send) noexcept {
-  if (sink_ == nullptr) {
+  to_one(sink_, sink_error_, "telemetry", send);
+  to_one(recorder_, recorder_error_, "recording", send);
+}
+
+template <typename Send>
+void TelemetryWorker::to_one(TelemetrySink*& which, std::string& error, const char* what,
+                             Send&& send) noexcept {
+  if (which == nullptr) {
     return;
   }
   // The exception's text is copied inside its handler: it dies with the exception.
   char why[160] = "an unknown exception";
   try {
-    send(*sink_);
+    send(*which);
     return;
   } catch (const std::exception& e) {
     text::escape_into(e.what(), why, sizeof why);
   } catch (...) {
   }
-  sink_ = nullptr;
+  which = nullptr;
   char line[256];
-  std::snprintf(line, sizeof line, "telemetry stopped at t = %.2f s: %s", last_.record.t_s, why);
+  std::snprintf(line, sizeof line, "%s stopped at t = %.2f s: %s", what, last_.record.t_s, why);
   try {
-    sink_error_ = line;
+    error = line;
   } catch (...) {
   }
   std::fprintf(stderr, "ddmr run: %s; the run goes on without it\n", line);
 }
 
 void TelemetryWorker::derive_events(const StateSample& s) {
-  if (sink_ == nullptr) {
+  if (sink_ == nullptr && recorder_ == nullptr) {
     return;
   }
   char text[160];
@@ -140,13 +148,14 @@ void TelemetryWorker::consume(const StateSample& s) {
   ++samples_;
   last_ = s;
   had_truth_ = had_truth_ || s.has_truth;
+  const double total = config_.reference_duration_s;
+  const double progress = total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0;
   if (sink_ != nullptr &&
       state_counter_++ % static_cast<std::uint64_t>(std::max(1, config_.state_every_n)) == 0) {
-    const double total = config_.reference_duration_s;
-    to_sink([&](TelemetrySink& k) {
-      k.on_state(s, total > 0.0 ? std::min(1.0, s.record.t_s / total) : 1.0);
-    });
+    to_one(sink_, sink_error_, "telemetry", [&](TelemetrySink& k) { k.on_state(s, progress); });
   }
+  to_one(recorder_, recorder_error_, "recording",
+         [&](TelemetrySink& k) { k.on_state(s, progress); });
   metrics_.add(s.record, s.saturated);
   if (csv_.is_open()) {
     runlog::write_csv_row(csv_, s.record);
@@ -205,7 +214,7 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
       print_status(false);
       next_status = now + period_ns;
     }
-    if (now >= next_stats && sink_ != nullptr && config_.loop_stats) {
+    if (now >= next_stats && (sink_ != nullptr || recorder_ != nullptr) && config_.loop_stats) {
       LoopReport r = config_.loop_stats();
       r.link_status = link_;
       to_sink([&](TelemetrySink& k) { k.on_loop_stats(r); });
@@ -227,7 +236,7 @@ void TelemetryWorker::run(const std::atomic<bool>& control_done) {
   while (config_.operator_outcomes != nullptr && config_.operator_outcomes->try_pop(outcome)) {
     take_outcome(outcome);
   }
-  if (sink_ != nullptr && config_.loop_stats) {
+  if ((sink_ != nullptr || recorder_ != nullptr) && config_.loop_stats) {
     LoopReport r = config_.loop_stats();
     r.link_status = link_;
     to_sink([&](TelemetrySink& k) { k.on_loop_stats(r); });

@@ -33,6 +33,9 @@ struct RunOptions {
   /// `state_every_n`-th period.
   TelemetrySink* sink = nullptr;
   int state_every_n = 1;
+  /// The recording (`ddmr run --mcap`), owned by the caller: every state sample, event and
+  /// statistics, on the telemetry thread. Null: none.
+  TelemetrySink* recorder = nullptr;
   /// Operator commands (`ddmr ctl`) from the DDS side, popped by the control thread; null:
   /// none. Owned by the caller.
   rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;
@@ -59,6 +62,9 @@ struct RunOutcome {
   /// the run went on without it (no more CSV rows, status lines or DDS samples; the summary
   /// covers the samples before). Empty otherwise.
   std::string telemetry_stopped;
+  /// "recording stopped at t = 3.20 s: <what>" when the recorder threw (a full disk): the
+  /// run went on without it. Empty otherwise.
+  std::string recording_stopped;
   /// "the I/O thread stopped at t = 3.20 s: <what>" when an exception ended the I/O thread:
   /// the link was lost, one zero command was tried on it and the run stopped (a fault:
   /// `ddmr run` exits 1). Empty otherwise.

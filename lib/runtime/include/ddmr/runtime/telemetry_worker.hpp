@@ -27,8 +27,11 @@ struct TelemetryWorkerConfig {
   double reference_duration_s = 0.0;
   double reference_length_m = 0.0;
   std::FILE* status_out = stdout;
-  TelemetrySink* sink = nullptr;           ///< e.g. DDS; null: none
-  int state_every_n = 1;                   ///< send every n-th state sample to the sink
+  TelemetrySink* sink = nullptr;  ///< e.g. DDS; null: none
+  int state_every_n = 1;          ///< send every n-th state sample to the sink
+  /// The recording (`ddmr run --mcap`; null: none): a second sink that is sent every state
+  /// sample (the CSV's rows, not decimated), every event and the statistics.
+  TelemetrySink* recorder = nullptr;
   std::function<LoopReport()> loop_stats;  ///< for the 1 Hz statistics
   /// The I/O thread's link snapshots (null: none): shown in the status line, sent with the
   /// loop statistics, and each new board event or link error becomes an event.
@@ -61,6 +64,8 @@ class TelemetryWorker {
   /// Why the sink (DDS) was given up during the run: it threw, and the run went on with
   /// the CSV, the metrics and the status line only. Empty while it works. After run().
   [[nodiscard]] const std::string& sink_error() const noexcept { return sink_error_; }
+  /// The same for the recorder ("recording stopped at t = ...: <why>"). After run().
+  [[nodiscard]] const std::string& recorder_error() const noexcept { return recorder_error_; }
 
  private:
   void consume(const StateSample& s);
@@ -68,18 +73,23 @@ class TelemetryWorker {
   void print_status(bool final_line);
   void take_link_status(const hal::LinkStatus& s);
   void take_outcome(const CommandOutcome& o);
-  /// Calls `send(sink)` unless the sink was given up; an exception gives it up for the rest
-  /// of the run (said on stderr once, and by sink_error()): telemetry never ends a run.
+  /// Calls `send(sink)` on the sink and the recorder unless given up; an exception gives
+  /// that one up for the rest of the run (said on stderr once, and by sink_error() or
+  /// recorder_error()): telemetry never ends a run.
   template <typename Send>
   void to_sink(Send&& send) noexcept;
+  template <typename Send>
+  void to_one(TelemetrySink*& which, std::string& error, const char* what, Send&& send) noexcept;
   /// "awaiting HELLO: <last error>)" for the status line.
   const char* link_state_text();
 
   rt::SpscQueue<StateSample>& queue_;
   const rt::PeriodicLoop& loop_;
   TelemetryWorkerConfig config_;
-  TelemetrySink* sink_;  ///< config_.sink until it throws, then null
+  TelemetrySink* sink_;      ///< config_.sink until it throws, then null
+  TelemetrySink* recorder_;  ///< config_.recorder until it throws, then null
   std::string sink_error_;
+  std::string recorder_error_;
   runlog::RunMetrics metrics_;
   std::ofstream csv_;
   std::uint64_t samples_ = 0;
