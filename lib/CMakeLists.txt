@@ -83,6 +83,18 @@ if(DDMR_PCH)  # its own precompiled header: Fast DDS's headers cost 2.5 s of par
     <fastdds/dds/topic/TypeSupport.hpp>)
 endif()
 
+# Edge: MCAP recording (`ddmr run --mcap`, `ddmr sim --mcap`): foxglove/mcap's header-only
+# writer and reader, vendored as released (third_party/mcap, MIT; a SYSTEM include, compiled in
+# one file), with Debian's libzstd for the chunks' compression. LZ4 is left out: ddmr writes
+# zstd, and the reader names an LZ4 chunk it cannot read.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+add_library(ddmr_mcap INTERFACE)
+target_include_directories(ddmr_mcap SYSTEM INTERFACE ${PROJECT_SOURCE_DIR}/third_party/mcap/include)
+target_compile_definitions(ddmr_mcap INTERFACE MCAP_COMPRESSION_NO_LZ4)
+target_link_libraries(ddmr_mcap INTERFACE PkgConfig::ZSTD)
+ddmr_add_library(ddmr_recording recording ddmr_runtime ddmr_runlog ddmr_mcap)
+
 # `ddmr tune`: NLopt over the simulator.
 find_package(NLopt REQUIRED)
 ddmr_add_library(ddmr_tune tune ddmr_sim ddmr_config ${NLOPT_LIBRARIES} Threads::Threads)
