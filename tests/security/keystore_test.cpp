@@ -114,11 +114,23 @@ TEST(TopicGrants, EachRoleAsDocumented) {
     const bool ddmr = t.family == TopicFamily::kDdmr;
     const bool ros2 = t.family == TopicFamily::kRos2;
     EXPECT_EQ(has(topics_in(robot.publish, own), t.name), ddmr) << t.name;
-    EXPECT_EQ(has(topics_in(robot.publish, none), t.name), ros2) << t.name;
     EXPECT_EQ(has(topics_in(monitor.subscribe, all), t.name), ddmr) << t.name;
-    EXPECT_EQ(has(topics_in(monitor.subscribe, none), t.name), ros2) << t.name;
     EXPECT_EQ(has(topics_in(op.subscribe, all), t.name), ddmr) << t.name;
+    EXPECT_FALSE(ros2 && has(topics_in(robot.publish, none), t.name)) << t.name;
   }
+  // The ROS 2 topics in the default partition: a robot its own namespace's, a monitor
+  // every robot's (a pattern), as ROS 2 puts robots in namespaces.
+  EXPECT_EQ(topics_in(robot.publish, none),
+            (std::vector<std::string>{"rt/r1/odom", "rt/r1/reference_pose"}));
+  EXPECT_EQ(topics_in(monitor.subscribe, none),
+            (std::vector<std::string>{"rt/*/odom", "rt/*/reference_pose"}));
+}
+
+TEST(TopicGrants, ARobotPublishesRos2TopicsInItsNamespace) {
+  // '-' is no ROS 2 name character: robot-01's namespace is robot_01.
+  const TopicGrants robot = telemetry::topic_grants(Role::kRobot, {"robot-01", {}});
+  EXPECT_EQ(topics_in(robot.publish, {}),
+            (std::vector<std::string>{"rt/robot_01/odom", "rt/robot_01/reference_pose"}));
 }
 
 TEST(TopicGrants, AnOperatorOfSomeRobotsIsGrantedTheirPartitionsOnly) {

@@ -51,7 +51,7 @@ TEST(TopicTable, Ros2RowsUseRosidlNaming) {
       EXPECT_TRUE(type.starts_with("ddmr::telemetry::")) << type;
     }
   }
-  EXPECT_EQ(ros2_name(topic(TopicId::kRos2Odometry)), "/ddmr/odom");
+  EXPECT_EQ(ros2_name(topic(TopicId::kRos2Odometry)), "/<robot_id>/odom");
 }
 
 TEST(TopicTable, StateRateIsTheConfigurationDefault) {

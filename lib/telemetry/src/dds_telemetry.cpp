@@ -26,6 +26,8 @@
 #include "ddmr/telemetry/receive_boundary.hpp"
 #include "ddmr/telemetry/robot_partition.hpp"
 #include "ddmr/telemetry/ros2_messages.hpp"
+#include "ddmr/telemetry/ros2_namespace.hpp"
+#include "ddmr/telemetry/telemetry_messages.hpp"
 #include "ddmr/telemetry/topic_qos.hpp"
 #include "ddmr/telemetry/wire_enums.hpp"
 
@@ -218,9 +220,18 @@ struct DdsTelemetry::Impl {
   std::array<DataWriter*, kTopicCount> writers{};
   std::atomic<std::uint32_t> event_number{0};  // the look may run beside the telemetry thread
   ddmr::telemetry::RobotState state_msg;
+  const std::string odom_frame;  ///< the ROS 2 frames, in the robot's namespace
+  const std::string base_frame;
 
   Impl(const DdsConfig& c, rt::SpscQueue<runtime::OperatorCommand>* commands)
-      : config(c), peers(c.secured()), participant(c, "ddmr/" + c.robot_id, &peers) {
+      : config(c),
+        peers(c.secured()),
+        participant(c, "ddmr/" + c.robot_id, &peers),
+        odom_frame(ros2_frame(c.robot_id, "odom")),
+        base_frame(ros2_frame(c.robot_id, "base_link")) {
+    if (const std::string why = ros2_names_problem(c.robot_id); c.ros2_compat && !why.empty()) {
+      throw DdsError("telemetry.ros2_compat: " + why);
+    }
     DomainParticipant* p = participant.get();
     boundary.set_own_participant(p->guid().guidPrefix);
     // ddmr's topics in this robot's partition (robot_partition.hpp); ROS 2's in the default.
@@ -234,7 +245,8 @@ struct DdsTelemetry::Impl {
         if (t.family == TopicFamily::kDdmr) {
           writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *publisher, t.id);
         } else if (t.family == TopicFamily::kRos2 && c.ros2_compat) {
-          writers[static_cast<std::size_t>(t.id)] = create_writer(*p, *ros2_publisher, t.id);
+          writers[static_cast<std::size_t>(t.id)] =
+              create_writer(*p, *ros2_publisher, t.id, topic_name(t, c.robot_id));
         }
       }
     } catch (const DdsError& e) {
@@ -344,43 +356,17 @@ void DdsTelemetry::on_state(const runtime::StateSample& s, double progress) {
 void DdsTelemetry::write_state(const runtime::StateSample& s, double progress) {
   RobotState& m = impl_->state_msg;
   const std::uint64_t stamp = wall_clock_ns();
-  m.stamp_ns(stamp);
-  m.cycle(s.cycle);
-  m.t_s(s.record.t_s);
-  m.progress(progress);
-  m.x_m(s.record.estimate.x_m);
-  m.y_m(s.record.estimate.y_m);
-  m.theta_rad(s.record.estimate.theta_rad);
-  m.v_m_s(s.record.command.v_m_s);
-  m.omega_rad_s(s.record.command.omega_rad_s);
-  m.ref_x_m(s.record.reference.x_m);
-  m.ref_y_m(s.record.reference.y_m);
-  m.ref_theta_rad(s.record.reference.theta_rad);
-  m.ref_v_m_s(s.record.reference.v_m_s);
-  m.ref_omega_rad_s(s.record.reference.omega_rad_s);
-  m.e_x_m(s.record.error.x_m);
-  m.e_y_m(s.record.error.y_m);
-  m.e_theta_rad(s.record.error.theta_rad);
-  m.e_m(s.record.position_error_m);
-  m.kp(s.record.gains.kp);
-  m.ki(s.record.gains.ki);
-  m.kd(s.record.gains.kd);
-  m.wheel_left_cmd_rad_s(s.record.wheel_command.left_rad_s);
-  m.wheel_right_cmd_rad_s(s.record.wheel_command.right_rad_s);
-  m.wheel_left_rad_s(s.record.wheel_measured.left_rad_s);
-  m.wheel_right_rad_s(s.record.wheel_measured.right_rad_s);
-  m.link_health(to_wire(s.link));
-  m.run_state(run_state_to_wire(s));
+  fill_robot_state(s, progress, stamp, m);
   auto count = [this](bool ok) {
     (ok ? written_ : dropped_).fetch_add(1, std::memory_order_relaxed);
   };
   count(impl_->writer(TopicId::kRobotState)->write(&m));
   if (DataWriter* w = impl_->writer(TopicId::kRos2Odometry); w != nullptr) {
-    auto odom = to_odometry(s, stamp);
+    auto odom = to_odometry(s, stamp, impl_->odom_frame, impl_->base_frame);
     count(w->write(&odom));
   }
   if (DataWriter* w = impl_->writer(TopicId::kRos2ReferencePose); w != nullptr) {
-    auto ref = to_reference_pose(s, stamp);
+    auto ref = to_reference_pose(s, stamp, impl_->odom_frame);
     count(w->write(&ref));
   }
 }
@@ -391,36 +377,8 @@ void DdsTelemetry::on_loop_stats(const runtime::LoopReport& r) {
 
 void DdsTelemetry::write_loop_stats(const runtime::LoopReport& r) {
   LoopStats m;
+  fill_loop_stats(r, wall_clock_ns(), dropped(), impl_->boundary.rejected(), m);
   m.robot_id(impl_->config.robot_id);
-  m.stamp_ns(wall_clock_ns());
-  m.cycles(r.cycles);
-  m.overruns(r.overruns);
-  m.wake_p50_us(r.wake_p50_us);
-  m.wake_p99_us(r.wake_p99_us);
-  m.wake_p999_us(r.wake_p999_us);
-  m.wake_max_us(r.wake_max_us);
-  m.exec_p50_us(r.exec_p50_us);
-  m.exec_p99_us(r.exec_p99_us);
-  m.exec_max_us(r.exec_max_us);
-  m.sensor_drops(r.sensor_drops);
-  m.command_drops(r.command_drops);
-  m.telemetry_drops(r.telemetry_drops);
-  m.dds_drops(dropped());
-  m.link_faults(r.link_faults);
-  const hal::LinkStatus& ls = r.link_status;
-  m.link_state(to_wire(ls.state));
-  m.board_boot_id(ls.boot_id);
-  m.board_count_epoch(ls.count_epoch);
-  m.board_reset_cause(ls.reset_cause);
-  m.odometry_epoch(ls.odometry_epoch);
-  m.crc_errors(r.link.crc_errors);
-  m.sequence_gaps(r.link.sequence_gaps);
-  m.reconnects(r.link.reconnects);
-  m.board_restarts(r.link.board_restarts);
-  m.dropped_reports(r.link.dropped_reports);
-  m.link_error(ls.last_error);
-  m.link_event(ls.last_event);
-  m.rejected_samples(impl_->boundary.rejected());
   (impl_->writer(TopicId::kLoopStats)->write(&m) ? written_ : dropped_)
       .fetch_add(1, std::memory_order_relaxed);
 }
@@ -441,15 +399,8 @@ std::uint64_t DdsTelemetry::rejected() const noexcept {
 void DdsTelemetry::write_event(runtime::EventKind kind, const std::string& text,
                                const runtime::CommandOutcome* answered) {
   Event m;
+  fill_event(kind, text, answered, wall_clock_ns(), ++impl_->event_number, m);
   m.robot_id(impl_->config.robot_id);
-  m.stamp_ns(wall_clock_ns());
-  m.number(++impl_->event_number);
-  m.kind(to_wire(kind));
-  m.text(text);
-  if (answered != nullptr) {
-    m.command_writer(answered->command.writer_guid);
-    m.command_number(answered->command.sequence);
-  }
   (impl_->writer(TopicId::kEvents)->write(&m) ? written_ : dropped_)
       .fetch_add(1, std::memory_order_relaxed);
 }

@@ -35,7 +35,7 @@ namespace {
 
 // The row's topic on participant p, its type registered first. Creating a topic twice on
 // one participant fails: each process creates each topic once.
-Topic* create_topic(DomainParticipant& p, const TopicSpec& spec) {
+Topic* create_topic(DomainParticipant& p, const TopicSpec& spec, const std::string& name) {
   TypeSupport support = type_support(spec.id);
   if (support.get_type_name() != spec.type_name) {
     throw DdsError(std::string("topic ") + spec.name + ": the table names type " + spec.type_name +
@@ -44,29 +44,31 @@ Topic* create_topic(DomainParticipant& p, const TopicSpec& spec) {
   if (support.register_type(&p) != ReturnCode_t::RETCODE_OK) {
     throw DdsError(std::string("cannot register DDS type ") + spec.type_name);
   }
-  Topic* topic = p.create_topic(spec.name, spec.type_name, TOPIC_QOS_DEFAULT);
+  Topic* topic = p.create_topic(name, spec.type_name, TOPIC_QOS_DEFAULT);
   if (topic == nullptr) {
-    throw DdsError(std::string("cannot create DDS topic ") + spec.name);
+    throw DdsError("cannot create DDS topic " + name);
   }
   return topic;
 }
 
 }  // namespace
 
-DataWriter* create_writer(DomainParticipant& participant, Publisher& publisher, TopicId id) {
+DataWriter* create_writer(DomainParticipant& participant, Publisher& publisher, TopicId id,
+                          const std::string& name) {
   const TopicSpec& spec = topic(id);
-  DataWriter* w =
-      publisher.create_datawriter(create_topic(participant, spec), writer_qos(spec.qos));
+  const std::string topic_name = name.empty() ? std::string(spec.name) : name;
+  DataWriter* w = publisher.create_datawriter(create_topic(participant, spec, topic_name),
+                                              writer_qos(spec.qos));
   if (w == nullptr) {
-    throw DdsError(std::string("cannot create a DDS writer for ") + spec.name);
+    throw DdsError("cannot create a DDS writer for " + topic_name);
   }
   return w;
 }
 
 DataReader* create_reader(DomainParticipant& participant, Subscriber& subscriber, TopicId id) {
   const TopicSpec& spec = topic(id);
-  DataReader* r =
-      subscriber.create_datareader(create_topic(participant, spec), reader_qos(spec.qos));
+  DataReader* r = subscriber.create_datareader(create_topic(participant, spec, spec.name),
+                                               reader_qos(spec.qos));
   if (r == nullptr) {
     throw DdsError(std::string("cannot create a DDS reader for ") + spec.name);
   }

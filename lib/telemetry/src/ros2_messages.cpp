@@ -20,11 +20,13 @@ geometry_msgs::msg::dds_::Quaternion_ yaw_quaternion(double yaw_rad) {
   return q;
 }
 
-nav_msgs::msg::dds_::Odometry_ to_odometry(const runtime::StateSample& s, std::uint64_t stamp_ns) {
+nav_msgs::msg::dds_::Odometry_ to_odometry(const runtime::StateSample& s, std::uint64_t stamp_ns,
+                                           const std::string& odom_frame,
+                                           const std::string& base_frame) {
   nav_msgs::msg::dds_::Odometry_ odom;
   odom.header().stamp(ros2_time(stamp_ns));
-  odom.header().frame_id("odom");
-  odom.child_frame_id("base_link");
+  odom.header().frame_id(odom_frame);
+  odom.child_frame_id(base_frame);
   auto& pose = odom.pose().pose();
   pose.position().x(s.record.estimate.x_m);
   pose.position().y(s.record.estimate.y_m);
@@ -37,10 +39,11 @@ nav_msgs::msg::dds_::Odometry_ to_odometry(const runtime::StateSample& s, std::u
 }
 
 geometry_msgs::msg::dds_::PoseStamped_ to_reference_pose(const runtime::StateSample& s,
-                                                         std::uint64_t stamp_ns) {
+                                                         std::uint64_t stamp_ns,
+                                                         const std::string& odom_frame) {
   geometry_msgs::msg::dds_::PoseStamped_ p;
   p.header().stamp(ros2_time(stamp_ns));
-  p.header().frame_id("odom");
+  p.header().frame_id(odom_frame);
   p.pose().position().x(s.record.reference.x_m);
   p.pose().position().y(s.record.reference.y_m);
   p.pose().orientation(yaw_quaternion(s.record.reference.theta_rad));

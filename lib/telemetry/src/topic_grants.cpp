@@ -4,18 +4,39 @@
 
 #include "ddmr/scenario/robot_id.hpp"
 #include "ddmr/telemetry/robot_partition.hpp"
+#include "ddmr/telemetry/ros2_namespace.hpp"
 #include "ddmr/telemetry/topics.hpp"
 
 namespace ddmr::telemetry {
 
+namespace {
+
+/// The ROS 2 topics of one robot's namespace, or of every robot's (`*`: the permissions'
+/// topic names are fnmatch patterns, by the DDS Security specification).
+std::vector<std::string> ros2_topics(const std::string* robot_id) {
+  std::vector<std::string> names;
+  for (const TopicSpec& t : kTopics) {
+    if (t.family == TopicFamily::kRos2) {
+      if (robot_id != nullptr) {
+        names.push_back(topic_name(t, *robot_id));
+      } else {
+        const std::string_view n = t.name;
+        const std::size_t at = n.find("<robot_id>");
+        names.push_back(std::string(n.substr(0, at)) + "*" +
+                        std::string(n.substr(at + std::string_view("<robot_id>").size())));
+      }
+    }
+  }
+  return names;
+}
+
+}  // namespace
+
 security::TopicGrants topic_grants(security::Role role, const RobotScope& scope) {
   std::vector<std::string> ddmr;
-  std::vector<std::string> ros2;
   for (const TopicSpec& t : kTopics) {
     if (t.family == TopicFamily::kDdmr) {
       ddmr.emplace_back(t.name);
-    } else if (t.family == TopicFamily::kRos2) {
-      ros2.emplace_back(t.name);
     }
   }
   const std::string commands = topic(TopicId::kCommands).name;
@@ -27,14 +48,14 @@ security::TopicGrants topic_grants(security::Role role, const RobotScope& scope)
       }
       const std::string own = robot_partition(scope.robot_id);
       g.publish.push_back({ddmr, {own}});
-      g.publish.push_back({ros2, {}});
+      g.publish.push_back({ros2_topics(&scope.robot_id), {}});  // its own namespace only
       g.subscribe.push_back(
           {{commands, topic(TopicId::kRobotState).name, topic(TopicId::kEvents).name}, {own}});
       break;
     }
     case security::Role::kMonitor:
       g.subscribe.push_back({ddmr, {kAllRobotsPartition}});
-      g.subscribe.push_back({ros2, {}});
+      g.subscribe.push_back({ros2_topics(nullptr), {}});
       break;
     case security::Role::kOperator: {
       std::vector<std::string> partitions;

@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <string>
 
 #include "ddmr/telemetry/topics.hpp"
 
@@ -19,10 +20,12 @@ namespace ddmr::telemetry {
 [[nodiscard]] eprosima::fastdds::dds::TypeSupport type_support(TopicId id);
 
 /// Registers the row's type on `participant` (the publisher's), creates its topic and a
-/// writer. Throws DdsError, also when the IDL type's name is not the row's.
+/// writer. `name`: the topic's name when it is not the row's (a ROS 2 topic in its robot's
+/// namespace, ros2_namespace.hpp). Throws DdsError, also when the IDL type's name is not the
+/// row's.
 [[nodiscard]] eprosima::fastdds::dds::DataWriter* create_writer(
     eprosima::fastdds::dds::DomainParticipant& participant,
-    eprosima::fastdds::dds::Publisher& publisher, TopicId id);
+    eprosima::fastdds::dds::Publisher& publisher, TopicId id, const std::string& name = {});
 
 /// The same for a reader (`participant` is the subscriber's).
 [[nodiscard]] eprosima::fastdds::dds::DataReader* create_reader(

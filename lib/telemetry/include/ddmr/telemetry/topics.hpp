@@ -26,7 +26,8 @@ enum class TopicId : std::uint8_t {
 
 /// kDdmr: always published, read by `ddmr monitor`. kRos2: published with
 /// telemetry.ros2_compat, for ROS 2 tools (rosidl's names: topic rt/<name>, type
-/// <pkg>::msg::dds_::<Msg>_); ddmr itself does not read them. kOperator: written by
+/// <pkg>::msg::dds_::<Msg>_), each robot under its own namespace: the row's `<robot_id>` is
+/// the robot's (ros2_namespace.hpp); ddmr itself does not read them. kOperator: written by
 /// `ddmr ctl`, read by the robot it addresses (docs/security.md).
 enum class TopicFamily : std::uint8_t { kDdmr, kRos2, kOperator };
 
@@ -81,14 +82,14 @@ inline constexpr std::array<TopicSpec, 6> kTopics{{
     // readers match, and a slow reader costs the writer nothing.
     {TopicId::kRos2Odometry,
      TopicFamily::kRos2,
-     "rt/ddmr/odom",
+     "rt/<robot_id>/odom",
      "nav_msgs::msg::dds_::Odometry_",
      {Reliability::kReliable, Durability::kVolatile, 1, 1, 0},
      50.0,
      "as `ddmr/robot_state`"},
     {TopicId::kRos2ReferencePose,
      TopicFamily::kRos2,
-     "rt/ddmr/reference_pose",
+     "rt/<robot_id>/reference_pose",
      "geometry_msgs::msg::dds_::PoseStamped_",
      {Reliability::kReliable, Durability::kVolatile, 1, 1, 0},
      50.0,
@@ -120,7 +121,7 @@ static_assert([] {
   return true;
 }());
 
-/// The ROS 2 name of a kRos2 topic: "rt/ddmr/odom" is "/ddmr/odom".
+/// The ROS 2 name of a kRos2 topic: "rt/<robot_id>/odom" is "/<robot_id>/odom".
 [[nodiscard]] constexpr std::string_view ros2_name(const TopicSpec& t) noexcept {
   std::string_view n = t.name;
   return n.substr(n.find('/'));
