@@ -19,9 +19,11 @@
 #include "ddmr/scenario/scenario_builder.hpp"
 #include "ddmr/telemetry/dds_participant.hpp"
 #include "ddmr/telemetry/dds_telemetry.hpp"
+#include "ddmr/telemetry/ros2_namespace.hpp"
 #include "ddmr/text/untrusted_text.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
+#include "mcap_output.hpp"
 #include "output_claim.hpp"
 #include "report_runner.hpp"
 #include "scenario_overrides.hpp"
@@ -62,6 +64,7 @@ struct RunCliOptions {
   ScenarioOverrides scenario;
   std::string csv_path;
   std::string summary_json_path;
+  std::string mcap_path;
   bool require_rt = false;
   bool no_rt = false;
   bool quiet = false;
@@ -183,6 +186,12 @@ std::optional<int> start_dds(const RunCliOptions& opt, const scenario::Scenario&
   dc.ros2_compat = scenario.telemetry.ros2_compat;
   dc.keystore = scenario.telemetry.keystore;
   dc.enclave = scenario.telemetry.enclave;
+  if (dc.ros2_compat && telemetry::ros2_namespace(dc.robot_id) != dc.robot_id) {
+    std::cerr << "ddmr run: note: robot id '" << text::escaped(dc.robot_id)
+              << "' is ROS 2 namespace /" << telemetry::ros2_namespace(dc.robot_id)
+              << " (ROS 2 names hold only letters, digits and single underscores, and no "
+                 "token starts with a digit; docs/telemetry.md)\n";
+  }
   try {
     side.dds = std::make_unique<telemetry::DdsTelemetry>(dc, &side.operator_commands);
   } catch (const telemetry::DdsSecurityError& e) {
@@ -219,9 +228,11 @@ std::optional<int> start_dds(const RunCliOptions& opt, const scenario::Scenario&
   return std::nullopt;
 }
 
-runtime::RunOptions session_options(const RunCliOptions& opt, DdsSide& side) {
+runtime::RunOptions session_options(const RunCliOptions& opt, DdsSide& side,
+                                    runtime::TelemetrySink* recorder) {
   runtime::RunOptions ro;
   ro.sink = side.dds.get();
+  ro.recorder = recorder;
   ro.operator_commands = side.dds ? &side.operator_commands : nullptr;
   ro.state_every_n = side.state_every_n;
   ro.csv_path = opt.csv_path;
@@ -357,6 +368,8 @@ int run(RunCliOptions opt) {
   // writes, ends the command now, not after the run.
   const OutputClaim csv_claim("--csv", opt.csv_path);
   const OutputClaim json_claim("--summary-json", opt.summary_json_path);
+  const OutputClaim mcap_claim("--mcap", opt.mcap_path);
+  const std::unique_ptr<recording::McapRecorder> mcap = open_mcap(opt.mcap_path, scenario, true);
   install_stop_signals();
 
   DdsSide dds;
@@ -365,7 +378,7 @@ int run(RunCliOptions opt) {
   }
   runtime::RunOutcome out;
   try {
-    out = runtime::run_session(scenario, session_options(opt, dds), print_warning);
+    out = runtime::run_session(scenario, session_options(opt, dds, mcap.get()), print_warning);
   } catch (const rt::RtError& e) {
     std::cerr << "ddmr run: error: real-time set-up required (--require-rt) but refused: "
               << escaped_text(e.what()) << "\n";
@@ -378,8 +391,10 @@ int run(RunCliOptions opt) {
   std::FILE* out_file = out.status_output_failed ? stderr : stdout;
   std::ostream& out_stream = out.status_output_failed ? std::cerr : std::cout;
   const bool json_written = print_outcome(opt, out, out_file, out_stream);
+  // A recording given up during the run (said then) or failing to close fails the command.
+  const bool mcap_written = close_mcap(mcap.get(), "ddmr run") && out.recording_stopped.empty();
   const int code = finish_run(opt, result_of(out, out_file));
-  return !json_written && code == kExitOk ? kExitRuntime : code;
+  return (!json_written || !mcap_written) && code == kExitOk ? kExitRuntime : code;
 }
 
 }  // namespace
@@ -391,6 +406,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   opt->scenario.add_to(*cmd, true);
   cmd->add_option("--csv", opt->csv_path, "Write one row per control period (columns of sim)");
   cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
+  cmd->add_option("--mcap", opt->mcap_path,
+                  "Record the run as MCAP, from the telemetry thread (docs/foxglove.md)");
   cmd->add_flag("--require-rt", opt->require_rt,
                 "Fail instead of warning when SCHED_FIFO or mlockall is refused");
   cmd->add_flag("--no-rt", opt->no_rt,

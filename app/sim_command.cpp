@@ -10,6 +10,7 @@
 #include "ddmr/sim/simulation.hpp"
 #include "ddmr/text/untrusted_text.hpp"
 #include "exit_codes.hpp"
+#include "mcap_output.hpp"
 #include "output_claim.hpp"
 #include "report_runner.hpp"
 #include "scenario_overrides.hpp"
@@ -21,6 +22,7 @@ struct SimOptions {
   ScenarioOverrides scenario;
   std::string csv_path;
   std::string summary_json_path;
+  std::string mcap_path;
   std::string report_dir;
   bool quiet = false;
 };
@@ -34,6 +36,8 @@ int run_sim(SimOptions opt) {
   // Both outputs claimed before the run: a path that cannot be written ends it now.
   const OutputClaim csv_claim("--csv", opt.csv_path);
   const OutputClaim json_claim("--summary-json", opt.summary_json_path);
+  const OutputClaim mcap_claim("--mcap", opt.mcap_path);
+  const std::unique_ptr<recording::McapRecorder> mcap = open_mcap(opt.mcap_path, scenario, false);
   std::ofstream csv;
   if (!opt.csv_path.empty()) {
     csv.open(opt.csv_path);
@@ -44,10 +48,16 @@ int run_sim(SimOptions opt) {
     csv << runlog::csv_header() << '\n';
   }
   std::function<void(const runlog::StepRecord&)> on_step;
-  if (csv.is_open()) {
-    on_step = [&csv](const runlog::StepRecord& r) {
-      runlog::write_csv_row(csv, r);
-      csv << '\n';
+  if (csv.is_open() || mcap) {
+    // Single-threaded: the recording is written by the simulation's loop, row by row.
+    on_step = [&csv, &mcap](const runlog::StepRecord& r) {
+      if (csv.is_open()) {
+        runlog::write_csv_row(csv, r);
+        csv << '\n';
+      }
+      if (mcap) {
+        mcap->record_step(r);
+      }
     };
   }
   const sim::SimulationResult result = sim::run_simulation(scenario, on_step);
@@ -61,6 +71,9 @@ int run_sim(SimOptions opt) {
       std::cerr << "ddmr sim: error writing " << escaped_text(opt.csv_path) << "\n";
       return kExitRuntime;
     }
+  }
+  if (!close_mcap(mcap.get(), "ddmr sim")) {
+    return kExitRuntime;
   }
   if (!opt.quiet) {
     runlog::print_summary(std::cout, result.summary);
@@ -94,6 +107,9 @@ void add_sim_command(CLI::App& app, int& exit_code) {
   opt->scenario.add_to(*cmd, true);
   cmd->add_option("--csv", opt->csv_path, "Write one row per control step");
   cmd->add_option("--summary-json", opt->summary_json_path, "Write the summary as JSON");
+  cmd->add_option(
+      "--mcap", opt->mcap_path,
+      "Record the run as MCAP: the run log and the Foxglove channels (docs/foxglove.md)");
   cmd->add_flag("--quiet", opt->quiet, "Do not print the summary");
   cmd->add_option("--report", opt->report_dir, "Also write the figures and summary.md here");
   cmd->callback(

@@ -170,7 +170,7 @@ ddmr_add_test(runtime thread_failure_test ddmr_runtime)
 # run_session end to end on the simulated board: a thread that throws never aborts the run.
 ddmr_add_test(runtime run_session_test ddmr_runtime ddmr_config)
 target_compile_definitions(run_session_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ${CMAKE_DL_LIBS})
+ddmr_add_test(runtime control_cycle_rt_test ddmr_runtime ddmr_config ddmr_recording ${CMAKE_DL_LIBS})
 target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
@@ -307,6 +307,14 @@ else()
   message(STATUS "Cyclone DDS (cyclonedds-dev, cyclonedds-tools) not found: no security.cyclone_interop")
 endif()
 ddmr_add_test(telemetry topics_test ddmr_telemetry)
+ddmr_add_test(telemetry ros2_namespace_test ddmr_telemetry)
+ddmr_add_test(recording mcap_file_test ddmr_recording)
+ddmr_add_test(recording run_log_channel_test ddmr_recording)
+ddmr_add_test(recording mcap_to_csv_test ddmr_recording)
+add_test(NAME recording.mcap_readers
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/recording/mcap_readers_test.sh $<TARGET_FILE:ddmr>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(recording.mcap_readers PROPERTIES TIMEOUT 240 LABELS "recording;e2e" COST 25)
 ddmr_add_test(telemetry wire_enums_test ddmr_telemetry)
 # docs/telemetry.md's topics table is the one lib/telemetry's table prints.
 add_executable(ddmr-topics-table tools/topics_table.cpp)

@@ -3,7 +3,9 @@
 // wake-up (one clock_nanosleep a period on the timer; futex waits on the sensor-released
 // cycle, which also makes no sleep and hands nothing back through the kernel), over 10^5
 // cycles of the real PeriodicLoop on the real (SCHED_FIFO when permitted) control thread,
-// with operator commands (pause, resume, e-stop, reset, heartbeats) arriving throughout.
+// with operator commands (pause, resume, e-stop, reset, heartbeats) arriving throughout. The
+// timer-released test runs with the MCAP recording on (`ddmr run --mcap`): a real telemetry
+// worker drains the state samples and records every one, beside the measured thread.
 
 #include <gtest/gtest.h>
 #include <sys/mman.h>
@@ -12,6 +14,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -19,10 +22,12 @@
 #include "../support/rt_probe.hpp"
 #include "ddmr/config/scenario_loader.hpp"
 #include "ddmr/control/controller_factory.hpp"
+#include "ddmr/recording/mcap_recorder.hpp"
 #include "ddmr/rt/process_setup.hpp"
 #include "ddmr/rt/rt_thread.hpp"
 #include "ddmr/rt/wake_signal.hpp"
 #include "ddmr/runtime/control_cycle.hpp"
+#include "ddmr/runtime/telemetry_worker.hpp"
 #include "ddmr/scenario/scenario_builder.hpp"
 
 namespace ddmr::runtime {
@@ -58,13 +63,27 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   rt::PeriodicLoop loop({50'000, rt::OverrunPolicy::kSkipKeepPhase, 10000});  // 20 kHz
   rt::ProcessSetup process({true, false});
 
+  // The telemetry thread, recording (as `ddmr run --mcap` does): every sample to the MCAP file.
+  const std::string mcap_path =
+      (std::filesystem::temp_directory_path() / ("ddmr_rt_" + std::to_string(::getpid()) + ".mcap"))
+          .string();
+  recording::RecorderConfig rc;
+  rc.period_ns = 50'000;
+  recording::McapRecorder recorder(mcap_path, rc);
+  TelemetryWorkerConfig tc;
+  tc.status_period_s = 0.0;
+  tc.status_out = nullptr;
+  tc.recorder = &recorder;
+  TelemetryWorker telemetry_worker(telemetry, loop, curve, tc);
+  std::atomic<bool> control_done{false};
+  std::thread telemetry_thread([&] { telemetry_worker.run(control_done); });
+
   std::atomic<bool> done{false};
   std::thread feeder([&] {  // the I/O thread's side: frames in, commands and samples out
     SensorSample sample_in;
     hal::SensorFrame& f = sample_in.frame;
     sample_in.truth.valid = true;  // as the simulated board's: the log path is exercised too
     hal::WheelCommand c;
-    StateSample sample;
     CommandOutcome outcome;
     const OperatorCommandKind script[] = {
         OperatorCommandKind::kPause, OperatorCommandKind::kResume, OperatorCommandKind::kEStop,
@@ -94,8 +113,6 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
       sample_in.truth.sequence = f.sequence;
       (void)sensors.try_push(sample_in);
       while (commands.try_pop(c)) {
-      }
-      while (telemetry.try_pop(sample)) {
       }
       // Pacing of this stand-in for the I/O thread (a report every ~0.1 ms), not a wait.
       std::this_thread::sleep_for(std::chrono::microseconds(100));
@@ -132,8 +149,17 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
   control.join();
   done = true;
   feeder.join();
+  control_done = true;
+  telemetry_thread.join();
+  recorder.close();
+  std::filesystem::remove(mcap_path);
 
   ASSERT_EQ(loop.cycles(), kWarmup + kMeasured + 1) << "the cycle stopped early";
+  EXPECT_TRUE(telemetry_worker.recorder_error().empty()) << telemetry_worker.recorder_error();
+  // Every sample the telemetry thread took is a row of the recording (the rest, if it fell
+  // behind, the queue dropped and counted: never waited for).
+  EXPECT_GT(telemetry_worker.samples(), 0u);
+  EXPECT_EQ(recorder.rows(), telemetry_worker.samples());
   EXPECT_EQ(state_at_end, RunState::kTracking);
   EXPECT_EQ(after.allocations - before.allocations, 0u);
   EXPECT_EQ(after.mutex_locks - before.mutex_locks, 0u);
