@@ -83,6 +83,19 @@ if(DDMR_PCH)  # its own precompiled header: Fast DDS's headers cost 2.5 s of par
     <fastdds/dds/topic/TypeSupport.hpp>)
 endif()
 
+# The Foxglove channels (docs/foxglove.md), shared by `ddmr monitor --foxglove` and the MCAP
+# recorder. The omgidl schema of ddmr's own types is the telemetry IDL, embedded at build time.
+set(ddmr_foxglove_gen ${CMAKE_CURRENT_BINARY_DIR}/foxglove_gen/telemetry_idl.cpp)
+add_custom_command(
+  OUTPUT ${ddmr_foxglove_gen}
+  COMMAND ${CMAKE_COMMAND} -DIN=${ddmr_idl_dir}/ddmr_telemetry.idl -DOUT=${ddmr_foxglove_gen}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/embed_idl.cmake
+  DEPENDS ${ddmr_idl_dir}/ddmr_telemetry.idl ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/embed_idl.cmake
+  COMMENT "embedding the telemetry IDL as the Foxglove schema"
+  VERBATIM)
+ddmr_add_library(ddmr_foxglove foxglove ddmr_telemetry)
+target_sources(ddmr_foxglove PRIVATE ${ddmr_foxglove_gen})
+
 # Edge: MCAP recording (`ddmr run --mcap`, `ddmr sim --mcap`): foxglove/mcap's header-only
 # writer and reader, vendored as released (third_party/mcap, MIT; a SYSTEM include, compiled in
 # one file), with Debian's libzstd for the chunks' compression. LZ4 is left out: ddmr writes
@@ -93,7 +106,8 @@ add_library(ddmr_mcap INTERFACE)
 target_include_directories(ddmr_mcap SYSTEM INTERFACE ${PROJECT_SOURCE_DIR}/third_party/mcap/include)
 target_compile_definitions(ddmr_mcap INTERFACE MCAP_COMPRESSION_NO_LZ4)
 target_link_libraries(ddmr_mcap INTERFACE PkgConfig::ZSTD)
-ddmr_add_library(ddmr_recording recording ddmr_runtime ddmr_runlog ddmr_mcap)
+ddmr_add_library(ddmr_recording recording ddmr_foxglove ddmr_telemetry ddmr_runtime ddmr_runlog
+                 ddmr_mcap)
 
 # `ddmr tune`: NLopt over the simulator.
 find_package(NLopt REQUIRED)
