@@ -8,7 +8,7 @@
 # Usage: mcap_readers_test.sh DDMR SOURCE_DIR
 set -uo pipefail
 ddmr=$1
-src=$2
+src=$(cd "$2" && pwd)
 source "$src/tests/support/shell_test.sh"
 export DDMR_TEST_CLIENTS=$src/tests/clients
 check=$src/tests/recording/mcap_reader_check.js
@@ -38,7 +38,7 @@ pid=$!
 bg_pids+=("$pid")
 wait_until 90 rows_at_least "$work/run.csv" 400 || fail "ddmr run wrote no 400 rows in 90 s"
 kill -KILL "$pid"
-wait "$pid"
+{ wait "$pid"; } 2>/dev/null
 rc=$?
 [ $rc -eq 137 ] || fail "ddmr run exited $rc, not by SIGKILL"
 node "$check" cut "$work/run.mcap" ddmr 300 >"$work/cut_check.log" 2>&1 ||
