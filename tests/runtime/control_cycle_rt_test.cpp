@@ -172,6 +172,8 @@ TEST(ControlCycleRt, NoAllocationNoMutexNoPageFaultOver100kCycles) {
               control.report().realtime ? "SCHED_FIFO" : "normal priority",
               process.memory_locked() ? "locked" : "not locked",
               static_cast<unsigned long long>(loop.overruns()));
+  std::printf("recording: %u rows, %llu samples dropped by the queue\n", recorder.rows(),
+              static_cast<unsigned long long>(telemetry.drops()));
 }
 
 // run.cycle: sensor. The stand-in for the I/O thread pushes a report, notifies the control

@@ -66,6 +66,9 @@ McapFile::McapFile(const std::string& path, const McapFileOptions& options)
   }
   mcap::McapWriterOptions o(options.profile);
   o.compression = mcap::Compression::Zstd;
+  o.compressionLevel = options.zstd_level >= 19  ? mcap::CompressionLevel::Slowest
+                       : options.zstd_level >= 5 ? mcap::CompressionLevel::Slow
+                                                 : mcap::CompressionLevel::Default;
   o.chunkSize = options.chunk_bytes;
   o.library = "ddmr (libmcap " MCAP_LIBRARY_VERSION ")";
   impl_->writer.open(impl_->file, o);
