@@ -90,7 +90,10 @@ struct RowWriter {
 bool is_mcap_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[sizeof mcap::Magic] = {};
-  return in.read(magic, sizeof magic) && std::memcmp(magic, mcap::Magic, sizeof magic) == 0;
+  in.read(magic, sizeof magic);
+  // A file cut inside the magic is one too (the reader then says it is too small).
+  const auto n = static_cast<std::size_t>(in.gcount());
+  return n > 0 && std::memcmp(magic, mcap::Magic, n) == 0;
 }
 
 CsvConversion mcap_to_csv(const std::string& path, std::ostream& out) {

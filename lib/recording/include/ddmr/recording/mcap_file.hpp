@@ -27,8 +27,8 @@ class RecordingError : public std::runtime_error {
 struct McapFileOptions {
   std::int64_t chunk_period_ns = 1'000'000'000;  ///< a chunk spans at most 1 s of log time
   std::uint64_t chunk_bytes = 256 * 1024;        ///< uncompressed
-  /// zstd's level: 5 (mcap's Slow) took 8 % off the paper path's recording for 3 ms a chunk;
-  /// 19 (Slowest) 13 % for 100 ms a chunk (docs/recording.md).
+  /// zstd's level: 5 (mcap's Slow) took 8 % off the paper path's recording for 3 ms more a
+  /// chunk than mcap's default; 19 (Slowest) 13 % for 100 ms more (docs/recording.md).
   int zstd_level = 5;
   std::string profile;  ///< MCAP's header profile ("" or "ros2")
 };

@@ -20,7 +20,8 @@ struct CsvConversion {
   std::vector<std::string> warnings;
 };
 
-/// Whether `path` begins with MCAP's magic bytes. False for a file that cannot be read.
+/// Whether `path` begins with MCAP's magic bytes (or is a beginning of them). False for a file
+/// that cannot be read or is empty.
 [[nodiscard]] bool is_mcap_file(const std::string& path);
 
 /// Writes the CSV (header and rows) to `out`. Throws RecordingError naming the file and the
