@@ -348,6 +348,12 @@ if(DDMR_NODE)
            COMMAND ${DDMR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/official_decoders_test.js
                    $<TARGET_FILE:ddmr-foxglove-samples> ${CMAKE_CURRENT_SOURCE_DIR}/clients)
   set_tests_properties(foxglove.official_decoders PROPERTIES LABELS foxglove TIMEOUT 60)
+  # `ddmr monitor --foxglove` read by FoxgloveClient while two `ddmr run`s publish.
+  add_test(NAME foxglove.monitor
+           COMMAND ${DDMR_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/foxglove_monitor_test.js
+                   $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/clients
+                   ${CMAKE_CURRENT_BINARY_DIR}/foxglove_monitor)
+  set_tests_properties(foxglove.monitor PROPERTIES LABELS "foxglove;e2e" TIMEOUT 240 COST 40)
 else()
   message(STATUS "node (nodejs) not found: no foxglove.official_decoders")
 endif()
@@ -357,6 +363,9 @@ ddmr_add_test(web trace_history_test ddmr_web)
 ddmr_add_test(web json_messages_test ddmr_web)
 ddmr_add_test(web web_server_test ddmr_web)
 ddmr_add_test(web same_origin_test ddmr_web)
+ddmr_add_test(web foxglove_protocol_test ddmr_web)
+ddmr_add_test(web foxglove_queue_test ddmr_web)
+ddmr_add_test(web foxglove_server_test ddmr_web)
 target_compile_definitions(web_server_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME web.browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web/web_monitor_test.py
