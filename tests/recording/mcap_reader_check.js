@@ -3,7 +3,8 @@
 // (tests/clients/foxglove_decoders.js). Chunks are zstd: decompressed by Debian's zstd tool,
 // the reference implementation (@mcap/core brings no decompressor of its own).
 //
-//   node mcap_reader_check.js sim FILE.mcap RUN.csv ROBOT   a closed recording of `ddmr sim`:
+//   node mcap_reader_check.js sim FILE.mcap RUN.csv ROBOT   a closed recording (`ddmr sim`, or
+//     a `ddmr run` that stopped) and the CSV written beside it:
 //     the indexed reader (it needs the footer and summary); every per-sample channel has one
 //     message per CSV row, and each decodes to that row's values
 //   node mcap_reader_check.js cut FILE.mcap ROBOT MIN_ROWS  a recording cut by SIGKILL: the
@@ -44,10 +45,11 @@ function readCsv(file) {
 }
 
 // What each per-sample channel must decode to, from a CSV row (the IDL's and the ROS 2
-// messages' field names; values within the CSV's 9 significant digits).
+// messages' field names; values within the CSV's 9 significant digits; its t has 6 decimals,
+// compared apart).
 const fromRow = {
   state: (r) => ({
-    t_s: r.t, x_m: r.x, y_m: r.y, theta_rad: r.theta, v_m_s: r.v, omega_rad_s: r.omega,
+    x_m: r.x, y_m: r.y, theta_rad: r.theta, v_m_s: r.v, omega_rad_s: r.omega,
     ref_x_m: r.x_ref, ref_y_m: r.y_ref, ref_theta_rad: r.theta_ref, ref_v_m_s: r.v_ref,
     ref_omega_rad_s: r.omega_ref, e_x_m: r.e_x, e_y_m: r.e_y, e_theta_rad: r.e_theta, e_m: r.e,
     kp: r.kp, ki: r.ki, kd: r.kd, wheel_left_cmd_rad_s: r.wheel_left_cmd,
@@ -99,6 +101,7 @@ async function checkSim(file, csvFile, robot) {
       diff = differences(msg, Object.fromEntries(header.map((h) => [h, row[h]])), 0);
     } else if (fromRow[s]) {
       diff = differences(msg, fromRow[s](row), 1e-8);
+      if (s === "state" && !(Math.abs(msg.t_s - row.t) <= 5e-7)) diff.push(`t_s: ${msg.t_s}, expected ${row.t}`);
     } else {
       continue;
     }

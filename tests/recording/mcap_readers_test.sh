@@ -3,8 +3,8 @@
 # parsers Foxglove uses): `ddmr sim --mcap` of the paper's path (config/sim.yaml, 66 s at
 # 100 Hz) has one message per CSV row on every per-sample channel, each decoding to the row's
 # values, in under 2 MB; a `ddmr run --mcap` killed by SIGKILL mid-run reads to its last
-# complete chunk (the streaming reader: the indexed one needs the footer), and `ddmr report`
-# reads that cut file as it reads a CSV.
+# complete chunk (the streaming reader: the indexed one needs the footer), one stopped by
+# SIGTERM is closed whole, and `ddmr report` reads the cut file as it reads a CSV.
 # Usage: mcap_readers_test.sh DDMR SOURCE_DIR
 set -uo pipefail
 ddmr=$1
@@ -46,7 +46,22 @@ node "$check" cut "$work/run.mcap" ddmr 300 >"$work/cut_check.log" 2>&1 ||
 grep -v '^rows ' "$work/cut_check.log"
 cut_rows=$(awk '/^rows / {print $2}' "$work/cut_check.log")
 
-# 3. ddmr report on the cut recording: its rows, and the warning that it was cut.
+# 3. ddmr run stopped by SIGTERM (a safe stop): the file is closed, with its footer and index,
+#    and holds every row of the CSV the run flushed.
+"$ddmr" run --config "$cfg" --no-dds --no-rt --quiet --csv "$work/term.csv" \
+  --mcap "$work/term.mcap" >"$work/term.log" 2>&1 &
+pid=$!
+bg_pids+=("$pid")
+wait_until 90 rows_at_least "$work/term.csv" 200 || fail "ddmr run wrote no 200 rows in 90 s"
+kill -TERM "$pid"
+wait "$pid"
+rc=$?
+[ $rc -eq 143 ] || fail "ddmr run exited $rc on SIGTERM, not 143"
+node "$check" sim "$work/term.mcap" "$work/term.csv" ddmr >"$work/term_check.log" 2>&1 ||
+  fail "the SIGTERM recording: $(tail -3 "$work/term_check.log")"
+sed 's/^/SIGTERM: /' "$work/term_check.log"
+
+# 4. ddmr report on the cut recording: its rows, and the warning that it was cut.
 "$ddmr" report "$work/run.mcap" --out "$work/report" >"$work/report.log" 2>"$work/report.err" ||
   fail "ddmr report on the cut MCAP failed: $(tail -3 "$work/report.err")"
 grep -q "no footer" "$work/report.err" || fail "no warning of the cut: $(cat "$work/report.err")"
