@@ -64,6 +64,68 @@ TEST(RunSession, TheControlLoopOutlivesATelemetryThreadThatThrows) {
       << out.telemetry_stopped;
 }
 
+// Counts what it is sent; throws on its Nth state sample when asked (throw_at > 0).
+class CountingSink final : public TelemetrySink {
+ public:
+  explicit CountingSink(int throw_at = 0) : throw_at_(throw_at) {}
+  void on_state(const StateSample& s, double) override {
+    if (s.final) {
+      ++finals;
+      return;
+    }
+    if (++states == throw_at_) {
+      throw std::runtime_error("error writing run.mcap: No space left on device");
+    }
+  }
+  void on_loop_stats(const LoopReport&) override { ++stats; }
+  void on_event(EventKind, const std::string&) override { ++events; }
+  [[nodiscard]] std::uint64_t dropped() const noexcept override { return 0; }
+  int states = 0;
+  int finals = 0;
+  int stats = 0;
+  int events = 0;
+
+ private:
+  int throw_at_;
+};
+
+TEST(RunSession, TheRecorderIsSentEverySampleTheSinkEveryNth) {
+  CountingSink dds;
+  CountingSink recorder;
+  RunOptions o = quiet_options();
+  o.sink = &dds;
+  o.state_every_n = 5;
+  o.recorder = &recorder;
+  const RunOutcome out = run_session(short_run(), o, nullptr);
+  EXPECT_EQ(out.state, RunState::kDone);
+  EXPECT_GT(recorder.states, 100);  // 5 s at 100 Hz
+  EXPECT_EQ(dds.states, (recorder.states + 4) / 5);
+  EXPECT_EQ(recorder.finals, 1);  // the run's final state, to both
+  EXPECT_EQ(dds.finals, 1);
+  EXPECT_GE(recorder.events, 2);  // started, completed
+  EXPECT_EQ(recorder.events, dds.events);
+  EXPECT_GE(recorder.stats, 1);  // at least the last statistics
+  EXPECT_TRUE(out.recording_stopped.empty()) << out.recording_stopped;
+}
+
+TEST(RunSession, ARecorderThatThrowsIsGivenUpAloneAndTheRunGoesOn) {
+  CountingSink dds;
+  CountingSink recorder(50);  // a full disk 0.5 s into the run
+  RunOptions o = quiet_options();
+  o.sink = &dds;
+  o.recorder = &recorder;
+  const RunOutcome out = run_session(short_run(), o, nullptr);
+  EXPECT_EQ(out.state, RunState::kDone);
+  EXPECT_EQ(out.recording_stopped.rfind("recording stopped at t = ", 0), 0u)
+      << out.recording_stopped;
+  EXPECT_NE(out.recording_stopped.find("No space left on device"), std::string::npos);
+  EXPECT_TRUE(out.telemetry_stopped.empty()) << out.telemetry_stopped;  // DDS went on
+  EXPECT_EQ(recorder.states, 50);
+  EXPECT_EQ(recorder.finals, 0);
+  EXPECT_GT(dds.states, 100);
+  EXPECT_EQ(dds.finals, 1);
+}
+
 // The simulated board, whose read throws after a number of frames (a driver bug, a
 // std::bad_alloc); what is written to it after that is kept for the test.
 struct AfterTheThrow {
