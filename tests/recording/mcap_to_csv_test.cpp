@@ -112,6 +112,18 @@ TEST(McapToCsv, NotARecordingIsAClearError) {
   std::filesystem::remove(path);
 }
 
+TEST(McapToCsv, AFileCutInsideTheMagicIsAnMcapTooSmallToRead) {
+  // MCAP's magic: 0x89 "MCAP" "0" "\r\n" (the MCAP specification).
+  const std::string path = temp_path("magic.mcap");
+  std::ofstream(path, std::ios::binary) << "\x89MCA";
+  EXPECT_TRUE(is_mcap_file(path));
+  std::ostringstream out;
+  EXPECT_THROW((void)mcap_to_csv(path, out), RecordingError);
+  std::ofstream(path, std::ios::binary) << "";
+  EXPECT_FALSE(is_mcap_file(path));
+  std::filesystem::remove(path);
+}
+
 TEST(McapToCsv, ARecordingWithoutARunLogIsAClearError) {
   const std::string path = temp_path("no_log.mcap");
   {
