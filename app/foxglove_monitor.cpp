@@ -16,7 +16,9 @@ constexpr std::uint64_t kTimePeriodNs = 100'000'000;
 // A path of 500 poses is 40 KB: sent again only this often while it grows.
 constexpr std::uint64_t kPathPeriodNs = 5'000'000'000;
 
-std::size_t kind_index(ChannelKind kind) { return static_cast<std::size_t>(kind); }
+std::size_t kind_index(ChannelKind kind) {
+  return static_cast<std::size_t>(kind);
+}
 
 }  // namespace
 
@@ -43,16 +45,16 @@ void FoxgloveMonitor::publish(Robot& r, ChannelKind kind, std::uint64_t now_ns) 
   server_.publish(r.channel_ids[kind_index(kind)], now_ns, buffer_);
 }
 
-void FoxgloveMonitor::on_state(const telemetry::RobotState& s,
-                               const telemetry::FleetRoster& roster, std::uint64_t now_ns) {
+void FoxgloveMonitor::on_state(const telemetry::RobotState& s, const telemetry::FleetRoster& roster,
+                               std::uint64_t now_ns) {
   Robot* found = robot(s.robot_id(), roster);
   if (found == nullptr)
     return;
   Robot& r = *found;
   add_path_point(r, s);
-  for (const ChannelKind kind : {ChannelKind::kState, ChannelKind::kOdometry,
-                                 ChannelKind::kReferencePose, ChannelKind::kTransforms,
-                                 ChannelKind::kWheels}) {
+  for (const ChannelKind kind :
+       {ChannelKind::kState, ChannelKind::kOdometry, ChannelKind::kReferencePose,
+        ChannelKind::kTransforms, ChannelKind::kWheels}) {
     if (!server_.subscribed(r.channel_ids[kind_index(kind)]))
       continue;  // encoding costs; nobody reads it
     foxglove::encode_from_state(kind, s, buffer_);
@@ -60,8 +62,8 @@ void FoxgloveMonitor::on_state(const telemetry::RobotState& s,
   }
 }
 
-void FoxgloveMonitor::on_stats(const telemetry::LoopStats& l,
-                               const telemetry::FleetRoster& roster, std::uint64_t now_ns) {
+void FoxgloveMonitor::on_stats(const telemetry::LoopStats& l, const telemetry::FleetRoster& roster,
+                               std::uint64_t now_ns) {
   Robot* found = robot(l.robot_id(), roster);
   if (found == nullptr)
     return;
@@ -86,8 +88,8 @@ void FoxgloveMonitor::on_event(const telemetry::Event& e, const telemetry::Fleet
 void FoxgloveMonitor::add_path_point(Robot& r, const telemetry::RobotState& s) {
   if (!std::isfinite(s.ref_x_m()) || !std::isfinite(s.ref_y_m()))
     return;
-  if (!r.path.empty() && std::hypot(s.ref_x_m() - r.path.back().x_m,
-                                    s.ref_y_m() - r.path.back().y_m) < kPathStepM)
+  if (!r.path.empty() &&
+      std::hypot(s.ref_x_m() - r.path.back().x_m, s.ref_y_m() - r.path.back().y_m) < kPathStepM)
     return;
   r.path.push_back({s.ref_x_m(), s.ref_y_m(), s.ref_theta_rad()});
   r.path_grew = true;

@@ -9,9 +9,9 @@
 //
 // The path: DDS carries no desired path, so /<id>/path is the reference the robot has
 // followed so far (RobotState's ref_x_m, ref_y_m, ref_theta_rad, a point per 2 cm, at most
-// 2048), latched, first sent within a second and then at most every 5 s while it grows. The newest event
-// is latched too: a client that subscribes late gets it first (the run's start). Message Data's log
-// time and the Time messages are this machine's CLOCK_REALTIME at receipt; the messages'
+// 2048), latched, first sent within a second and then at most every 5 s while it grows. The newest
+// event is latched too: a client that subscribes late gets it first (the run's start). Message
+// Data's log time and the Time messages are this machine's CLOCK_REALTIME at receipt; the messages'
 // header stamps are the robot's.
 
 #include <cstdint>

@@ -40,7 +40,7 @@ struct MonitorOptions {
   std::string discovery_server;
   std::string keystore;
   std::string enclave;
-  std::string web;  ///< --web [ADDR:]PORT
+  std::string web;       ///< --web [ADDR:]PORT
   std::string foxglove;  ///< --foxglove [ADDR:]PORT
   std::vector<std::string> foxglove_origins;
 };

@@ -151,8 +151,7 @@ void print_stats(const char* which, const web::WebServerStats& st) {
 
 void print_urls(const WebMonitorOptions& opt, const Servers& servers) {
   const std::string where = std::string(" (DDS domain ") + std::to_string(opt.dds.domain_id) +
-                            (opt.robot.empty() ? "" : ", robot " + text::escaped(opt.robot)) +
-                            ")";
+                            (opt.robot.empty() ? "" : ", robot " + text::escaped(opt.robot)) + ")";
   if (servers.foxglove)
     std::printf("ddmr monitor: foxglove %s%s\n", servers.foxglove->url().c_str(), where.c_str());
   if (servers.web)

@@ -17,8 +17,9 @@ struct WebMonitorOptions {
 
 /// `ddmr monitor --web` and/or `--foxglove` (docs/foxglove.md): serves the web view, the
 /// Foxglove WebSocket server or both, from one DDS reader, until SIGINT or SIGTERM. Prints
-/// the URLs on stdout once listening, the ws:// one first. Returns an exit code (app/exit_codes.hpp); throws what
-/// `guarded` turns into one (a bad --web or --foxglove is std::invalid_argument: exit 2).
+/// the URLs on stdout once listening, the ws:// one first. Returns an exit code
+/// (app/exit_codes.hpp); throws what `guarded` turns into one (a bad --web or --foxglove is
+/// std::invalid_argument: exit 2).
 int run_web_monitor(const WebMonitorOptions& options);
 
 }  // namespace ddmr::app

@@ -57,31 +57,38 @@ telemetry::RobotState state() {
   return s;
 }
 
-json stamp() { return {{"sec", 1'700'000'000}, {"nanosec", 250'000'001}}; }
+json stamp() {
+  return {{"sec", 1'700'000'000}, {"nanosec", 250'000'001}};
+}
 json quaternion(double yaw) {
   return {{"x", 0.0}, {"y", 0.0}, {"z", std::sin(yaw / 2)}, {"w", std::cos(yaw / 2)}};
 }
 
 json state_values(const telemetry::RobotState& s) {
-  return {{"robot_id", s.robot_id()},   {"stamp_ns", std::to_string(s.stamp_ns())},
-          {"cycle", "12345"},           {"t_s", s.t_s()},
-          {"progress", s.progress()},   {"x_m", s.x_m()},
-          {"y_m", s.y_m()},             {"theta_rad", s.theta_rad()},
-          {"v_m_s", s.v_m_s()},         {"omega_rad_s", s.omega_rad_s()},
-          {"ref_x_m", s.ref_x_m()},     {"e_m", s.e_m()},
-          {"kp", s.kp()},               {"wheel_left_rad_s", s.wheel_left_rad_s()},
-          {"link_health", 1},           {"run_state", 1}};
+  return {{"robot_id", s.robot_id()},
+          {"stamp_ns", std::to_string(s.stamp_ns())},
+          {"cycle", "12345"},
+          {"t_s", s.t_s()},
+          {"progress", s.progress()},
+          {"x_m", s.x_m()},
+          {"y_m", s.y_m()},
+          {"theta_rad", s.theta_rad()},
+          {"v_m_s", s.v_m_s()},
+          {"omega_rad_s", s.omega_rad_s()},
+          {"ref_x_m", s.ref_x_m()},
+          {"e_m", s.e_m()},
+          {"kp", s.kp()},
+          {"wheel_left_rad_s", s.wheel_left_rad_s()},
+          {"link_health", 1},
+          {"run_state", 1}};
 }
 
 void print(foxglove::ChannelKind kind, const foxglove::CdrBuffer& bytes, const json& values) {
   const auto channels = foxglove::robot_channels("r1");
   const foxglove::ChannelSpec& c = channels[static_cast<std::size_t>(kind)];
-  const json line{{"topic", c.topic},
-                  {"schemaName", c.schema_name},
-                  {"schemaEncoding", c.schema_encoding},
-                  {"schema", c.schema},
-                  {"data", base64(bytes)},
-                  {"expected", values}};
+  const json line{
+      {"topic", c.topic},   {"schemaName", c.schema_name}, {"schemaEncoding", c.schema_encoding},
+      {"schema", c.schema}, {"data", base64(bytes)},       {"expected", values}};
   std::printf("%s\n", line.dump().c_str());
 }
 
@@ -95,8 +102,10 @@ void print_state_channels() {
   print(foxglove::ChannelKind::kOdometry, b,
         {{"header", header},
          {"child_frame_id", "r1/base_link"},
-         {"pose", {{"pose", {{"position", {{"x", 1.25}, {"y", -0.5}, {"z", 0.0}}},
-                             {"orientation", quaternion(0.75)}}}}},
+         {"pose",
+          {{"pose",
+            {{"position", {{"x", 1.25}, {"y", -0.5}, {"z", 0.0}}},
+             {"orientation", quaternion(0.75)}}}}},
          {"twist", {{"twist", {{"linear", {{"x", 0.3}}}, {"angular", {{"z", -0.2}}}}}}}});
   foxglove::encode_reference_pose(s, b);
   print(foxglove::ChannelKind::kReferencePose, b,
@@ -128,8 +137,12 @@ void print_other_channels() {
   foxglove::CdrBuffer b;
   foxglove::encode_loop_stats(st, b);
   print(foxglove::ChannelKind::kLoopStats, b,
-        {{"robot_id", "r1"}, {"cycles", "1000"}, {"overruns", "3"}, {"wake_p99_us", 87.5},
-         {"link_state", 2}, {"link_error", "none \"quoted\""}});
+        {{"robot_id", "r1"},
+         {"cycles", "1000"},
+         {"overruns", "3"},
+         {"wake_p99_us", 87.5},
+         {"link_state", 2},
+         {"link_error", "none \"quoted\""}});
   foxglove::encode_diagnostics(st, b);
   print(foxglove::ChannelKind::kDiagnostics, b,
         {{"header", {{"stamp", stamp()}, {"frame_id", ""}}},
@@ -145,7 +158,10 @@ void print_other_channels() {
   ev.command_number(9);
   foxglove::encode_event(ev, b);
   print(foxglove::ChannelKind::kEvents, b,
-        {{"robot_id", "r1"}, {"number", 7}, {"kind", 9}, {"text", "pause from operator"},
+        {{"robot_id", "r1"},
+         {"number", 7},
+         {"kind", 9},
+         {"text", "pause from operator"},
          {"command_number", 9}});
   const std::vector<foxglove::PathPose> poses{{0.0, 0.0, 0.0}, {0.5, 0.25, 1.0}};
   foxglove::encode_path(poses, 1'700'000'000'250'000'001ull, b);
@@ -155,7 +171,8 @@ void print_other_channels() {
          {"poses",
           {{{"header", header}, {"pose", {{"position", {{"x", 0.0}, {"y", 0.0}}}}}},
            {{"header", header},
-            {"pose", {{"position", {{"x", 0.5}, {"y", 0.25}}}, {"orientation", quaternion(1.0)}}}}}}});
+            {"pose",
+             {{"position", {{"x", 0.5}, {"y", 0.25}}}, {"orientation", quaternion(1.0)}}}}}}});
 }
 
 }  // namespace

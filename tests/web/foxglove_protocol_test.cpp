@@ -40,13 +40,12 @@ TEST(FoxgloveProtocol, AdvertiseAndUnadvertiseNameEveryField) {
   const json a = json::parse(advertise_message(channels));
   EXPECT_EQ(a["op"], "advertise");
   ASSERT_EQ(a["channels"].size(), 1u);
-  EXPECT_EQ(a["channels"][0],
-            (json{{"id", 7},
-                  {"topic", "/r/odom"},
-                  {"encoding", "cdr"},
-                  {"schemaName", "nav_msgs/msg/Odometry"},
-                  {"schemaEncoding", "ros2msg"},
-                  {"schema", "float64 x\n"}}));
+  EXPECT_EQ(a["channels"][0], (json{{"id", 7},
+                                    {"topic", "/r/odom"},
+                                    {"encoding", "cdr"},
+                                    {"schemaName", "nav_msgs/msg/Odometry"},
+                                    {"schemaEncoding", "ros2msg"},
+                                    {"schema", "float64 x\n"}}));
   const std::vector<std::uint32_t> ids{7, 8};
   EXPECT_EQ(json::parse(unadvertise_message(ids)),
             (json{{"op", "unadvertise"}, {"channelIds", {7, 8}}}));

@@ -8,7 +8,9 @@
 namespace ddmr::web {
 namespace {
 
-SharedMessage msg(const std::string& s) { return std::make_shared<const std::string>(s); }
+SharedMessage msg(const std::string& s) {
+  return std::make_shared<const std::string>(s);
+}
 
 std::string next(FoxgloveQueue& q, bool text) {
   const auto f = q.pop();

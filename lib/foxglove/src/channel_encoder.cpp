@@ -59,10 +59,14 @@ std::string number(double v) {
 
 const char* link_state_name(telemetry::LinkState s) {
   switch (s) {
-    case telemetry::LINK_STATE_CONNECTING: return "connecting";
-    case telemetry::LINK_STATE_AWAITING_HELLO: return "awaiting the board's HELLO";
-    case telemetry::LINK_STATE_ACTIVE: return "active";
-    case telemetry::LINK_STATE_REFUSED: return "refused";
+    case telemetry::LINK_STATE_CONNECTING:
+      return "connecting";
+    case telemetry::LINK_STATE_AWAITING_HELLO:
+      return "awaiting the board's HELLO";
+    case telemetry::LINK_STATE_ACTIVE:
+      return "active";
+    case telemetry::LINK_STATE_REFUSED:
+      return "refused";
   }
   return "unknown";
 }
@@ -96,14 +100,13 @@ diagnostic_msgs::msg::dds_::DiagnosticStatus_ link_status(const LoopStats& s) {
 
 diagnostic_msgs::msg::dds_::DiagnosticStatus_ loop_status(const LoopStats& s) {
   diagnostic_msgs::msg::dds_::DiagnosticStatus_ status;
-  const bool dropped = s.sensor_drops() + s.command_drops() + s.telemetry_drops() +
-                           s.dds_drops() >
-                       0;
+  const bool dropped =
+      s.sensor_drops() + s.command_drops() + s.telemetry_drops() + s.dds_drops() > 0;
   const bool warn = s.overruns() > 0 || dropped;
   status.level(static_cast<std::uint8_t>(warn ? DiagnosticLevel::kWarn : DiagnosticLevel::kOk));
   status.name(s.robot_id() + "/loop");
-  status.message("wake-up p99 " + number(s.wake_p99_us()) + " us, " +
-                 std::to_string(s.overruns()) + " overruns" + (dropped ? ", drops" : ""));
+  status.message("wake-up p99 " + number(s.wake_p99_us()) + " us, " + std::to_string(s.overruns()) +
+                 " overruns" + (dropped ? ", drops" : ""));
   status.hardware_id(s.robot_id());
   auto& v = status.values();
   v.push_back(key_value("cycles", std::to_string(s.cycles())));
@@ -124,9 +127,15 @@ diagnostic_msgs::msg::dds_::DiagnosticStatus_ loop_status(const LoopStats& s) {
 
 }  // namespace
 
-void encode_state(const RobotState& state, CdrBuffer& out) { serialize(state, out); }
-void encode_loop_stats(const LoopStats& stats, CdrBuffer& out) { serialize(stats, out); }
-void encode_event(const telemetry::Event& event, CdrBuffer& out) { serialize(event, out); }
+void encode_state(const RobotState& state, CdrBuffer& out) {
+  serialize(state, out);
+}
+void encode_loop_stats(const LoopStats& stats, CdrBuffer& out) {
+  serialize(stats, out);
+}
+void encode_event(const telemetry::Event& event, CdrBuffer& out) {
+  serialize(event, out);
+}
 
 void encode_odometry(const RobotState& s, CdrBuffer& out) {
   nav_msgs::msg::dds_::Odometry_ odom;
@@ -190,12 +199,18 @@ void encode_path(std::span<const PathPose> poses, std::uint64_t stamp_ns, CdrBuf
 
 void encode_from_state(ChannelKind kind, const RobotState& state, CdrBuffer& out) {
   switch (kind) {
-    case ChannelKind::kState: return encode_state(state, out);
-    case ChannelKind::kOdometry: return encode_odometry(state, out);
-    case ChannelKind::kReferencePose: return encode_reference_pose(state, out);
-    case ChannelKind::kTransforms: return encode_transforms(state, out);
-    case ChannelKind::kWheels: return encode_wheels(state, out);
-    default: break;
+    case ChannelKind::kState:
+      return encode_state(state, out);
+    case ChannelKind::kOdometry:
+      return encode_odometry(state, out);
+    case ChannelKind::kReferencePose:
+      return encode_reference_pose(state, out);
+    case ChannelKind::kTransforms:
+      return encode_transforms(state, out);
+    case ChannelKind::kWheels:
+      return encode_wheels(state, out);
+    default:
+      break;
   }
   throw std::invalid_argument("channel /" + std::string(topic_suffix(kind)) +
                               " is not made from a RobotState");
@@ -203,9 +218,12 @@ void encode_from_state(ChannelKind kind, const RobotState& state, CdrBuffer& out
 
 void encode_from_stats(ChannelKind kind, const LoopStats& stats, CdrBuffer& out) {
   switch (kind) {
-    case ChannelKind::kLoopStats: return encode_loop_stats(stats, out);
-    case ChannelKind::kDiagnostics: return encode_diagnostics(stats, out);
-    default: break;
+    case ChannelKind::kLoopStats:
+      return encode_loop_stats(stats, out);
+    case ChannelKind::kDiagnostics:
+      return encode_diagnostics(stats, out);
+    default:
+      break;
   }
   throw std::invalid_argument("channel /" + std::string(topic_suffix(kind)) +
                               " is not made from a LoopStats");

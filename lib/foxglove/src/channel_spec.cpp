@@ -15,12 +15,11 @@ struct KindRow {
 };
 
 constexpr std::array<KindRow, kChannelKinds> kRows{{
-    {ChannelKind::kState, ChannelSource::kRobotState, "state", "ddmr::telemetry::RobotState",
-     true, false},
-    {ChannelKind::kLoopStats, ChannelSource::kLoopStats, "loop_stats",
-     "ddmr::telemetry::LoopStats", true, false},
-    {ChannelKind::kEvents, ChannelSource::kEvent, "events", "ddmr::telemetry::Event", true,
+    {ChannelKind::kState, ChannelSource::kRobotState, "state", "ddmr::telemetry::RobotState", true,
      false},
+    {ChannelKind::kLoopStats, ChannelSource::kLoopStats, "loop_stats", "ddmr::telemetry::LoopStats",
+     true, false},
+    {ChannelKind::kEvents, ChannelSource::kEvent, "events", "ddmr::telemetry::Event", true, false},
     {ChannelKind::kOdometry, ChannelSource::kRobotState, "odom", "nav_msgs/msg/Odometry", false,
      false},
     {ChannelKind::kReferencePose, ChannelSource::kRobotState, "reference_pose",
@@ -34,7 +33,9 @@ constexpr std::array<KindRow, kChannelKinds> kRows{{
      "diagnostic_msgs/msg/DiagnosticArray", false, false},
 }};
 
-const KindRow& row(ChannelKind kind) { return kRows[static_cast<std::size_t>(kind)]; }
+const KindRow& row(ChannelKind kind) {
+  return kRows[static_cast<std::size_t>(kind)];
+}
 
 }  // namespace
 
@@ -44,7 +45,9 @@ std::string body_frame(std::string_view robot_id) {
   return frame;
 }
 
-std::string_view topic_suffix(ChannelKind kind) { return row(kind).suffix; }
+std::string_view topic_suffix(ChannelKind kind) {
+  return row(kind).suffix;
+}
 
 std::string channel_topic(std::string_view robot_id, ChannelKind kind) {
   std::string topic = "/";

@@ -137,8 +137,9 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
     in_.clear();
     std::lock_guard lock(server_.mutex);
     if (!ws_.got_text())
-      control_locked(status_message(2, "binary client messages (client publishing, service "
-                                       "calls) are not served: this server is read-only"));
+      control_locked(status_message(2,
+                                    "binary client messages (client publishing, service "
+                                    "calls) are not served: this server is read-only"));
     else
       handle_locked(parse_client_message(text));
     do_read();
@@ -163,8 +164,8 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
                                            "\" is not served: this server is read-only "
                                            "(no client publishing, parameters or services)"));
     } else {
-      control_locked(status_message(2, "not understood: " +
-                                           std::get<FoxgloveMalformed>(message).why));
+      control_locked(
+          status_message(2, "not understood: " + std::get<FoxgloveMalformed>(message).why));
     }
   }
 
@@ -173,11 +174,11 @@ class FoxSession : public std::enable_shared_from_this<FoxSession> {
     if (server_.channels.count(channel) == 0) {
       control_locked(status_message(2, what + "no channel " + std::to_string(channel)));
     } else if (subscriptions_.count(sub) > 0) {
-      control_locked(status_message(2, what + "subscription id " + std::to_string(sub) +
-                                           " is in use"));
+      control_locked(
+          status_message(2, what + "subscription id " + std::to_string(sub) + " is in use"));
     } else if (by_channel_.count(channel) > 0) {
-      control_locked(status_message(2, what + "already subscribed to channel " +
-                                           std::to_string(channel)));
+      control_locked(
+          status_message(2, what + "already subscribed to channel " + std::to_string(channel)));
     } else {
       subscriptions_.emplace(sub, channel);
       by_channel_.emplace(channel, sub);
@@ -306,7 +307,8 @@ class FoxHttpSession : public std::enable_shared_from_this<FoxHttpSession> {
     } else if (!websocket::is_upgrade(req)) {
       res_.emplace(plain(req, http::status::upgrade_required,
                          "a Foxglove WebSocket server (foxglove.websocket.v1): open "
-                         "ws://" + std::string(host) + " in Foxglove or Lichtblick\n"));
+                         "ws://" +
+                             std::string(host) + " in Foxglove or Lichtblick\n"));
     } else if (!offers_subprotocol(field(http::field::sec_websocket_protocol))) {
       res_.emplace(plain(req, http::status::bad_request,
                          "this server speaks the subprotocol foxglove.websocket.v1 only\n"));
@@ -319,11 +321,10 @@ class FoxHttpSession : public std::enable_shared_from_this<FoxHttpSession> {
       std::make_shared<FoxSession>(stream_.release_socket(), server_)->start(req);
       return;
     }
-    http::async_write(stream_, *res_,
-                      [self = shared_from_this()](beast::error_code, std::size_t) {
-                        beast::error_code ignored;
-                        self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-                      });
+    http::async_write(stream_, *res_, [self = shared_from_this()](beast::error_code, std::size_t) {
+      beast::error_code ignored;
+      self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    });
   }
 
   beast::tcp_stream stream_;
@@ -365,8 +366,8 @@ FoxgloveServer::FoxgloveServer(const FoxgloveServerConfig& config)
   Impl& s = *impl_;
   s.config = config;
   s.host_names = own_host_names();
-  s.session_id = std::to_string(
-      std::chrono::system_clock::now().time_since_epoch() / std::chrono::milliseconds(1));
+  s.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch() /
+                                std::chrono::milliseconds(1));
   const std::string& a = config.listen.address;
   const std::string where = (a.find(':') != std::string::npos ? "[" + a + "]" : a) + ":" +
                             std::to_string(config.listen.port);
@@ -403,7 +404,9 @@ FoxgloveServer::~FoxgloveServer() {
   impl_->sessions.clear();
 }
 
-std::uint16_t FoxgloveServer::port() const noexcept { return impl_->port; }
+std::uint16_t FoxgloveServer::port() const noexcept {
+  return impl_->port;
+}
 
 std::string FoxgloveServer::url() const {
   const std::string& a = impl_->config.listen.address;

@@ -39,8 +39,8 @@ void encode_reference_pose(const telemetry::RobotState& state, CdrBuffer& out);
 void encode_transforms(const telemetry::RobotState& state, CdrBuffer& out);
 
 /// kWheels' joint names, in the order of its velocities (rad/s); position and effort empty.
-inline constexpr std::array<std::string_view, 4> kWheelJoints{
-    "wheel_left", "wheel_right", "wheel_left_cmd", "wheel_right_cmd"};
+inline constexpr std::array<std::string_view, 4> kWheelJoints{"wheel_left", "wheel_right",
+                                                              "wheel_left_cmd", "wheel_right_cmd"};
 /// kWheels: wheel_left_rad_s, wheel_right_rad_s (measured), then the commanded ones; frame
 /// body_frame.
 void encode_wheels(const telemetry::RobotState& state, CdrBuffer& out);
