@@ -142,8 +142,16 @@ void encode_odometry(const RobotState& s, CdrBuffer& out) {
   odom.header(header(s.stamp_ns(), std::string(kWorldFrame)));
   odom.child_frame_id(body_frame(s.robot_id()));
   odom.pose().pose(planar_pose(s.x_m(), s.y_m(), s.theta_rad()));
+  // The covariance as the ROS 2 topic gives it (ros2_messages.hpp): the estimate's x, y, yaw,
+  // a large variance on what a planar robot does not estimate; the twist is the command, its
+  // covariance unknown (-1 in element 0).
+  telemetry::fill_pose_covariance(
+      odom.pose().covariance(),
+      estimation::PoseCovariance{s.cov_xx_m2(), s.cov_xy_m2(), s.cov_yy_m2(), s.cov_x_theta_m_rad(),
+                                 s.cov_y_theta_m_rad(), s.cov_theta_theta_rad2()});
   odom.twist().twist().linear().x(s.v_m_s());
   odom.twist().twist().angular().z(s.omega_rad_s());
+  odom.twist().covariance()[0] = -1.0;
   serialize(odom, out);
 }
 
