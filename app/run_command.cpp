@@ -297,12 +297,14 @@ int result_of(const runtime::RunOutcome& out, std::FILE* out_file) {
   }
   if (out.state == runtime::RunState::kFault) {
     if (out.fault == runtime::Fault::kEstimateLost) {
-      std::fprintf(
-          stderr,
-          "ddmr run: fault: estimate lost at t = %.2f s: %s; the motors were commanded "
-          "to zero and the run stopped\n",
-          out.estimate_lost_at_s,
-          ls.odometry_break[0] != '\0' ? ls.odometry_break : "the board's encoder counts broke");
+      std::fprintf(stderr,
+                   "ddmr run: fault: estimate lost at t = %.2f s: %s; the motors were commanded "
+                   "to zero and the run stopped\n",
+                   out.estimate_lost_at_s,
+                   out.summary.estimate_health.level == estimation::EstimateLevel::kLost
+                       ? estimation::reason_text(out.summary.estimate_health.reason)
+                   : ls.odometry_break[0] != '\0' ? ls.odometry_break
+                                                  : "the board's encoder counts broke");
     } else if (out.fault == runtime::Fault::kLinkRefused) {
       std::fprintf(stderr, "ddmr run: fault: the board was refused: %s; the motors were stopped\n",
                    ls.last_error);

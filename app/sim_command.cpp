@@ -82,6 +82,13 @@ int run_sim(SimOptions opt) {
       return kExitRuntime;
     }
   }
+  if (const estimation::EstimateHealth& h = result.summary.estimate_health;
+      h.level == estimation::EstimateLevel::kLost) {
+    // As `ddmr run` would: the run stopped where its estimate could no longer be steered from.
+    std::cerr << "ddmr sim: estimate lost at t = " << h.since_s
+              << " s: " << estimation::reason_text(h.reason) << "\n";
+    return kExitRuntime;
+  }
   return kExitOk;
 }
 

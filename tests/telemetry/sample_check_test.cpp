@@ -28,7 +28,7 @@ TEST(SampleCheck, AGoodSampleOfEachTypePasses) {
   Event e;
   e.robot_id("robot-01");
   e.text("trajectory completed at t = 66.00 s");
-  e.kind(EVENT_KIND_DEADMAN);  // the last enumerator is inside the enum
+  e.kind(EVENT_KIND_ESTIMATE_RECOVERED);  // the last enumerator is inside the enum
   EXPECT_EQ(sample_problem(e, kNow), "");
   Command c;
   c.robot_id("robot-01");
@@ -61,8 +61,8 @@ TEST(SampleCheck, EnumsOutsideTheIdlAreRejected) {
   EXPECT_EQ(sample_problem(s, kNow), "link_health: 77 is outside the IDL enum (0..2)");
   Event e;
   e.robot_id("r");
-  e.kind(static_cast<EventKind>(EVENT_KIND_DEADMAN + 1));
-  EXPECT_EQ(sample_problem(e, kNow), "kind: 12 is outside the IDL enum (0..11)");
+  e.kind(static_cast<EventKind>(EVENT_KIND_ESTIMATE_RECOVERED + 1));
+  EXPECT_EQ(sample_problem(e, kNow), "kind: 14 is outside the IDL enum (0..13)");
   LoopStats l;
   l.robot_id("r");
   l.link_state(static_cast<LinkState>(4));

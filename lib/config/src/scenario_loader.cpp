@@ -375,6 +375,20 @@ void read_pose_filter(YamlMapReader r, estimation::PoseFilterConfig& f) {
   f.wheel_asymmetry_prior = r.number("wheel_asymmetry_prior", f.wheel_asymmetry_prior, {0.0, 0.5});
   f.wheel_asymmetry_walk_per_sqrt_m =
       r.number("wheel_asymmetry_walk_per_sqrt_m", f.wheel_asymmetry_walk_per_sqrt_m, {0.0, 0.1});
+  f.gyro_rate_noise_rad_s =
+      r.number("gyro_rate_noise_rad_s", f.gyro_rate_noise_rad_s, {0.0, 1.0, true});
+  r.finish();
+}
+
+/// estimator.health: the innovation checks (docs/estimation.md, "Estimate health").
+void read_estimate_health(YamlMapReader r, estimation::InnovationMonitorConfig& h) {
+  h.window_s = r.number("window_s", h.window_s, {0.0, 60.0, true});
+  h.slip_degraded_ratio = r.number("slip_degraded_ratio", h.slip_degraded_ratio, {1.0, 100.0});
+  h.yaw_gate_nis = r.number("yaw_gate_nis", h.yaw_gate_nis, {1.0, 1e6});
+  h.push_lateral_std_m = r.number("push_lateral_std_m", h.push_lateral_std_m, {0.0, 10.0});
+  h.imu_missing_s = r.number("imu_missing_s", h.imu_missing_s, {0.0, 60.0});
+  h.recover_s = r.number("recover_s", h.recover_s, {0.0, 600.0});
+  h.lost_position_m = r.number("lost_position_m", h.lost_position_m, {0.0, 1e3, true});
   r.finish();
 }
 
@@ -387,6 +401,10 @@ void read_estimator(YamlMapReader r, scenario::Scenario& s) {
   if (r.has("filter")) {
     read_pose_filter(r.map("filter", true), s.estimator.filter);
   }
+  if (r.has("health")) {
+    read_estimate_health(r.map("health", true), s.estimator.health);
+  }
+  s.estimator.rest_s = r.number("rest_s", s.estimator.rest_s, {0.0, 60.0});
   const std::string source = r.choice("state_source", "auto", {"auto", "ground_truth", "odometry"});
   s.sim.state_source = source == "ground_truth" ? scenario::StateSource::kGroundTruth
                        : source == "odometry"   ? scenario::StateSource::kOdometry

@@ -13,15 +13,44 @@ void OdometryEstimator::reset(const kinematics::Pose2& pose, const EstimatorInpu
   last_ = first;
   imu_offset_rad_ = kinematics::wrap_angle(pose.theta_rad - first.imu_yaw_rad);
   filter_.reset(pose);
+  monitor_.reset(first.t_s);
+}
+
+void OdometryEstimator::correct_filter(const EstimatorInput& in, double dt_s) noexcept {
+  // The gyro's turn over the increment, its rate's mean at the two ends; not across a gap in
+  // the readings (an outage), whose turn the rates at its ends do not tell.
+  constexpr double kMaxGyroGap_s = 0.05;
+  if (in.imu_valid && last_.imu_valid && dt_s > 0.0 && dt_s <= kMaxGyroGap_s) {
+    const double gyro_turn = 0.5 * (in.imu_yaw_rate_rad_s + last_.imu_yaw_rate_rad_s) * dt_s;
+    monitor_.on_turn(filter_.turn_innovation(gyro_turn), dt_s, in.t_s);
+    (void)filter_.correct_turn(gyro_turn);
+  }
+  if (!in.imu_valid) {
+    monitor_.on_imu_missing(in.t_s);
+  } else {
+    const double yaw = kinematics::wrap_angle(in.imu_yaw_rad + imu_offset_rad_);
+    const PoseFilter::Innovation seen = filter_.yaw_innovation(yaw);
+    switch (monitor_.on_yaw(seen, in.t_s)) {
+      case InnovationMonitor::YawVerdict::kJump:
+        filter_.widen_heading(seen.value, config_.health.push_lateral_std_m);
+        (void)filter_.correct_yaw(yaw);
+        break;
+      case InnovationMonitor::YawVerdict::kAccept:
+        (void)filter_.correct_yaw(yaw);
+        break;
+      case InnovationMonitor::YawVerdict::kReject:
+        break;
+    }
+  }
+  monitor_.on_covariance(filter_.covariance(), in.t_s);
+  state_.health = monitor_.health();
 }
 
 void OdometryEstimator::update_filter(const EstimatorInput& in, double d_left_rad,
                                       double d_right_rad) noexcept {
   const double dt = in.t_s - last_.t_s;
-  filter_.predict(d_left_rad, d_right_rad, dt > 0.0 ? dt : 0.0);
-  if (in.imu_valid) {
-    (void)filter_.correct_yaw(kinematics::wrap_angle(in.imu_yaw_rad + imu_offset_rad_));
-  }
+  filter_.predict(d_left_rad, d_right_rad, dt > 0.0 ? dt : 0.0, monitor_.slip_scale());
+  correct_filter(in, dt);
   state_.pose = filter_.pose();
   if (dt > 0.0) {
     // The twist of the corrected wheel distances.

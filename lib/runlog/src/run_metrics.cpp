@@ -37,6 +37,10 @@ void RunMetrics::add(const StepRecord& r, bool saturated) noexcept {
   last_t_ = r.t_s;
   have_last_ = true;
   s_.final_error_m = r.position_error_m;
+  if (r.estimate_health.level > s_.estimate_health.level) {
+    s_.estimate_health = r.estimate_health;
+    s_.estimate_health.since_s = r.t_s;  // on the trajectory's clock, not the readings'
+  }
   s_.wheel_speed_max_rad_s =
       std::max({s_.wheel_speed_max_rad_s, std::abs(r.wheel_measured.left_rad_s),
                 std::abs(r.wheel_measured.right_rad_s)});
@@ -119,6 +123,26 @@ void print_summary(std::ostream& out, const RunSummary& s) {
                   100.0 * static_cast<double>(s.saturated_steps) / static_cast<double>(s.steps));
     out << buf;
   }
+  print_estimate_health(out, s.estimate_health);
+}
+
+void print_estimate_health(std::ostream& out, const estimation::EstimateHealth& h) {
+  if (h.level == estimation::EstimateLevel::kOk) {
+    return;  // the complementary estimator's always, and a filter's whose sensors agreed
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "estimate              %s at t = %.2f s: %s",
+                estimation::level_name(h.level), h.since_s, estimation::reason_text(h.reason));
+  out << buf;
+  if (h.reason == estimation::EstimateReason::kHeadingJumped) {
+    std::snprintf(buf, sizeof buf, " (%.3f rad)", h.heading_jump_rad);
+    out << buf;
+  } else if (h.reason == estimation::EstimateReason::kWheelsDisagreeWithGyro) {
+    std::snprintf(buf, sizeof buf, " (the wheels %.1f times noisier than configured)",
+                  h.slip_ratio);
+    out << buf;
+  }
+  out << '\n';
 }
 
 void write_summary_json(std::ostream& out, const RunSummary& s) {
@@ -130,11 +154,13 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
                 "  \"path_length_m\": %.17g,\n  \"reference_length_m\": %.17g,\n"
                 "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n"
                 "  \"e_max_settled_m\": %.17g,\n  \"heading_err_max_settled_rad\": %.17g,\n"
-                "  \"steps\": %ld,\n  \"saturated_steps\": %ld\n}\n",
+                "  \"steps\": %ld,\n  \"saturated_steps\": %ld,\n"
+                "  \"estimate_level\": \"%s\",\n  \"estimate_since_s\": %.17g\n}\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m, s.e_rms_m,
                 s.heading_err_max_rad, s.contour_err_max_m, s.wheel_speed_max_rad_s,
                 s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m,
-                s.e_max_settled_m, s.heading_err_max_settled_rad, s.steps, s.saturated_steps);
+                s.e_max_settled_m, s.heading_err_max_settled_rad, s.steps, s.saturated_steps,
+                estimation::level_name(s.estimate_health.level), s.estimate_health.since_s);
   out << buf;
 }
 

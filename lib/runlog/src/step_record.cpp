@@ -24,6 +24,7 @@ StepRecord make_record(double t_s, const loop::TrackingResult& r, const kinemati
   rec.command = r.control.command;
   rec.wheel_command = r.wheel_command;
   rec.wheel_measured = wheel_measured;
+  rec.estimate_health = r.estimate.health;
   return rec;
 }
 

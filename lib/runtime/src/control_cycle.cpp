@@ -8,8 +8,9 @@ namespace ddmr::runtime {
 namespace {
 
 estimation::EstimatorInput to_input(const hal::SensorFrame& f) noexcept {
-  return {static_cast<double>(f.mcu_time_us) * 1e-6, f.left_counts, f.right_counts, f.imu_yaw_rad,
-          (f.status & hal::kStatusImuValid) != 0};
+  return {
+      static_cast<double>(f.mcu_time_us) * 1e-6, f.left_counts,       f.right_counts, f.imu_yaw_rad,
+      (f.status & hal::kStatusImuValid) != 0,    f.imu_yaw_rate_rad_s};
 }
 
 }  // namespace
@@ -109,6 +110,8 @@ StateSample ControlCycle::resting_sample(const rt::CycleInfo& info, hal::LinkHea
   s.sensor_sequence = frame.sequence;
   s.run_state = static_cast<std::uint8_t>(state);
   s.fault = static_cast<std::uint8_t>(fault);
+  s.estimate_level = static_cast<std::uint8_t>(estimate.health.level);
+  s.estimate_reason = static_cast<std::uint8_t>(estimate.health.reason);
   last_sample_ = s;
   return s;
 }
@@ -154,7 +157,7 @@ ControlCycle::Next ControlCycle::start_or_end(const rt::CycleInfo& info, bool fr
       return Next::kWait;
     }
     tracking_.start(config_.initial_pose, to_input(frame));
-    start_ns_ = now;
+    start_ns_ = now + config_.rest_ns;  // the reference starts after the rest
     odometry_epoch_ = frame.odometry_epoch;
     state_.store(RunState::kTracking, std::memory_order_release);
   } else if (fresh && frame.odometry_epoch != odometry_epoch_) {
@@ -280,6 +283,8 @@ void ControlCycle::push_tracking_sample(const rt::CycleInfo& info, double t,
   sample.link = link;
   sample.sensor_sequence = frame.sequence;
   sample.run_state = static_cast<std::uint8_t>(RunState::kTracking);
+  sample.estimate_level = static_cast<std::uint8_t>(r.estimate.health.level);
+  sample.estimate_reason = static_cast<std::uint8_t>(r.estimate.health.reason);
   last_sample_ = sample;
   (void)telemetry_.try_push(sample);
 }
@@ -298,8 +303,21 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (held_for_operator(info, link)) {
     return true;
   }
+  if (info.woke_ns < start_ns_) {
+    // The rest before the motion: the wheels held, the frames folded into the estimate.
+    send({}, info.woke_ns);
+    (void)telemetry_.try_push(resting_sample(info, link, RunState::kTracking, Fault::kNone));
+    return true;
+  }
   const double t = reference_time(info, link);
   const loop::TrackingResult r = control(info, t);
+  if (r.estimate.health.level == estimation::EstimateLevel::kLost) {
+    // The filter's own uncertainty is past what may be steered from: stop and say so.
+    push_tracking_sample(info, t, r, link);
+    estimate_lost_at_s_.store(t, std::memory_order_relaxed);
+    finish(RunState::kFault, Fault::kEstimateLost, info, true);
+    return false;
+  }
   send(r.wheel_command, info.woke_ns, true);
   push_tracking_sample(info, t, r, link);
   if (t >= tracking_.reference().duration_s() + config_.settle_s) {

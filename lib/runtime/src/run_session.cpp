@@ -90,8 +90,9 @@ rt::PeriodicLoopConfig make_loop_config(const scenario::Scenario& scenario) {
 /// pose, and where it finds the queues and histograms it shares.
 ControlCycleConfig make_cycle_config(const scenario::RunConfig& rc, const RunOptions& options,
                                      const kinematics::Pose2& start, Queues& queues,
-                                     Latencies& latencies) {
+                                     Latencies& latencies, double rest_s) {
   ControlCycleConfig cc;
+  cc.rest_ns = static_cast<std::int64_t>(rest_s * 1e9);
   // The run's one set of link thresholds: the control cycle alone judges the link by them.
   cc.link = {static_cast<std::int64_t>(rc.link_degraded_s * 1e9),
              static_cast<std::int64_t>(rc.link_timeout_s * 1e9)};
@@ -455,8 +456,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   Latencies latencies;
   const rt::PeriodicLoopConfig lc = make_loop_config(scenario);
   const bool sensor_cycle = rc.cycle == scenario::RunConfig::Cycle::kSensor;
-  ControlCycle cycle(stack.tracking(), queues.sensor, queues.command, queues.telemetry,
-                     make_cycle_config(rc, options, start, queues, latencies));
+  ControlCycle cycle(
+      stack.tracking(), queues.sensor, queues.command, queues.telemetry,
+      make_cycle_config(rc, options, start, queues, latencies, scenario.estimator.rest_s));
   rt::PeriodicLoop loop(lc);
 
   // The telemetry worker. Whatever happens to the DDS side or the port, the last word is

@@ -28,6 +28,10 @@ const char* to_string(EventKind k) noexcept {
       return "command refused";
     case EventKind::kDeadman:
       return "deadman";
+    case EventKind::kEstimateDegraded:
+      return "estimate degraded";
+    case EventKind::kEstimateRecovered:
+      return "estimate recovered";
   }
   return "?";
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ddmr/estimation/estimate_health.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/runtime/run_state.hpp"
 #include "ddmr/text/untrusted_text.hpp"
@@ -61,7 +62,7 @@ void TelemetryWorker::derive_events(const StateSample& s) {
   if (sink_ == nullptr) {
     return;
   }
-  char text[160];
+  char text[320];
   if (!started_) {
     started_ = true;
     std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m",
@@ -78,6 +79,7 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     std::snprintf(text, sizeof text, "link restored at t = %.2f s: tracking resumed", s.record.t_s);
     to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kLinkRestored, text); });
   }
+  derive_estimate_event(s);
   if (s.final) {
     if (s.run_state == static_cast<std::uint8_t>(RunState::kFault)) {
       std::snprintf(text, sizeof text, "fault at t = %.2f s: %s; motors stopped", s.record.t_s,
@@ -97,6 +99,26 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     }
   }
   last_run_state_ = s.run_state;
+}
+
+void TelemetryWorker::derive_estimate_event(const StateSample& s) {
+  // Degraded (or its reason changed) and back to ok; lost is the fault's event.
+  const auto degraded = static_cast<std::uint8_t>(estimation::EstimateLevel::kDegraded);
+  const auto ok = static_cast<std::uint8_t>(estimation::EstimateLevel::kOk);
+  char text[320];
+  if (s.estimate_level == degraded &&
+      (last_estimate_level_ != degraded || s.estimate_reason != last_estimate_reason_)) {
+    std::snprintf(
+        text, sizeof text, "estimate degraded at t = %.2f s: %s", s.record.t_s,
+        estimation::reason_text(static_cast<estimation::EstimateReason>(s.estimate_reason)));
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kEstimateDegraded, text); });
+  } else if (s.estimate_level == ok && last_estimate_level_ == degraded) {
+    std::snprintf(text, sizeof text, "estimate ok again at t = %.2f s: the sensors agree",
+                  s.record.t_s);
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kEstimateRecovered, text); });
+  }
+  last_estimate_level_ = s.estimate_level;
+  last_estimate_reason_ = s.estimate_reason;
 }
 
 void TelemetryWorker::take_link_status(const hal::LinkStatus& s) {

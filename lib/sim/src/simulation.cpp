@@ -19,7 +19,7 @@ namespace ddmr::sim {
 namespace {
 
 estimation::EstimatorInput to_input(const plant::SensorReading& r) noexcept {
-  return {r.t_s, r.left_counts, r.right_counts, r.imu_yaw_rad, true};
+  return {r.t_s, r.left_counts, r.right_counts, r.imu_yaw_rad, true, r.imu_yaw_rate_rad_s};
 }
 
 /// A prediction that looks across another latency than the simulated plant's: a warning
@@ -66,7 +66,15 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
   }
   scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
-  const auto robot = scenario::make_plant(scenario);
+  // The plant's clock runs through the rest before the motion: a push stays at its
+  // trajectory time.
+  const bool truth = scenario::uses_ground_truth(scenario);
+  const double rest_s = truth ? 0.0 : std::max(0.0, scenario.estimator.rest_s);
+  scenario::Scenario plant_scenario = scenario;
+  if (plant_scenario.realistic.push_at_s >= 0.0) {
+    plant_scenario.realistic.push_at_s += rest_s;
+  }
+  const auto robot = scenario::make_plant(plant_scenario);
 
   const trajectory::ReferenceSample first = reference.sample(0.0);
   const kinematics::Pose2 start{
@@ -74,9 +82,13 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
       kinematics::wrap_angle(first.theta_rad + scenario.sim.initial_offset.theta_rad)};
   robot->reset(start);
   tracking.start(start, to_input(robot->read_sensors()));
-  const bool truth = scenario::uses_ground_truth(scenario);
 
   const double dt = 1.0 / scenario.control_rate_hz;
+  // At rest: the filter learns the gyro's bias from what the IMU does while the wheels stand.
+  for (long k = 0; k < static_cast<long>(std::ceil(rest_s / dt - 1e-9)); ++k) {
+    robot->step({}, dt);
+    (void)tracking.observe(to_input(robot->read_sensors()));
+  }
   const double run_s = reference.duration_s() + std::max(0.0, scenario.sim.settle_s);
   if (!(run_s / dt <= kMaxSimSteps)) {
     std::ostringstream why;
@@ -106,6 +118,9 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
     metrics.add(record, r.saturated);
     if (on_step) {
       on_step(record);
+    }
+    if (r.estimate.health.level == estimation::EstimateLevel::kLost) {
+      break;  // as `ddmr run` stops (Fault::kEstimateLost): no steering from a lost pose
     }
     robot->step(r.wheel_command, dt);
   }

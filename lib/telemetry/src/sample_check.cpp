@@ -115,9 +115,10 @@ std::string sample_problem(const Event& s, std::uint64_t now_wall_ns) {
   if (std::string why = id_problem(s.robot_id()); !why.empty()) {
     return why;
   }
-  return first(stamp_problem(s.stamp_ns(), now_wall_ns),
-               enum_problem("kind", static_cast<std::uint32_t>(s.kind()), EVENT_KIND_DEADMAN),
-               length_problem("text", s.text(), kEventTextMaxBytes));
+  return first(
+      stamp_problem(s.stamp_ns(), now_wall_ns),
+      enum_problem("kind", static_cast<std::uint32_t>(s.kind()), EVENT_KIND_ESTIMATE_RECOVERED),
+      length_problem("text", s.text(), kEventTextMaxBytes));
 }
 
 std::string sample_problem(const Command& s, std::uint64_t now_wall_ns) {

@@ -72,6 +72,10 @@ EventKind to_wire(runtime::EventKind k) noexcept {
       return EVENT_KIND_COMMAND_REFUSED;
     case runtime::EventKind::kDeadman:
       return EVENT_KIND_DEADMAN;
+    case runtime::EventKind::kEstimateDegraded:
+      return EVENT_KIND_ESTIMATE_DEGRADED;
+    case runtime::EventKind::kEstimateRecovered:
+      return EVENT_KIND_ESTIMATE_RECOVERED;
   }
   return EVENT_KIND_FAULT;
 }
@@ -150,6 +154,10 @@ const char* to_string(EventKind k) noexcept {
       return "command refused";
     case EVENT_KIND_DEADMAN:
       return "deadman";
+    case EVENT_KIND_ESTIMATE_DEGRADED:
+      return "estimate degraded";
+    case EVENT_KIND_ESTIMATE_RECOVERED:
+      return "estimate recovered";
   }
   return "?";
 }

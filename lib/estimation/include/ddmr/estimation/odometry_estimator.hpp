@@ -8,6 +8,8 @@
 
 #include <cstdint>
 
+#include "ddmr/estimation/estimate_health.hpp"
+#include "ddmr/estimation/innovation_monitor.hpp"
 #include "ddmr/estimation/pose_filter.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
@@ -21,7 +23,11 @@ struct EstimatorConfig {
   /// time constant. 0 trusts the IMU alone; a negative value ignores it (pure odometry).
   double yaw_fusion_time_constant_s = 30.0;
   Kind kind = Kind::kComplementary;
-  PoseFilterConfig filter{};  ///< kind: filter
+  PoseFilterConfig filter{};         ///< kind: filter
+  InnovationMonitorConfig health{};  ///< kind: filter, its innovation checks
+  /// The robot stands still this long after the first reading, before the motion, so that
+  /// the filter learns the gyro's bias (docs/estimation.md). YAML: estimator.rest_s.
+  double rest_s = 0.0;
   /// The radius-asymmetry prior of a robot with robot.calibrated (the filter's otherwise).
   static constexpr double kCalibratedAsymmetryPrior = 0.005;
 };
@@ -32,12 +38,14 @@ struct EstimatorInput {
   std::int64_t right_counts = 0;
   double imu_yaw_rad = 0.0;
   bool imu_valid = true;
+  double imu_yaw_rate_rad_s = 0.0;  ///< the gyro's rate at t_s (its bias included)
 };
 
 struct EstimatedState {
   kinematics::Pose2 pose;
   kinematics::Twist twist;               ///< from the last count deltas
   kinematics::WheelSpeeds wheel_speeds;  ///< measured, from the last count deltas
+  EstimateHealth health;                 ///< kind: filter; always ok for the complementary
 };
 
 class OdometryEstimator {
@@ -49,7 +57,8 @@ class OdometryEstimator {
         config_(config),
         filter_(geometry_, config.filter,
                 robot.calibrated ? EstimatorConfig::kCalibratedAsymmetryPrior
-                                 : config.filter.wheel_asymmetry_prior) {}
+                                 : config.filter.wheel_asymmetry_prior),
+        monitor_(config.health) {}
 
   /// Start at a known pose. The first reading's counts and IMU yaw become the zero
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
@@ -74,11 +83,13 @@ class OdometryEstimator {
 
  private:
   void update_filter(const EstimatorInput& in, double d_left_rad, double d_right_rad) noexcept;
+  void correct_filter(const EstimatorInput& in, double dt_s) noexcept;
 
   kinematics::DiffDriveGeometry geometry_;
   double counts_per_rev_;
   EstimatorConfig config_;
   PoseFilter filter_;
+  InnovationMonitor monitor_;
   EstimatedState state_;
   EstimatorInput last_;
   double imu_offset_rad_ = 0.0;

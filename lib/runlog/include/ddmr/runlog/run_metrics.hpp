@@ -46,6 +46,9 @@ struct RunSummary {
   /// What the errors are measured against ("the simulated robot's ground truth", "the
   /// estimate ..."); printed first when set (`ddmr run`), so no number stands unqualified.
   std::string measured_against;
+  /// The estimate's health at its worst over the run (estimator.kind: filter; ok for the
+  /// complementary), as it was when it first got there: its reason and since when.
+  estimation::EstimateHealth estimate_health;
 };
 
 /// Accumulates RunSummary from StepRecords. Keeps no per-step storage, so it is
@@ -73,6 +76,8 @@ class RunMetrics {
 
 /// Human-readable block, one metric per line.
 void print_summary(std::ostream& out, const RunSummary& s);
+/// The summary's estimate line: nothing when ok, else the level, since when and why.
+void print_estimate_health(std::ostream& out, const estimation::EstimateHealth& h);
 /// A flat JSON object with the keys e_max_m, e_rms_m, heading_err_max_rad,
 /// contour_err_max_m, wheel_speed_max_rad_s, path_length_m, duration_s and the rest.
 void write_summary_json(std::ostream& out, const RunSummary& s);

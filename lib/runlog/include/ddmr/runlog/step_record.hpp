@@ -22,6 +22,7 @@ struct StepRecord {
   kinematics::Twist command;
   kinematics::WheelSpeeds wheel_command;
   kinematics::WheelSpeeds wheel_measured;
+  estimation::EstimateHealth estimate_health;  ///< not a CSV column: the summary's
 };
 
 /// Fills a record from one tracking step and the plant's ground truth. The truth errors

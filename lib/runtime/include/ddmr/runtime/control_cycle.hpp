@@ -50,6 +50,9 @@ struct ControlCycleConfig {
   std::int64_t operator_heartbeat_ns = 0;
   /// What an unauthenticated sender may command (run.unsecured_commands, operator_gate.hpp).
   UnsecuredCommands unsecured_commands = UnsecuredCommands::kStopOnly;
+  /// The rest before the motion (estimator.rest_s): the wheels held at zero, each frame folded
+  /// into the estimate, so that the filter learns the gyro's bias; the reference starts after.
+  std::int64_t rest_ns = 0;
 };
 
 class ControlCycle {

@@ -17,8 +17,9 @@ enum class RunState : std::uint8_t {
   kEStopped
 };
 /// kEstimateLost: the board's counts broke (a power loss, a reset while the wheels turned),
-/// so the robot moved in a way nothing measured; the run stops rather than steer from a pose
-/// it does not know. kLinkRefused: the board on the link was refused (its HELLO disagrees
+/// so the robot moved in a way nothing measured, or the filter's estimate health is lost
+/// (estimation::EstimateLevel::kLost); the run stops rather than steer from a pose it does
+/// not know. kLinkRefused: the board on the link was refused (its HELLO disagrees
 /// with the configuration). kMotorFault: the board reported a motor fault.
 enum class Fault : std::uint8_t {
   kNone,
@@ -39,7 +40,8 @@ enum class Fault : std::uint8_t {
     case Fault::kLinkLost:
       return "the sensor link was lost and not back within run.max_outage_s";
     case Fault::kEstimateLost:
-      return "the estimate was lost: the robot moved while its encoders were not counted";
+      return "the estimate was lost: the robot moved while its encoders were not counted, or "
+             "the filter's position uncertainty passed estimator.health.lost_position_m";
     case Fault::kLinkRefused:
       return "the board on the link was refused";
     case Fault::kMotorFault:

@@ -23,6 +23,9 @@ struct StateSample {
   std::uint8_t fault = 0;       ///< Fault
   bool stop_requested = false;  ///< the run ended on SIGINT/SIGTERM
   bool final = false;           ///< the last sample of the run
+  /// The estimate's health (estimation::EstimateLevel, EstimateReason), beside the link's.
+  std::uint8_t estimate_level = 0;
+  std::uint8_t estimate_reason = 0;
 };
 
 }  // namespace ddmr::runtime

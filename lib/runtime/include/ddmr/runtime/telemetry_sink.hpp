@@ -21,12 +21,14 @@ enum class EventKind : std::uint8_t {
   kFault = 3,
   kLinkLost = 4,
   kLinkRestored = 5,
-  kEstimateLost = 6,     ///< a fault: the motion was not measured (docs/protocol.md)
-  kBoardEvent = 7,       ///< the board restarted, was accepted, ... (LinkStatus::last_event)
-  kLinkError = 8,        ///< the link's last error changed (a refusal, a hang-up, ...)
-  kCommand = 9,          ///< an operator command was accepted (its acknowledgement)
-  kCommandRefused = 10,  ///< an operator command was refused, with the reason
-  kDeadman = 11,         ///< the deadman tripped (or the first heartbeat started the run)
+  kEstimateLost = 6,        ///< a fault: the motion was not measured (docs/protocol.md)
+  kBoardEvent = 7,          ///< the board restarted, was accepted, ... (LinkStatus::last_event)
+  kLinkError = 8,           ///< the link's last error changed (a refusal, a hang-up, ...)
+  kCommand = 9,             ///< an operator command was accepted (its acknowledgement)
+  kCommandRefused = 10,     ///< an operator command was refused, with the reason
+  kDeadman = 11,            ///< the deadman tripped (or the first heartbeat started the run)
+  kEstimateDegraded = 12,   ///< the sensors disagree beyond their noise (the reason in the text)
+  kEstimateRecovered = 13,  ///< the estimate's health is ok again
 };
 
 [[nodiscard]] const char* to_string(EventKind k) noexcept;

@@ -65,6 +65,7 @@ class TelemetryWorker {
  private:
   void consume(const StateSample& s);
   void derive_events(const StateSample& s);
+  void derive_estimate_event(const StateSample& s);
   void print_status(bool final_line);
   void take_link_status(const hal::LinkStatus& s);
   void take_outcome(const CommandOutcome& o);
@@ -88,6 +89,8 @@ class TelemetryWorker {
   bool had_truth_ = false;
   bool started_ = false;
   std::uint8_t last_run_state_ = 1;
+  std::uint8_t last_estimate_level_ = 0;
+  std::uint8_t last_estimate_reason_ = 0;
   std::uint64_t state_counter_ = 0;
   hal::LinkStatus link_{};
   char link_text_[2 * hal::LinkStatus::kTextBytes] = {};
