@@ -64,6 +64,7 @@ void RealisticPlant::reset(const kinematics::Pose2& pose) {
   left_angle_rad_ = right_angle_rad_ = 0.0;
   t_s_ = 0.0;
   pushed_ = false;
+  slip_left_ = slip_right_ = 1.0;
   sample_sensors();
 }
 
@@ -90,6 +91,8 @@ void RealisticPlant::step(const kinematics::WheelSpeeds& command, double dt_s) n
   const double max_step = robot_.wheel_accel_max_rad_s2 * h;
   const double slip_left = 1.0 + params_.slip_std * normal_(rng_);
   const double slip_right = 1.0 + params_.slip_std * normal_(rng_);
+  slip_left_ = slip_left;
+  slip_right_ = slip_right;
   for (int i = 0; i < substeps; ++i) {
     const double d_left =
         advance_wheel(wheels_.left_rad_s, applied.left_rad_s, alpha, tau, h, max_step);
@@ -124,10 +127,12 @@ void RealisticPlant::sample_sensors() noexcept {
   reading_.imu_yaw_rad =
       kinematics::wrap_angle(pose_.theta_rad + params_.imu_yaw_drift_rad_s * t_s_ +
                              params_.imu_yaw_noise_rad * normal_(rng_));
-  const double yaw_rate =
-      (wheels_.right_rad_s * geometry_.right_radius_m() * params_.wheel_radius_scale_right -
-       wheels_.left_rad_s * geometry_.left_radius_m() * params_.wheel_radius_scale_left) /
-      (geometry_.wheel_separation_m * params_.wheel_separation_scale);
+  // The gyro measures the body's turn: the wheels' ground speeds, their slip included.
+  const double yaw_rate = (wheels_.right_rad_s * geometry_.right_radius_m() *
+                               params_.wheel_radius_scale_right * slip_right_ -
+                           wheels_.left_rad_s * geometry_.left_radius_m() *
+                               params_.wheel_radius_scale_left * slip_left_) /
+                          (geometry_.wheel_separation_m * params_.wheel_separation_scale);
   reading_.imu_yaw_rate_rad_s =
       yaw_rate + params_.imu_yaw_drift_rad_s + params_.imu_yaw_rate_noise_rad_s * normal_(rng_);
 }

@@ -73,6 +73,8 @@ class RealisticPlant final : public Plant {
   double right_angle_rad_ = 0.0;
   double t_s_ = 0.0;
   bool pushed_ = false;
+  double slip_left_ = 1.0;  // the last step's ground-speed factors, for the gyro
+  double slip_right_ = 1.0;
   SensorReading reading_;
 };
 
