@@ -81,6 +81,8 @@ ddmr_add_test(control controller_registry_test ddmr_control ddmr_config ddmr_sim
 ddmr_add_test(plant realistic_plant_test ddmr_plant)
 ddmr_add_test(estimation odometry_estimator_test ddmr_estimation ddmr_plant)
 ddmr_add_test(estimation pose_filter_test ddmr_estimation)
+ddmr_add_test(estimation innovation_monitor_test ddmr_estimation)
+ddmr_add_test(estimation filter_consistency_test ddmr_estimation ddmr_plant)
 target_sources(pose_filter_test PRIVATE support/rt_probe.cpp)
 ddmr_add_test(loop state_predictor_test ddmr_loop)
 ddmr_add_test(runlog run_metrics_test ddmr_runlog)

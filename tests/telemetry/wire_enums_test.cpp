@@ -46,7 +46,7 @@ TEST(WireEnums, TheFinalSampleOfAStoppedRunReadsStopped) {
 }
 
 TEST(WireEnums, EventKindWordsAreRuntimes) {
-  for (unsigned k = 0; k <= 11; ++k) {
+  for (unsigned k = 0; k <= 13; ++k) {
     const auto kind = static_cast<runtime::EventKind>(k);
     EXPECT_EQ(static_cast<unsigned>(to_wire(kind)), k);
     EXPECT_STREQ(to_string(to_wire(kind)), runtime::to_string(kind)) << k;
@@ -69,7 +69,7 @@ TEST(WireEnums, LinkWordsAreHals) {
 TEST(WireEnums, UnknownValuesReadAsQuestionMark) {
   EXPECT_STREQ(to_string(static_cast<RunState>(8)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkHealth>(3)), "?");
-  EXPECT_STREQ(to_string(static_cast<EventKind>(12)), "?");
+  EXPECT_STREQ(to_string(static_cast<EventKind>(14)), "?");
   EXPECT_STREQ(to_string(static_cast<LinkState>(4)), "?");
 }
 

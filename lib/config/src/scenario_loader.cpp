@@ -389,6 +389,8 @@ void read_estimate_health(YamlMapReader r, estimation::InnovationMonitorConfig& 
   h.imu_missing_s = r.number("imu_missing_s", h.imu_missing_s, {0.0, 60.0});
   h.recover_s = r.number("recover_s", h.recover_s, {0.0, 600.0});
   h.lost_position_m = r.number("lost_position_m", h.lost_position_m, {0.0, 1e3, true});
+  h.lost_slip_ratio = r.number("lost_slip_ratio", h.lost_slip_ratio, {1.0, 100.0});
+  h.lost_after_s = r.number("lost_after_s", h.lost_after_s, {0.0, 600.0});
   r.finish();
 }
 

@@ -11,7 +11,7 @@ void InnovationMonitor::reset(double t_s) noexcept {
   slip_scale_ = 1.0;
   excess_mean_ = wheel_var_mean_ = 0.0;
   yaw_outliers_ = 0;
-  imu_missing_since_s_ = -1.0;
+  imu_missing_since_s_ = wheels_wrong_since_s_ = -1.0;
   cause_seen_s_ = t_s;
   jumped_ = false;
 }
@@ -43,7 +43,11 @@ void InnovationMonitor::on_turn(const PoseFilter::Innovation& in, double dt_s,
   // The wheels' part of the variance as configured (without this period's scale).
   const double wheel_var = in.wheel_variance / (slip_scale_ * slip_scale_);
   const double explained = in.variance - in.wheel_variance;
-  excess_mean_ += alpha * (in.value * in.value - explained - excess_mean_);
+  // One reading counts at most 5 sigma of the variance it was judged with: a glitch moves the
+  // mean by a little, a sensor that stays off by a lot moves it all the way.
+  constexpr double kClipNis = 25.0;
+  const double square = std::min(in.value * in.value, kClipNis * in.variance);
+  excess_mean_ += alpha * (square - explained - excess_mean_);
   wheel_var_mean_ += alpha * (wheel_var - wheel_var_mean_);
   constexpr double kMaxRatio = 1e4;  // the wheels at most 100 times noisier than configured
   const double ratio = wheel_var_mean_ > 0.0 ? excess_mean_ / wheel_var_mean_ : 1.0;
@@ -51,6 +55,13 @@ void InnovationMonitor::on_turn(const PoseFilter::Innovation& in, double dt_s,
   health_.slip_ratio = slip_scale_;
   if (slip_scale_ > config_.slip_degraded_ratio) {
     raise(EstimateLevel::kDegraded, EstimateReason::kWheelsDisagreeWithGyro, t_s);
+  }
+  if (slip_scale_ <= config_.lost_slip_ratio) {
+    wheels_wrong_since_s_ = -1.0;
+  } else if (wheels_wrong_since_s_ < 0.0) {
+    wheels_wrong_since_s_ = t_s;
+  } else if (t_s - wheels_wrong_since_s_ >= config_.lost_after_s) {
+    raise(EstimateLevel::kLost, EstimateReason::kWheelsDisagreeWithGyro, t_s);
   }
   settle(t_s);
 }

@@ -154,13 +154,14 @@ void write_summary_json(std::ostream& out, const RunSummary& s) {
                 "  \"path_length_m\": %.17g,\n  \"reference_length_m\": %.17g,\n"
                 "  \"duration_s\": %.17g,\n  \"final_error_m\": %.17g,\n"
                 "  \"e_max_settled_m\": %.17g,\n  \"heading_err_max_settled_rad\": %.17g,\n"
-                "  \"steps\": %ld,\n  \"saturated_steps\": %ld,\n"
-                "  \"estimate_level\": \"%s\",\n  \"estimate_since_s\": %.17g\n}\n",
+                "  \"estimate_level\": \"%s\",\n  \"estimate_since_s\": %.17g,\n"
+                "  \"steps\": %ld,\n  \"saturated_steps\": %ld\n}\n",
                 s.controller.c_str(), s.plant.c_str(), s.rate_hz, s.e_max_m, s.e_rms_m,
                 s.heading_err_max_rad, s.contour_err_max_m, s.wheel_speed_max_rad_s,
                 s.path_length_m, s.reference_length_m, s.duration_s, s.final_error_m,
-                s.e_max_settled_m, s.heading_err_max_settled_rad, s.steps, s.saturated_steps,
-                estimation::level_name(s.estimate_health.level), s.estimate_health.since_s);
+                s.e_max_settled_m, s.heading_err_max_settled_rad,
+                estimation::level_name(s.estimate_health.level), s.estimate_health.since_s, s.steps,
+                s.saturated_steps);
   out << buf;
 }
 

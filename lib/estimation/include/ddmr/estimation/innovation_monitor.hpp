@@ -12,7 +12,8 @@
 //   `jump_readings` in a row are, and agree, the heading jumped (a push): the filter's heading
 //   is widened and takes the IMU's, and the estimate is degraded for the rest of the run (the
 //   push's lateral part was not measured by anything).
-// - Lost: the 3-sigma position ellipse wider than `lost_position_m`.
+// - Lost: the 3-sigma position ellipse wider than `lost_position_m`, or the wheels' noise
+//   above `lost_slip_ratio` times the configured for `lost_after_s` (a wheel off the floor).
 
 #include <Eigen/Core>
 
@@ -30,6 +31,10 @@ struct InnovationMonitorConfig {
   double imu_missing_s = 0.5;        ///< no valid IMU reading for this long: degraded
   double recover_s = 1.0;            ///< a degraded cause gone this long: ok again
   double lost_position_m = 0.5;      ///< the 3-sigma ellipse's semi-major axis, lost above
+  /// The wheels' noise this many times the configured for lost_after_s: their turn is not
+  /// the robot's at all (a wheel off the floor, a stalled encoder): lost.
+  double lost_slip_ratio = 30.0;
+  double lost_after_s = 1.0;
 };
 
 class InnovationMonitor {
@@ -70,7 +75,8 @@ class InnovationMonitor {
   int yaw_outliers_ = 0;
   double first_outlier_rad_ = 0.0;
   double imu_missing_since_s_ = -1.0;
-  double cause_seen_s_ = 0.0;  // the last time the degraded cause was seen
+  double wheels_wrong_since_s_ = -1.0;  // since when the slip ratio is above lost_slip_ratio
+  double cause_seen_s_ = 0.0;           // the last time the degraded cause was seen
   bool jumped_ = false;
 };
 
