@@ -1,6 +1,6 @@
-// Controller step (reference lookup + scheduled PID + inverse kinematics) and NURBS
-// evaluation, with Google Benchmark. Each benchmark also reports its heap allocations per
-// iteration (counted by tests/support/rt_probe.cpp): the target is 0.
+// Controller step (reference lookup + scheduled PID + inverse kinematics), the pose filter's
+// update and NURBS evaluation, with Google Benchmark. Each benchmark also reports its heap
+// allocations per iteration (counted by tests/support/rt_probe.cpp): the target is 0.
 
 #include <benchmark/benchmark.h>
 
@@ -62,6 +62,29 @@ void BM_ControllerStep(benchmark::State& state) {
   report_allocations(state, before);
 }
 BENCHMARK(BM_ControllerStep);
+
+// One period of the pose filter (estimator.kind: filter): the prediction from the count
+// increments, the gyro's turn, the IMU yaw, the innovation checks (issue 26: goal <= 2 us,
+// 0 allocations).
+void BM_FilterUpdate(benchmark::State& state) {
+  Fixture& f = fixture();
+  ddmr::estimation::EstimatorConfig config = f.scenario.estimator;
+  config.kind = ddmr::estimation::EstimatorConfig::Kind::kFilter;
+  ddmr::estimation::OdometryEstimator estimator(f.scenario.robot, config);
+  ddmr::estimation::EstimatorInput in{0.0, 0, 0, 0.0, true, 0.0};
+  estimator.reset({0, 0, 0}, in);
+  const auto before = ddmr::test::rt_probe_counts();
+  for (auto _ : state) {
+    in.t_s += 0.01;
+    in.left_counts += 37;
+    in.right_counts += 41;
+    in.imu_yaw_rate_rad_s = 0.0475 * (41.0 - 37.0) * 2.0 * 3.14159 / 28000.0 / 0.3 / 0.01;
+    in.imu_yaw_rad += in.imu_yaw_rate_rad_s * 0.01;
+    benchmark::DoNotOptimize(estimator.update(in));
+  }
+  report_allocations(state, before);
+}
+BENCHMARK(BM_FilterUpdate);
 
 void BM_ReferenceLookup(benchmark::State& state) {
   Fixture& f = fixture();

@@ -21,7 +21,7 @@ struct Fixture {
   trajectory::ReferenceTable reference = trajectory::make_paper_profile(
       trajectory::curve_from_control_points({{0, 0}, {0.5, 0}, {1, 0}}, 2), 0.2, 0.001);
   control::KanayamaController controller{{}};
-  estimation::OdometryEstimator estimator{{{0.0475, 0.3}, 10.0, 40.0, 28000.0}, {-1.0}};
+  estimation::OdometryEstimator estimator;
   loop::TrackingStep tracking{reference, controller, estimator, {{0.0475, 0.3}, 10.0, {}}};
   rt::SpscQueue<SensorSample> sensors{16};
   rt::SpscQueue<hal::WheelCommand> commands{16};
@@ -29,8 +29,9 @@ struct Fixture {
   ControlCycle cycle;
   std::int64_t t0 = 1'000 * kMs;
 
-  explicit Fixture(ControlCycleConfig cc = {})
-      : cycle(tracking, sensors, commands, telemetry, cc) {}
+  explicit Fixture(ControlCycleConfig cc = {}, estimation::EstimatorConfig ec = {-1.0})
+      : estimator({{0.0475, 0.3}, 10.0, 40.0, 28000.0}, ec),
+        cycle(tracking, sensors, commands, telemetry, cc) {}
 
   bool at(std::uint64_t k, std::int64_t ms) {
     return cycle({k, t0 + ms * kMs, t0 + ms * kMs, 10 * kMs});
@@ -202,6 +203,59 @@ TEST(ControlCycle, ABreakInTheBoardsCountsIsAFaultNeverARecovery) {
   EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
   EXPECT_GE(f.cycle.estimate_lost_at_s(), 0.0);
   EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+}
+
+// estimator.rest_s: the wheels held at zero for the rest, the reference starting after it.
+TEST(ControlCycle, RestsBeforeTheMotion) {
+  ControlCycleConfig cc;
+  cc.rest_ns = 100 * kMs;
+  Fixture f(cc);
+  f.frame(0);
+  EXPECT_TRUE(f.at(0, 0));
+  EXPECT_EQ(f.cycle.state(), RunState::kTracking);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+  f.frame(50);
+  EXPECT_TRUE(f.at(5, 50));
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+  f.frame(100);
+  EXPECT_TRUE(f.at(10, 100));
+  EXPECT_NEAR(f.last_command().left_rad_s, 0.2 / 0.0475, 1e-9);  // the start's feed-forward
+}
+
+// The filter's estimate health lost (here a wheel spinning in the air: its encoder counts, the
+// gyro sees no turn, for longer than estimator.health.lost_after_s): the run stops with
+// Fault::kEstimateLost and a zero command, and the last sample says why.
+TEST(ControlCycle, AFilterWhoseEstimateIsLostStopsTheRun) {
+  estimation::EstimatorConfig ec;
+  ec.kind = estimation::EstimatorConfig::Kind::kFilter;
+  Fixture f({}, ec);
+  bool running = true;
+  std::int64_t ms = 0;
+  for (std::uint64_t k = 0; running && k < 500; ++k, ms += 10) {
+    SensorSample s;
+    s.frame.host_receive_ns = f.t0 + ms * kMs;
+    s.frame.board_sample_host_ns = s.frame.host_receive_ns;
+    s.frame.mcu_time_us = static_cast<std::uint64_t>(ms) * 1000;
+    s.frame.left_counts = 200 * static_cast<std::int64_t>(k);  // 4.5 rad/s, the right still
+    s.frame.status = hal::kStatusImuValid;
+    (void)f.sensors.try_push(s);
+    running = f.at(k, ms);
+    if (running) {
+      (void)f.last_command();  // the queues drained as the I/O and telemetry threads would
+      StateSample out;
+      while (f.telemetry.try_pop(out)) {
+      }
+    }
+  }
+  EXPECT_FALSE(running);
+  EXPECT_EQ(f.cycle.fault(), Fault::kEstimateLost);
+  EXPECT_LE(f.cycle.estimate_lost_at_s(), 2.0);
+  EXPECT_EQ(f.last_command().left_rad_s, 0.0);
+  StateSample last;
+  while (f.telemetry.try_pop(last)) {
+  }
+  EXPECT_TRUE(last.final);
+  EXPECT_EQ(last.estimate_level, static_cast<std::uint8_t>(estimation::EstimateLevel::kLost));
 }
 
 TEST(ControlCycle, ABreakWhileTrackingStopsAtOnce) {
