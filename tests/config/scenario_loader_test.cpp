@@ -266,6 +266,25 @@ TEST(ScenarioLoader, TheEstimatorsKindAndTheFiltersNoises) {
             "test.yaml:7:9: estimator.kind: 'kalman' is not one of: complementary, filter");
 }
 
+TEST(ScenarioLoader, TheRestTheGyroAndTheEstimateHealthChecks) {
+  const scenario::Scenario s = parse_scenario(
+      kMinimal +
+          "estimator:\n  kind: filter\n  rest_s: 15\n  filter:\n    gyro_rate_noise_rad_s: 0.02\n"
+          "  health:\n    yaw_gate_nis: 25\n    lost_position_m: 1.0\n",
+      "t.yaml");
+  EXPECT_DOUBLE_EQ(s.estimator.rest_s, 15.0);
+  EXPECT_DOUBLE_EQ(s.estimator.filter.gyro_rate_noise_rad_s, 0.02);
+  EXPECT_DOUBLE_EQ(s.estimator.health.yaw_gate_nis, 25.0);
+  EXPECT_DOUBLE_EQ(s.estimator.health.lost_position_m, 1.0);
+  EXPECT_DOUBLE_EQ(s.estimator.health.recover_s, 1.0);  // the default
+  EXPECT_EQ(error_of(kMinimal + "estimator:\n  rest_s: 61\n"),
+            "test.yaml:7:11: estimator.rest_s: value 61 is out of range [0, 60]");
+  EXPECT_EQ(error_of(kMinimal + "estimator:\n  health:\n    lost_position_m: 0\n"),
+            "test.yaml:8:22: estimator.health.lost_position_m: value 0 is out of range (0, 1000]");
+  EXPECT_EQ(error_of(kMinimal + "estimator:\n  health:\n    gate: 3\n"),
+            "test.yaml:8:5: estimator.health.gate: unknown key");
+}
+
 TEST(ScenarioLoader, CalibratedGeometryOverridesTheBuiltOneForControlOnly) {
   const scenario::Scenario plain = parse_scenario(kMinimal, "t.yaml");
   EXPECT_FALSE(plain.robot.calibrated.has_value());
