@@ -184,9 +184,16 @@ void TelemetryWorker::print_status(bool final_line) {
   const double t = last_.record.t_s;
   const double total = config_.reference_duration_s;
   const double progress = total > 0.0 ? std::min(100.0, 100.0 * t / total) : 100.0;
+  // The estimate's health beside the link's, when it is not ok (the reason is in the events).
+  const char* estimate =
+      last_.estimate_level == static_cast<std::uint8_t>(estimation::EstimateLevel::kDegraded)
+          ? "  estimate degraded"
+      : last_.estimate_level == static_cast<std::uint8_t>(estimation::EstimateLevel::kLost)
+          ? "  estimate lost"
+          : "";
   std::fprintf(config_.status_out,
                "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
-               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s",
+               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s%s",
                status_is_tty_ ? "\r" : "", t, total, progress, last_.record.position_error_m * 1e3,
                last_.record.heading_error_rad * 180.0 / std::numbers::pi,
                loop_.wake_latency().percentile_us(0.99),
@@ -197,7 +204,7 @@ void TelemetryWorker::print_status(bool final_line) {
                // Why a link is held: the link's own state and its last error.
                have_link_ && link_.state != hal::LinkState::kActive ? " (" : "",
                have_link_ && link_.state != hal::LinkState::kActive ? link_state_text() : "",
-               status_is_tty_ && !final_line ? "   " : "\n");
+               estimate, status_is_tty_ && !final_line ? "   " : "\n");
   if (std::fflush(config_.status_out) != 0 || std::ferror(config_.status_out) != 0) {
     status_failed_.store(true, std::memory_order_relaxed);
   }
