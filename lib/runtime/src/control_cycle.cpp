@@ -303,8 +303,9 @@ bool ControlCycle::operator()(const rt::CycleInfo& info) noexcept {
   if (held_for_operator(info, link)) {
     return true;
   }
-  if (info.woke_ns < start_ns_) {
-    // The rest before the motion: the wheels held, the frames folded into the estimate.
+  if (info.woke_ns < start_ns_ + paused_ns_) {
+    // The rest before the motion (longer by an outage in it): the wheels held, the frames
+    // folded into the estimate.
     send({}, info.woke_ns);
     (void)telemetry_.try_push(resting_sample(info, link, RunState::kTracking, Fault::kNone));
     return true;
