@@ -5,12 +5,13 @@
 // it lies, in 95 % of the periods, within chi-square(3N)/N's 95 % band (Bar-Shalom, Li and
 // Kirubarajan, "Estimation with Applications to Tracking and Navigation", 2001, 5.4.2). And
 // the truth is inside the reported 3-sigma position ellipse (squared Mahalanobis distance
-// <= 9) in >= 99 % of the periods. Open loop, at simulation speed: a rest, then arcs and
-// straights with speed changes, 40 s.
+// <= 9) in >= 99 % of the periods. Open loop, at simulation speed (about 0.2 s a case):
+// seeds 1-20, a 15 s rest, then arcs and straights with speed changes, 40 s.
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -24,10 +25,10 @@ namespace {
 
 constexpr double kDt = 0.01;
 constexpr double kRest_s = 15.0;
-constexpr int kSeeds = 3;
-// chi-square(9) 2.5 % and 97.5 % quantiles, over 3 (three seeds of 3 degrees of freedom).
-constexpr double kBandLow = 2.700 / kSeeds;
-constexpr double kBandHigh = 19.023 / kSeeds;
+constexpr int kSeeds = 20;
+// chi-square(60) 2.5 % and 97.5 % quantiles, over 20 (twenty seeds of 3 degrees of freedom).
+constexpr double kBandLow = 40.482 / kSeeds;
+constexpr double kBandHigh = 83.298 / kSeeds;
 
 kinematics::WheelSpeeds command_at(double t_s) {
   // 4 s phases: straight, left arc, straight slower, right arc, stop-and-go.
@@ -48,10 +49,10 @@ kinematics::WheelSpeeds command_at(double t_s) {
 }
 
 struct Consistency {
-  double in_band = 0.0;     ///< share of periods whose seed-mean NEES is in the band
-  double below_band = 0.0;  ///< share below it (the filter more cautious than its errors)
-  double mean_nees = 0.0;   ///< over all periods and seeds (3 when consistent)
-  double in_ellipse = 0.0;  ///< share of periods and seeds inside the 3-sigma ellipse
+  double in_band = 0.0;      ///< share of periods whose seed-mean NEES is in the band
+  double below_band = 0.0;   ///< share below it (the filter more cautious than its errors)
+  double median_nees = 0.0;  ///< over all periods and seeds (2.37 when consistent)
+  double in_ellipse = 0.0;   ///< share of periods and seeds inside the 3-sigma ellipse
 };
 
 Consistency measure(const plant::RealisticPlantParams& base) {
@@ -62,7 +63,8 @@ Consistency measure(const plant::RealisticPlantParams& base) {
   const int moving = static_cast<int>(40.0 / kDt);
   std::vector<double> nees_sum(moving, 0.0);
   long inside = 0;
-  double total = 0.0;
+  std::vector<double> all;
+  all.reserve(static_cast<std::size_t>(moving) * kSeeds);
   for (int seed = 1; seed <= kSeeds; ++seed) {
     plant::RealisticPlantParams params = base;
     params.seed = static_cast<std::uint64_t>(seed);
@@ -91,7 +93,7 @@ Consistency measure(const plant::RealisticPlantParams& base) {
       const Eigen::Matrix2d pxy = p.topLeftCorner<2, 2>();
       const double d2 = e.head<2>().dot(pxy.ldlt().solve(e.head<2>()));
       nees_sum[k - rest] += nees;
-      total += nees;
+      all.push_back(nees);
       inside += d2 <= 9.0 ? 1 : 0;
     }
   }
@@ -105,21 +107,22 @@ Consistency measure(const plant::RealisticPlantParams& base) {
   }
   c.below_band = static_cast<double>(below) / moving;
   c.in_band = static_cast<double>(in_band) / moving;
-  c.mean_nees = total / (static_cast<double>(moving) * kSeeds);
+  std::nth_element(all.begin(), all.begin() + static_cast<long>(all.size() / 2), all.end());
+  c.median_nees = all[all.size() / 2];
   c.in_ellipse = static_cast<double>(inside) / (static_cast<double>(moving) * kSeeds);
   std::printf(
-      "NEES in band %.1f %% of periods (%.1f %% below), mean %.2f (3 if consistent), "
-      "inside the 3-sigma ellipse %.2f %%\n",
-      100.0 * c.in_band, 100.0 * c.below_band, c.mean_nees, 100.0 * c.in_ellipse);
+      "NEES in band %.1f %% of periods (%.1f %% below), median %.2f (2.37 if "
+      "consistent), inside the 3-sigma ellipse %.2f %%\n",
+      100.0 * c.in_band, 100.0 * c.below_band, c.median_nees, 100.0 * c.in_ellipse);
   return c;
 }
 
 // What holds today (docs/estimation.md, "Is the filter honest?"): the truth inside the
 // 3-sigma ellipse in >= 99 % of the periods on the nominal robot, with the IMU drifting twice
-// as fast and with the wheels 2 % apart. The chi-square band does not: the filter is more
-// cautious than its errors most of the time (the seed-mean NEES below the band in about 70 %
-// of the periods) and under 2 % slip it is overconfident (71 % inside the ellipse). Those two
-// are the DISABLED_ tests below, kept so that the fix that makes them pass turns them on.
+// as fast and with the wheels 2 % apart. The chi-square band does not: on those the filter is
+// more cautious than its errors (the seed-mean NEES below the band in 99.8 % of the periods,
+// the median 0.86), and under 2 % slip it is overconfident (the median 5.4, 82 % inside the
+// ellipse). Those two are the DISABLED_ tests below, to turn on with the fix.
 TEST(FilterConsistency, NominalTruthInsideTheThreeSigmaEllipse) {
   EXPECT_GE(measure({}).in_ellipse, 0.99);
 }
