@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ddmr/config/scenario_loader.hpp"
@@ -62,6 +64,42 @@ TEST(RunSession, TheControlLoopOutlivesATelemetryThreadThatThrows) {
   EXPECT_NE(out.telemetry_stopped.find("participant lost: the DDS domain went away"),
             std::string::npos)
       << out.telemetry_stopped;
+}
+
+// A DDS stand-in that keeps the events.
+class EventSink final : public TelemetrySink {
+ public:
+  void on_state(const StateSample&, double) override {}
+  void on_loop_stats(const LoopReport&) override {}
+  void on_event(EventKind kind, const std::string& text) override {
+    events.emplace_back(kind, text);
+  }
+  [[nodiscard]] std::uint64_t dropped() const noexcept override { return 0; }
+  std::vector<std::pair<EventKind, std::string>> events;
+};
+
+// The filter's estimate health end to end (issue 26 item 2): a push of 0.2 rad that the wheels
+// slid through is an "estimate degraded" event naming it, and the summary's estimate health.
+TEST(RunSession, APushIsAnEstimateDegradedEventAndInTheSummary) {
+  scenario::Scenario s = short_run();
+  s.estimator.kind = estimation::EstimatorConfig::Kind::kFilter;
+  s.estimator.rest_s = 0.5;
+  s.realistic.push_at_s = 2.0;  // on the simulated board's clock, the rest included
+  s.realistic.push_turn_rad = 0.2;
+  EventSink sink;
+  RunOptions o = quiet_options();
+  o.sink = &sink;
+  const RunOutcome out = run_session(s, o, nullptr);
+  EXPECT_EQ(out.state, RunState::kDone);
+  const auto degraded = std::find_if(sink.events.begin(), sink.events.end(), [](const auto& e) {
+    return e.first == EventKind::kEstimateDegraded;
+  });
+  ASSERT_NE(degraded, sink.events.end());
+  EXPECT_NE(degraded->second.find("a push"), std::string::npos) << degraded->second;
+  EXPECT_NE(degraded->second.find("unobservable"), std::string::npos) << degraded->second;
+  EXPECT_EQ(out.summary.estimate_health.level, estimation::EstimateLevel::kDegraded);
+  EXPECT_EQ(out.summary.estimate_health.reason, estimation::EstimateReason::kHeadingJumped);
+  EXPECT_NEAR(out.summary.estimate_health.heading_jump_rad, 0.2, 0.02);
 }
 
 // The simulated board, whose read throws after a number of frames (a driver bug, a
