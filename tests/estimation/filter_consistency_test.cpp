@@ -121,7 +121,7 @@ Consistency measure(const plant::RealisticPlantParams& base) {
 // 3-sigma ellipse in >= 99 % of the periods on the nominal robot, with the IMU drifting twice
 // as fast and with the wheels 2 % apart. The chi-square band does not: on those the filter is
 // more cautious than its errors (the seed-mean NEES below the band in 99.8 % of the periods,
-// the median 0.86), and under 2 % slip it is overconfident (the median 5.4, 82 % inside the
+// the median 0.85), and under 2 % slip it is overconfident (the median 5.4, 82 % inside the
 // ellipse). Those two are the DISABLED_ tests below, to turn on with the fix.
 TEST(FilterConsistency, NominalTruthInsideTheThreeSigmaEllipse) {
   EXPECT_GE(measure({}).in_ellipse, 0.99);

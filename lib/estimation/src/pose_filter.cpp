@@ -1,6 +1,7 @@
 #include "ddmr/estimation/pose_filter.hpp"
 
 #include <cmath>
+#include <numbers>
 
 #include "ddmr/kinematics/angle.hpp"
 #include "ddmr/kinematics/unicycle.hpp"
@@ -10,6 +11,14 @@ namespace ddmr::estimation {
 PoseFilter::PoseFilter(const kinematics::DiffDriveGeometry& geometry,
                        const PoseFilterConfig& config, double wheel_asymmetry_prior) noexcept
     : geometry_(geometry), config_(config), asymmetry_prior_(wheel_asymmetry_prior) {
+  if (config.encoder_counts_per_rev > 0.0) {
+    // One count's turn on each wheel, each increment off by a triangular error of 1/6 count^2.
+    const double count_rad = 2.0 * std::numbers::pi / config.encoder_counts_per_rev;
+    const double two_l = 2.0 * geometry.half_track_m();
+    const double left = geometry.left_radius_m() * count_rad / two_l;
+    const double right = geometry.right_radius_m() * count_rad / two_l;
+    quantisation_var_ = (left * left + right * right) / 6.0;
+  }
   reset({});
 }
 
@@ -95,7 +104,8 @@ PoseFilter::Innovation PoseFilter::turn_innovation(double gyro_turn_rad) const n
   Innovation out;
   const double r = config_.gyro_rate_noise_rad_s * last_dt_s_;
   out.value = gyro_turn_rad - last_turn_rad_ - x_(kYawDrift) * last_dt_s_;
-  out.variance = last_turn_h_.dot(p_ * last_turn_h_) + last_turn_noise_var_ + r * r;
+  out.variance =
+      last_turn_h_.dot(p_ * last_turn_h_) + last_turn_noise_var_ + r * r + quantisation_var_;
   out.nis = out.variance > 0.0 ? out.value * out.value / out.variance : 0.0;
   out.wheel_variance = last_turn_noise_var_;
   return out;

@@ -55,7 +55,7 @@ class OdometryEstimator {
       : geometry_(robot.control_geometry()),
         counts_per_rev_(robot.encoder_counts_per_rev),
         config_(config),
-        filter_(geometry_, config.filter,
+        filter_(geometry_, with_resolution(config.filter, robot.encoder_counts_per_rev),
                 robot.calibrated ? EstimatorConfig::kCalibratedAsymmetryPrior
                                  : config.filter.wheel_asymmetry_prior),
         monitor_(config.health) {}
@@ -82,6 +82,10 @@ class OdometryEstimator {
   static constexpr double kMaxExtrapolation_s = 0.1;
 
  private:
+  static PoseFilterConfig with_resolution(PoseFilterConfig f, double counts_per_rev) noexcept {
+    f.encoder_counts_per_rev = counts_per_rev;
+    return f;
+  }
   void update_filter(const EstimatorInput& in, double d_left_rad, double d_right_rad) noexcept;
   void correct_filter(const EstimatorInput& in, double dt_s) noexcept;
 

@@ -31,6 +31,10 @@ struct PoseFilterConfig {
   /// radii (3 % uncalibrated; robot.calibrated narrows it), and its walk per metre driven.
   double wheel_asymmetry_prior = 0.03;
   double wheel_asymmetry_walk_per_sqrt_m = 1e-5;
+  /// The encoders' resolution (robot.encoder_counts_per_rev, set by OdometryEstimator; 0:
+  /// none): an increment's counts are each off by the difference of two roundings, whose
+  /// variance (1/6 count^2) is in the gyro-turn innovation's.
+  double encoder_counts_per_rev = 0.0;
 };
 
 /// The state: x, y, theta, the IMU yaw's error (IMU yaw = theta + it), the error's drift
@@ -98,6 +102,7 @@ class PoseFilter {
   Vector last_turn_h_ = Vector::Zero();
   Vector last_turn_noise_cov_ = Vector::Zero();
   double last_turn_noise_var_ = 0.0;
+  double quantisation_var_ = 0.0;  // of an increment's turn, from the encoders' resolution
 };
 
 }  // namespace ddmr::estimation
