@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ddmr/estimation/estimate_health.hpp"
 #include "ddmr/rt/monotonic_clock.hpp"
 #include "ddmr/runtime/run_state.hpp"
 #include "ddmr/text/untrusted_text.hpp"
@@ -69,7 +70,7 @@ void TelemetryWorker::derive_events(const StateSample& s) {
   if (sink_ == nullptr && recorder_ == nullptr) {
     return;
   }
-  char text[160];
+  char text[320];
   if (!started_) {
     started_ = true;
     std::snprintf(text, sizeof text, "tracking started: %.1f s, %.2f m",
@@ -86,6 +87,7 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     std::snprintf(text, sizeof text, "link restored at t = %.2f s: tracking resumed", s.record.t_s);
     to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kLinkRestored, text); });
   }
+  derive_estimate_event(s);
   if (s.final) {
     if (s.run_state == static_cast<std::uint8_t>(RunState::kFault)) {
       std::snprintf(text, sizeof text, "fault at t = %.2f s: %s; motors stopped", s.record.t_s,
@@ -105,6 +107,26 @@ void TelemetryWorker::derive_events(const StateSample& s) {
     }
   }
   last_run_state_ = s.run_state;
+}
+
+void TelemetryWorker::derive_estimate_event(const StateSample& s) {
+  // Degraded (or its reason changed) and back to ok; lost is the fault's event.
+  const auto degraded = static_cast<std::uint8_t>(estimation::EstimateLevel::kDegraded);
+  const auto ok = static_cast<std::uint8_t>(estimation::EstimateLevel::kOk);
+  char text[320];
+  if (s.estimate_level == degraded &&
+      (last_estimate_level_ != degraded || s.estimate_reason != last_estimate_reason_)) {
+    std::snprintf(
+        text, sizeof text, "estimate degraded at t = %.2f s: %s", s.record.t_s,
+        estimation::reason_text(static_cast<estimation::EstimateReason>(s.estimate_reason)));
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kEstimateDegraded, text); });
+  } else if (s.estimate_level == ok && last_estimate_level_ == degraded) {
+    std::snprintf(text, sizeof text, "estimate ok again at t = %.2f s: the sensors agree",
+                  s.record.t_s);
+    to_sink([&](TelemetrySink& k) { k.on_event(EventKind::kEstimateRecovered, text); });
+  }
+  last_estimate_level_ = s.estimate_level;
+  last_estimate_reason_ = s.estimate_reason;
 }
 
 void TelemetryWorker::take_link_status(const hal::LinkStatus& s) {
@@ -171,9 +193,16 @@ void TelemetryWorker::print_status(bool final_line) {
   const double t = last_.record.t_s;
   const double total = config_.reference_duration_s;
   const double progress = total > 0.0 ? std::min(100.0, 100.0 * t / total) : 100.0;
+  // The estimate's health beside the link's, when it is not ok (the reason is in the events).
+  const char* estimate =
+      last_.estimate_level == static_cast<std::uint8_t>(estimation::EstimateLevel::kDegraded)
+          ? "  estimate degraded"
+      : last_.estimate_level == static_cast<std::uint8_t>(estimation::EstimateLevel::kLost)
+          ? "  estimate lost"
+          : "";
   std::fprintf(config_.status_out,
                "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
-               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s",
+               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s%s",
                status_is_tty_ ? "\r" : "", t, total, progress, last_.record.position_error_m * 1e3,
                last_.record.heading_error_rad * 180.0 / std::numbers::pi,
                loop_.wake_latency().percentile_us(0.99),
@@ -184,7 +213,7 @@ void TelemetryWorker::print_status(bool final_line) {
                // Why a link is held: the link's own state and its last error.
                have_link_ && link_.state != hal::LinkState::kActive ? " (" : "",
                have_link_ && link_.state != hal::LinkState::kActive ? link_state_text() : "",
-               status_is_tty_ && !final_line ? "   " : "\n");
+               estimate, status_is_tty_ && !final_line ? "   " : "\n");
   if (std::fflush(config_.status_out) != 0 || std::ferror(config_.status_out) != 0) {
     status_failed_.store(true, std::memory_order_relaxed);
   }

@@ -10,6 +10,8 @@
 
 #include "ddmr/estimation/dead_reckoning_covariance.hpp"
 #include "ddmr/estimation/pose_covariance.hpp"
+#include "ddmr/estimation/estimate_health.hpp"
+#include "ddmr/estimation/innovation_monitor.hpp"
 #include "ddmr/estimation/pose_filter.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
@@ -23,7 +25,11 @@ struct EstimatorConfig {
   /// time constant. 0 trusts the IMU alone; a negative value ignores it (pure odometry).
   double yaw_fusion_time_constant_s = 30.0;
   Kind kind = Kind::kComplementary;
-  PoseFilterConfig filter{};  ///< kind: filter
+  PoseFilterConfig filter{};         ///< kind: filter
+  InnovationMonitorConfig health{};  ///< kind: filter, its innovation checks
+  /// The robot stands still this long after the first reading, before the motion, so that
+  /// the filter learns the gyro's bias (docs/estimation.md). YAML: estimator.rest_s.
+  double rest_s = 0.0;
   /// The radius-asymmetry prior of a robot with robot.calibrated (the filter's otherwise).
   static constexpr double kCalibratedAsymmetryPrior = 0.005;
 };
@@ -34,6 +40,7 @@ struct EstimatorInput {
   std::int64_t right_counts = 0;
   double imu_yaw_rad = 0.0;
   bool imu_valid = true;
+  double imu_yaw_rate_rad_s = 0.0;  ///< the gyro's rate at t_s (its bias included)
 };
 
 struct EstimatedState {
@@ -43,6 +50,7 @@ struct EstimatedState {
   /// Of `pose`, every update: the filter's own (kind: filter), else dead reckoning's
   /// (dead_reckoning_covariance.hpp). Zero at reset (a known start) but for the quantisation.
   PoseCovariance pose_covariance;
+  EstimateHealth health;                 ///< kind: filter; always ok for the complementary
 };
 
 class OdometryEstimator {
@@ -52,11 +60,12 @@ class OdometryEstimator {
       : geometry_(robot.control_geometry()),
         counts_per_rev_(robot.encoder_counts_per_rev),
         config_(config),
-        filter_(geometry_, config.filter,
+        filter_(geometry_, with_resolution(config.filter, robot.encoder_counts_per_rev),
                 robot.calibrated ? EstimatorConfig::kCalibratedAsymmetryPrior
                                  : config.filter.wheel_asymmetry_prior),
         dead_reckoning_(config.filter.wheel_slip_fraction, count_m(geometry_.left_radius_m()),
-                        count_m(geometry_.right_radius_m()), geometry_.half_track_m()) {}
+                        count_m(geometry_.right_radius_m()), geometry_.half_track_m()),
+        monitor_(config.health) {}
 
   /// Start at a known pose. The first reading's counts and IMU yaw become the zero
   /// references (the IMU's yaw frame is aligned to `pose.theta_rad`). Real-time safe.
@@ -81,15 +90,21 @@ class OdometryEstimator {
   static constexpr double kMaxExtrapolation_s = 0.1;
 
  private:
+  static PoseFilterConfig with_resolution(PoseFilterConfig f, double counts_per_rev) noexcept {
+    f.encoder_counts_per_rev = counts_per_rev;
+    return f;
+  }
   void update_filter(const EstimatorInput& in, double d_left_rad, double d_right_rad) noexcept;
   void report_covariance() noexcept;
   [[nodiscard]] double count_m(double radius_m) const noexcept;
+  void correct_filter(const EstimatorInput& in, double dt_s) noexcept;
 
   kinematics::DiffDriveGeometry geometry_;
   double counts_per_rev_;
   EstimatorConfig config_;
   PoseFilter filter_;
   DeadReckoningCovariance dead_reckoning_;  ///< kinds without a covariance of their own
+  InnovationMonitor monitor_;
   EstimatedState state_;
   EstimatorInput last_;
   double imu_offset_rad_ = 0.0;
