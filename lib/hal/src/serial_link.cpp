@@ -1,5 +1,6 @@
 #include "ddmr/hal/serial_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ddmr/rt/last_word.hpp"
@@ -57,6 +58,7 @@ bool SerialLink::connect(std::string& error) {
   session_.on_port_opened(rt::monotonic_ns());
   read_return_ns_ = rt::monotonic_ns();
   clock_map_.reset();  // opening the port resets the board (DTR): its clock starts again
+  sent_next_ = 0;      // the session numbers its frames from 0 again: old ones would alias
   // Wait for the HELLO: the board sends one after its bootloader, and answers requests.
   const std::int64_t deadline = rt::monotonic_ns() + config_.hello_timeout_ns;
   while (rt::monotonic_ns() < deadline) {
@@ -198,7 +200,7 @@ bool SerialLink::drain(SensorFrame& frame) {
     frame.imu_yaw_rad = static_cast<double>(r.imu_yaw_urad) * 1e-6;
     frame.imu_yaw_rate_rad_s = static_cast<double>(r.imu_yaw_rate_urad_s) * 1e-6;
     frame.status = r.status;
-    frame.last_command_sequence = r.last_command_seq;
+    frame.last_command_sequence = command_of_wire(r.last_command_seq);
     frame.odometry_epoch = r.odometry_epoch;
     frame.host_receive_ns = now;
     frame.board_sample_host_ns = board_sample_host_ns(r.mcu_time_us, now);
@@ -206,6 +208,18 @@ bool SerialLink::drain(SensorFrame& frame) {
     return true;
   }
   return false;
+}
+
+std::uint32_t SerialLink::command_of_wire(std::uint16_t wire_sequence) const noexcept {
+  // The board echoes the frame's sequence, the host's frame counter (HELLO_REQUESTs use it
+  // too); the host's own command numbering is what the run matches (CommandLatency).
+  for (std::size_t i = 1; i <= std::min(sent_next_, kSentKept); ++i) {
+    const Sent& s = sent_[(sent_next_ - i) % kSentKept];
+    if (s.wire == wire_sequence) {
+      return s.command;
+    }
+  }
+  return 0;
 }
 
 std::int64_t SerialLink::board_sample_host_ns(std::uint64_t mcu_time_us,
@@ -276,6 +290,7 @@ bool SerialLink::write_command(const WheelCommand& command) {
   // write): a zero command goes out in its place.
   const bool stale = command.valid_until_ns != 0 && rt::monotonic_ns() >= command.valid_until_ns;
   std::uint8_t wire[protocol::kMaxWireFrame];
+  const std::uint16_t wire_sequence = session_.next_tx_sequence();
   const std::size_t n =
       session_.encode_command(stale ? 0 : to_mrad(command.left_rad_s),
                               stale ? 0 : to_mrad(command.right_rad_s), wire, sizeof wire);
@@ -286,6 +301,8 @@ bool SerialLink::write_command(const WheelCommand& command) {
     return false;
   }
   commands_.fetch_add(1, std::memory_order_relaxed);
+  sent_[sent_next_ % kSentKept] = {wire_sequence, command.sequence};
+  ++sent_next_;
   if (stale) {
     stale_zeroed_.fetch_add(1, std::memory_order_relaxed);
   }

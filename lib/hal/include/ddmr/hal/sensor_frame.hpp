@@ -22,6 +22,8 @@ struct SensorFrame {
   double imu_yaw_rad = 0.0;
   double imu_yaw_rate_rad_s = 0.0;
   std::uint16_t status = 0;  ///< SensorStatus bits
+  /// The WheelCommand::sequence of the last command the board took (0: none known); the
+  /// serial link turns the board's echo of a frame sequence back into it.
   std::uint32_t last_command_sequence = 0;
   std::int64_t host_receive_ns = 0;  ///< CLOCK_MONOTONIC when the host decoded it
   /// CLOCK_MONOTONIC when the board sampled it (its mcu_time_us mapped to the host's clock,

@@ -81,8 +81,20 @@ class SerialLink final : public RobotLink {
   /// on the first report after a connect, of a new boot or of a new odometry epoch).
   std::int64_t board_sample_host_ns(std::uint64_t mcu_time_us, std::int64_t receive_ns) noexcept;
 
+  /// The WheelCommand::sequence of the command whose frame carried `wire_sequence` (one of
+  /// the last kSentKept written), 0 when none did: what a report's last_command_seq names.
+  [[nodiscard]] std::uint32_t command_of_wire(std::uint16_t wire_sequence) const noexcept;
+
+  struct Sent {
+    std::uint16_t wire = 0;
+    std::uint32_t command = 0;
+  };
+  static constexpr std::size_t kSentKept = 32;
+
   SerialLinkConfig config_;
   SerialPort port_;
+  std::array<Sent, kSentKept> sent_{};  ///< the commands written last, a ring
+  std::size_t sent_next_ = 0;
   protocol::HostSession session_;
   std::array<std::uint8_t, 256> rx_{};
   std::size_t rx_len_ = 0;

@@ -140,6 +140,9 @@ class HostSession {
   std::size_t preview_command(std::int32_t left_mrad_s, std::int32_t right_mrad_s,
                               std::uint8_t* out, std::size_t cap) const noexcept;
 
+  /// The sequence number the next frame the session builds will carry (a command's, when
+  /// encode_command builds it next): what the board's last_command_seq echoes.
+  [[nodiscard]] std::uint16_t next_tx_sequence() const noexcept { return tx_sequence_; }
   [[nodiscard]] SessionState state() const noexcept { return state_; }
   [[nodiscard]] const BoardReport& report() const noexcept { return report_; }
   [[nodiscard]] const SessionCounters& counters() const noexcept { return counters_; }
