@@ -167,6 +167,8 @@ ddmr_add_test(runtime io_worker_test ddmr_runtime)
 ddmr_add_test(runtime operator_gate_test ddmr_runtime)
 ddmr_add_test(runtime control_cycle_operator_test ddmr_runtime)
 ddmr_add_test(runtime thread_failure_test ddmr_runtime)
+ddmr_add_test(runtime command_latency_test ddmr_runtime)
+ddmr_add_test(runtime prediction_latency_test ddmr_runtime)
 # run_session end to end on the simulated board: a thread that throws never aborts the run.
 ddmr_add_test(runtime run_session_test ddmr_runtime ddmr_config)
 target_compile_definitions(run_session_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -175,6 +177,9 @@ target_sources(control_cycle_rt_test PRIVATE support/rt_probe.cpp)
 target_compile_definitions(control_cycle_rt_test PRIVATE DDMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME app.run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/run_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.run PROPERTIES TIMEOUT 120 LABELS "app;e2e" COST 18)
+add_test(NAME runtime.prediction_latency_e2e
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runtime/prediction_latency_e2e_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
+set_tests_properties(runtime.prediction_latency_e2e PROPERTIES TIMEOUT 120 LABELS "runtime;e2e" COST 8)
 add_test(NAME app.safe_stop
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/app/safe_stop_test.sh $<TARGET_FILE:ddmr> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.safe_stop PROPERTIES TIMEOUT 180 LABELS "app;e2e;idle" RUN_SERIAL TRUE)
