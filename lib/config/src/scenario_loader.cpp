@@ -314,7 +314,7 @@ void read_parameters(YamlMapReader r, const ParameterNode& node, control::Contro
 /// controller: kind, the tracking step's feed-forward lead, and every registered
 /// controller's parameters (each controller's descriptor lists its keys: lib/control).
 void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::TrackingOptions& t,
-                     std::optional<int>& latency_periods) {
+                     std::optional<int>& latency_periods, bool& latency_auto) {
   c.kind = r.choice("kind", "variable_pid", control::controller_kinds());
   t.feedforward_lead_s = r.number("feedforward_lead_s", t.feedforward_lead_s, {0.0, 1.0});
   if (r.has("prediction")) {
@@ -327,7 +327,13 @@ void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::Tracki
       }
       latency_periods = static_cast<int>(p.integer("latency_periods", 0, 0, 8));
     }
-    t.prediction.latency_s = p.number("latency_s", t.prediction.latency_s, {0.0, 0.5});
+    if (p.has("latency_s") && p.node("latency_s", true).IsScalar() &&
+        p.node("latency_s", true).Scalar() == "auto") {
+      latency_auto = true;  // measured by ddmr run; one period until then
+      latency_periods = 1;
+    } else {
+      t.prediction.latency_s = p.number("latency_s", t.prediction.latency_s, {0.0, 0.5});
+    }
     t.prediction.motor_time_constant_s =
         p.number("motor_time_constant_s", t.prediction.motor_time_constant_s, {0.0, 1.0});
     if (t.prediction.enabled() && t.feedforward_lead_s > 0.0) {
@@ -800,7 +806,7 @@ scenario::Scenario parse_scenario(const std::string& yaml_text, const std::strin
     read_trajectory(top.map("trajectory", false), s.trajectory);
     read_profile(top.map("profile", true), s.profile);
     read_controller(top.map("controller", true), s.controller, s.tracking,
-                    s.prediction_latency_periods);
+                    s.prediction_latency_periods, s.prediction_latency_auto);
     s.set_control_rate_hz(s.control_rate_hz);  // latency_periods into seconds
     check_prediction_horizon(root, s, source_name);
     read_plant(top.map("plant", true), s);

@@ -244,6 +244,10 @@ loop::TrackingResult ControlCycle::control(const rt::CycleInfo& info, double t) 
   const double dt = static_cast<double>(info.since_last_ns) * 1e-9;
   const std::int64_t age_ns = frame_age_ns(info.woke_ns);
   const double age = static_cast<double>(age_ns) * 1e-9;
+  if (config_.prediction_latency_s != nullptr) {  // latency_s: auto (PredictionLatency)
+    tracking_.set_prediction_latency_s(
+        config_.prediction_latency_s->load(std::memory_order_relaxed));
+  }
   loop::TrackingResult r = tracking_.step(t, dt, to_input(frame), nullptr, age);
   const double scale = command_scale(age_ns, config_);
   if (scale < 1.0) {

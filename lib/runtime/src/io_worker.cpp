@@ -20,6 +20,9 @@ void IoWorker::send_pending() {
     write_failures_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
+  if (config_.command_latency != nullptr) {
+    config_.command_latency->on_written(c, rt::monotonic_ns());
+  }
   if (config_.report_to_command != nullptr && c.sensor_receive_ns != 0 &&
       c.sensor_receive_ns != last_answered_ns_) {
     config_.report_to_command->record_ns(rt::monotonic_ns() - c.sensor_receive_ns);
@@ -68,6 +71,9 @@ void IoWorker::run(const std::atomic<bool>& stop) {
     if (link_.read_sensor(sample.frame, config_.read_timeout_ns)) {
       sample.truth = {};
       (void)link_.read_ground_truth(sample.truth);  // a real board leaves it invalid
+      if (config_.command_latency != nullptr) {
+        config_.command_latency->on_report(sample.frame);
+      }
       // The status first: what this frame reveals (a break in the board's counts) is then
       // on its way to telemetry before the control thread can act on it and end the run.
       publish_status(false);

@@ -18,6 +18,7 @@
 #include "ddmr/rt/wake_signal.hpp"
 #include "ddmr/runtime/hal_backends.hpp"
 #include "ddmr/runtime/io_worker.hpp"
+#include "ddmr/runtime/prediction_latency.hpp"
 #include "ddmr/runtime/telemetry_worker.hpp"
 #include "ddmr/runtime/thread_failure.hpp"
 #include "ddmr/scenario/control_stack.hpp"
@@ -53,11 +54,39 @@ struct Queues {
 };
 
 /// The histograms the summary reports beside the loop's own: the frame's age at the cycle
-/// that takes it (the control thread's) and a report to its command (the I/O thread's).
+/// that takes it (the control thread's), a report to its command and the command latency
+/// (the I/O thread's); and the predictor's latency against the measured one (the main
+/// thread's, docs/control.md).
 struct Latencies {
+  explicit Latencies(const PredictionLatencyConfig& p) : prediction(p) {}
   rt::LatencyHistogram frame_age{100'000};          // 1 us buckets up to 100 ms
   rt::LatencyHistogram report_to_command{100'000};  // the I/O thread's, IoWorkerConfig
+  CommandLatency command;                           // the I/O thread's, IoWorkerConfig
+  PredictionLatency prediction;
 };
+
+/// The predictor's latency as configured (latency_s: auto, its guess) and the period, for
+/// the comparison with the measured one.
+PredictionLatencyConfig prediction_latency_config(const scenario::Scenario& s) {
+  PredictionLatencyConfig c;
+  c.automatic = s.prediction_latency_auto;
+  c.configured_s = s.tracking.prediction.latency_s;
+  c.period_s = 1.0 / s.control_rate_hz;
+  c.compared = s.tracking.prediction.enabled() || s.prediction_latency_auto;
+  return c;
+}
+
+/// The measured command latency into the comparison (the main thread's, every half second:
+/// the median is O(buckets)); a line to say goes to `out`, prefixed with "ddmr run: ".
+void update_prediction_latency(Latencies& lat, double trajectory_s, std::FILE* out) {
+  const rt::LatencyHistogram& h = lat.command.histogram();
+  const std::string line =
+      lat.prediction.update(trajectory_s, h.percentile_us(0.5) * 1e-6, h.count());
+  if (!line.empty() && out != nullptr) {
+    std::fprintf(out, "ddmr run: %s\n", line.c_str());
+    std::fflush(out);
+  }
+}
 
 /// The control period from control_rate_hz. Throws RunError for a rate above 1000 Hz and,
 /// with run.cycle: sensor, for one that is not the board's report rate.
@@ -101,6 +130,9 @@ ControlCycleConfig make_cycle_config(const scenario::RunConfig& rc, const RunOpt
   cc.initial_pose = start;
   cc.link_refused = &queues.link_refused;
   cc.frame_age = &latencies.frame_age;
+  if (latencies.prediction.automatic()) {
+    cc.prediction_latency_s = &latencies.prediction.used();
+  }
   cc.operator_commands = options.operator_commands;
   cc.operator_outcomes = &queues.outcome;
   cc.operator_heartbeat_ns = static_cast<std::int64_t>(rc.operator_heartbeat_s * 1e9);
@@ -135,6 +167,11 @@ LoopReport loop_report(const rt::PeriodicLoop& loop, bool sensor_cycle, const La
   lr.report_to_command_p99_us = lat.report_to_command.percentile_us(0.99);
   lr.report_to_command_p999_us = lat.report_to_command.percentile_us(0.999);
   lr.report_to_command_max_us = static_cast<double>(lat.report_to_command.max_ns()) / 1e3;
+  lr.prediction_compared = lat.prediction.compared();
+  lr.prediction_auto = lat.prediction.automatic();
+  lr.prediction_latency_us = lat.prediction.used_s() * 1e6;
+  lr.command_latency_p50_us = lat.prediction.measured_s() * 1e6;
+  lr.command_latency_samples = lat.prediction.samples();
   lr.sensor_drops = queues.sensor.drops();
   lr.command_drops = queues.command.drops();
   lr.telemetry_drops = queues.telemetry.drops();
@@ -154,8 +191,8 @@ LoopReport loop_report(const rt::PeriodicLoop& loop, bool sensor_cycle, const La
 TelemetryWorkerConfig make_telemetry_config(const scenario::RunConfig& rc,
                                             const RunOptions& options,
                                             const trajectory::ReferenceTable& reference,
-                                            std::function<LoopReport()> loop_stats,
-                                            Queues& queues) {
+                                            std::function<LoopReport()> loop_stats, Queues& queues,
+                                            const PredictionLatency* prediction) {
   TelemetryWorkerConfig tc;
   tc.csv_path = options.csv_path;
   tc.status_period_s = rc.status_period_s;
@@ -167,6 +204,7 @@ TelemetryWorkerConfig make_telemetry_config(const scenario::RunConfig& rc,
   tc.loop_stats = std::move(loop_stats);
   tc.link_status = &queues.status;
   tc.operator_outcomes = &queues.outcome;
+  tc.prediction_latency = prediction;
   return tc;
 }
 
@@ -297,6 +335,7 @@ struct SessionParts {
   TelemetryWorker& telemetry;
   hal::RobotLink& link;
   IoWorker& io;
+  Latencies& latencies;
 };
 
 /// The control thread's body: waits for `go`, then runs the loop (released by the timer, or
@@ -363,7 +402,12 @@ void report_warning(const rt::ThreadStartReport& control, std::string warning,
 /// output or a gone I/O thread requests the cycle's stop (polled every 5 ms).
 void watch_for_stop(const SessionParts& s, const ThreadFailure& io_failure,
                     const std::atomic<bool>& done) {
+  std::int64_t next_latency_ns = rt::monotonic_ns();
   while (!done.load(std::memory_order_acquire)) {
+    if (rt::monotonic_ns() >= next_latency_ns) {
+      update_prediction_latency(s.latencies, s.cycle.trajectory_time_s(), s.options.notice_out);
+      next_latency_ns = rt::monotonic_ns() + 500'000'000;
+    }
     if ((s.options.stop_signal != nullptr &&
          s.options.stop_signal->load(std::memory_order_relaxed)) ||
         s.telemetry.status_output_failed() || io_failure.failed()) {
@@ -452,7 +496,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
 
   // The queues and the control cycle.
   Queues queues(rc.telemetry_queue);
-  Latencies latencies;
+  Latencies latencies(prediction_latency_config(scenario));
   const rt::PeriodicLoopConfig lc = make_loop_config(scenario);
   const bool sensor_cycle = rc.cycle == scenario::RunConfig::Cycle::kSensor;
   ControlCycle cycle(stack.tracking(), queues.sensor, queues.command, queues.telemetry,
@@ -470,8 +514,9 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
     return loop_report(loop, sensor_cycle, latencies, queues, options.sink, cycle,
                        link_holder.get());
   };
-  TelemetryWorker telemetry(queues.telemetry, loop, curve,
-                            make_telemetry_config(rc, options, reference, report, queues));
+  TelemetryWorker telemetry(
+      queues.telemetry, loop, curve,
+      make_telemetry_config(rc, options, reference, report, queues, &latencies.prediction));
 
   // The link and the I/O worker.
   link_holder = open_link(scenario, options, start);
@@ -480,6 +525,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   IoWorkerConfig ic;
   ic.release = sensor_cycle ? &release : nullptr;
   ic.report_to_command = &latencies.report_to_command;
+  ic.command_latency = &latencies.command;
   IoWorker io(*link, queues.sensor, queues.command, &queues.status, &queues.link_refused, ic);
 
   // Memory is locked before the threads start, so that their stacks are locked too.
@@ -496,16 +542,37 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
   ThreadFailure io_failure;
   ThreadFailure telemetry_failure;
   run_threads({rc, options, require_rt, sensor_cycle, lc.period_ns, watchdog_ns_of(lc.period_ns),
-               queues, release, loop, cycle, telemetry, *link, io},
+               queues, release, loop, cycle, telemetry, *link, io, latencies},
               std::move(warning), on_warning, outcome, io_failure, telemetry_failure);
 
   // The outcome.
+  update_prediction_latency(latencies, cycle.trajectory_time_s(), options.notice_out);
   outcome.link_status = link->status(rt::monotonic_ns());
   link->close();
   finish_run(outcome, *link, cycle, telemetry, stack, scenario, report(), loop, options, io_failure,
              telemetry_failure);
   return outcome;
 }
+
+namespace {
+
+/// "prediction latency    used 10.0 ms (auto), measured 9.6 ms (median of N commands, ...)".
+std::string prediction_latency_line(const LoopReport& r) {
+  char line[256];
+  char used[64] = "off";
+  if (r.prediction_compared) {
+    std::snprintf(used, sizeof used, "used %.1f ms%s", r.prediction_latency_us * 1e-3,
+                  r.prediction_auto ? " (auto)" : "");
+  }
+  std::snprintf(line, sizeof line,
+                "prediction latency    %s, measured %.1f ms (median of %llu commands, a command "
+                "computed -> taken by the board)\n",
+                used, r.command_latency_p50_us * 1e-3,
+                static_cast<unsigned long long>(r.command_latency_samples));
+  return line;
+}
+
+}  // namespace
 
 void print_loop_report(std::FILE* out, const LoopReport& r) {
   if (r.sensor_cycle) {
@@ -522,6 +589,7 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
       "frame age at use      p50 %.0f us, p99 %.0f us, max %.1f us\n"
       "report to command     p50 %.0f us, p99 %.0f us, p99.9 %.0f us, max %.1f us "
       "(a report decoded -> its command written)\n"
+      "%s"
       "queue drops           sensor %llu, command %llu, telemetry %llu, dds %llu; "
       "%llu received samples rejected\n"
       "periods without frame %llu\n"
@@ -538,7 +606,7 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
       r.wake_p999_us, r.wake_max_us, r.exec_p50_us, r.exec_p99_us, r.exec_max_us,
       r.frame_age_p50_us, r.frame_age_p99_us, r.frame_age_max_us, r.report_to_command_p50_us,
       r.report_to_command_p99_us, r.report_to_command_p999_us, r.report_to_command_max_us,
-      static_cast<unsigned long long>(r.sensor_drops),
+      prediction_latency_line(r).c_str(), static_cast<unsigned long long>(r.sensor_drops),
       static_cast<unsigned long long>(r.command_drops),
       static_cast<unsigned long long>(r.telemetry_drops),
       static_cast<unsigned long long>(r.dds_drops), static_cast<unsigned long long>(r.dds_rejected),
@@ -566,6 +634,8 @@ void print_loop_report(std::FILE* out, const LoopReport& r) {
 
 std::vector<runlog::SummaryCounter> loop_counters(const LoopReport& r) {
   const hal::LinkCounters& l = r.link;
+  const auto used_us = static_cast<std::uint64_t>(std::llround(r.prediction_latency_us));
+  const auto measured_us = static_cast<std::uint64_t>(std::llround(r.command_latency_p50_us));
   return {{"cycles", r.cycles},
           {"triggered_cycles", r.triggered_cycles},
           {"overruns", r.overruns},
@@ -594,7 +664,10 @@ std::vector<runlog::SummaryCounter> loop_counters(const LoopReport& r) {
           {"commands_expired", l.commands_expired},
           {"stale_commands_zeroed", l.stale_commands_zeroed},
           {"implausible_counts", l.implausible_counts},
-          {"report_rate_warnings", l.report_rate_warnings}};
+          {"report_rate_warnings", l.report_rate_warnings},
+          {"command_latency_samples", r.command_latency_samples},
+          {"prediction_latency_us", used_us},
+          {"command_latency_median_us", measured_us}};
 }
 
 }  // namespace ddmr::runtime

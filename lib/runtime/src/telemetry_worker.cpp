@@ -154,6 +154,17 @@ void TelemetryWorker::consume(const StateSample& s) {
   }
 }
 
+std::string TelemetryWorker::latency_text() const {
+  const PredictionLatency* p = config_.prediction_latency;
+  if (p == nullptr || !p->compared()) {
+    return {};
+  }
+  char text[64];
+  std::snprintf(text, sizeof text, "  latency %.1f ms%s (measured %.1f)", p->used_s() * 1e3,
+                p->automatic() ? " auto" : "", p->measured_s() * 1e3);
+  return text;
+}
+
 void TelemetryWorker::print_status(bool final_line) {
   if (config_.status_out == nullptr || config_.status_period_s <= 0.0 ||
       status_failed_.load(std::memory_order_relaxed)) {
@@ -164,13 +175,13 @@ void TelemetryWorker::print_status(bool final_line) {
   const double progress = total > 0.0 ? std::min(100.0, 100.0 * t / total) : 100.0;
   std::fprintf(config_.status_out,
                "%s[%6.1f s / %.1f s %3.0f%%] e %7.2f mm  e_theta %6.2f deg  wake p99 %4.0f us"
-               "  exec max %4.0f us  overruns %llu  drops %llu  link %s%s%s%s",
+               "  exec max %4.0f us  overruns %llu  drops %llu%s  link %s%s%s%s",
                status_is_tty_ ? "\r" : "", t, total, progress, last_.record.position_error_m * 1e3,
                last_.record.heading_error_rad * 180.0 / std::numbers::pi,
                loop_.wake_latency().percentile_us(0.99),
                static_cast<double>(loop_.exec_time().max_ns()) / 1e3,
                static_cast<unsigned long long>(loop_.overruns()),
-               static_cast<unsigned long long>(queue_.drops()),
+               static_cast<unsigned long long>(queue_.drops()), latency_text().c_str(),
                std::string(hal::to_string(last_.link)).c_str(),
                // Why a link is held: the link's own state and its last error.
                have_link_ && link_.state != hal::LinkState::kActive ? " (" : "",

@@ -26,7 +26,8 @@ estimation::EstimatorInput to_input(const plant::SensorReading& r) noexcept {
 /// from half a period off (at 20 Hz, 10 ms predicted against one period of 50 ms took the
 /// paper's path from 4.2 to 46.6 mm, issue 26).
 void warn_on_prediction_mismatch(const scenario::Scenario& s, std::vector<std::string>& warnings) {
-  if (s.plant != scenario::PlantKind::kRealistic || !s.tracking.prediction.enabled()) {
+  if (s.plant != scenario::PlantKind::kRealistic || !s.tracking.prediction.enabled() ||
+      s.prediction_latency_auto) {
     return;
   }
   const double period_s = 1.0 / s.control_rate_hz;
@@ -66,6 +67,11 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
   }
   scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
+  if (scenario.prediction_latency_auto && scenario.plant == scenario::PlantKind::kRealistic) {
+    // latency_s: auto: what ddmr run measures, the simulator knows: the plant's latency.
+    tracking.set_prediction_latency_s(scenario.realistic.command_latency_steps /
+                                      scenario.control_rate_hz);
+  }
   const auto robot = scenario::make_plant(scenario);
 
   const trajectory::ReferenceSample first = reference.sample(0.0);

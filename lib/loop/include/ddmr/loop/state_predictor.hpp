@@ -72,6 +72,9 @@ class StatePredictor {
                                           const kinematics::WheelSpeeds& measured) const noexcept;
 
   [[nodiscard]] const PredictionConfig& config() const noexcept { return config_; }
+  /// The latency from now on (`ddmr run`'s measured one, latency_s: auto); the commands kept
+  /// are then taken to act that long after they were sent. Real-time safe.
+  void set_latency_s(double latency_s) noexcept { config_.latency_s = latency_s; }
 
  private:
   struct Sent {

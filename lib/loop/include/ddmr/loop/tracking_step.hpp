@@ -82,6 +82,13 @@ class TrackingStep {
 
   [[nodiscard]] const trajectory::ReferenceTable& reference() const noexcept { return reference_; }
 
+  /// The predictor's latency from the next step on (StatePredictor::set_latency_s); the
+  /// reference's lead follows it. Real-time safe.
+  void set_prediction_latency_s(double latency_s) noexcept { predictor_.set_latency_s(latency_s); }
+  [[nodiscard]] double prediction_latency_s() const noexcept {
+    return predictor_.config().latency_s;
+  }
+
  private:
   const trajectory::ReferenceTable& reference_;
   control::Controller& controller_;

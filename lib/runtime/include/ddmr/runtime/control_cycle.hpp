@@ -43,6 +43,10 @@ struct ControlCycleConfig {
   /// and its wait in the host, which the sensor-released cycle removes and the timer cycle
   /// adds up to a period of. Recorded by the control thread only (real-time safe).
   rt::LatencyHistogram* frame_age = nullptr;
+  /// When set, the predictor's latency (controller.prediction.latency_s: auto), which the
+  /// main thread changes when it has measured the command latency (PredictionLatency): read
+  /// with one relaxed load a period. Null: the latency stays as configured.
+  const std::atomic<double>* prediction_latency_s = nullptr;
   /// Operator commands from the DDS side (null: none) and the answers back to the telemetry
   /// thread (null: not reported); the deadman's timeout (run.operator_heartbeat_s, 0: off).
   rt::SpscQueue<OperatorCommand>* operator_commands = nullptr;

@@ -18,6 +18,7 @@
 #include "ddmr/rt/latency_histogram.hpp"
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/rt/wake_signal.hpp"
+#include "ddmr/runtime/command_latency.hpp"
 #include "ddmr/runtime/sensor_sample.hpp"
 
 namespace ddmr::runtime {
@@ -40,6 +41,9 @@ struct IoWorkerConfig {
   /// write's end minus the report's receive time (the host's whole part of report -> command:
   /// the wait for the control cycle, the cycle, the way back). Written by the I/O thread only.
   rt::LatencyHistogram* report_to_command = nullptr;
+  /// When set, the command latency's measurement: fed every command written and every
+  /// report read (command_latency.hpp). I/O thread only.
+  CommandLatency* command_latency = nullptr;
 };
 
 class IoWorker {

@@ -26,6 +26,12 @@ struct LoopReport {
   /// (IoWorkerConfig::report_to_command).
   double report_to_command_p50_us = 0, report_to_command_p99_us = 0, report_to_command_p999_us = 0,
          report_to_command_max_us = 0;
+  /// The predictor's latency (controller.prediction) and the measured command latency, from
+  /// a command's computation to the board taking it (command_latency.hpp): its p50, of
+  /// command_latency_samples commands. `prediction_compared`: the prediction is on or auto.
+  bool prediction_compared = false, prediction_auto = false;
+  double prediction_latency_us = 0, command_latency_p50_us = 0;
+  std::uint64_t command_latency_samples = 0;
   std::uint64_t sensor_drops = 0, command_drops = 0, telemetry_drops = 0, dds_drops = 0;
   /// Samples received from DDS and refused at the boundary (docs/security.md).
   std::uint64_t dds_rejected = 0;

@@ -27,6 +27,9 @@ struct RunOptions {
   /// and so warned of nothing; for many simulated robots sharing one host (scripts/fleet-sim).
   bool realtime = true;
   std::FILE* status_out = stdout;
+  /// Where the prediction's latency is reported during the run: a configured latency more
+  /// than a period off the measured one (a warning, once), auto's taking of it (null: not).
+  std::FILE* notice_out = stderr;
   /// Set from a signal handler to ask for a safe stop (may be null).
   const std::atomic<bool>* stop_signal = nullptr;
   /// Telemetry besides the CSV (DDS); owned by the caller. The state goes out every

@@ -15,6 +15,7 @@
 #include "ddmr/rt/spsc_queue.hpp"
 #include "ddmr/runlog/run_metrics.hpp"
 #include "ddmr/runtime/operator_command.hpp"
+#include "ddmr/runtime/prediction_latency.hpp"
 #include "ddmr/runtime/state_sample.hpp"
 #include "ddmr/runtime/telemetry_sink.hpp"
 #include "ddmr/trajectory/nurbs_curve.hpp"
@@ -36,6 +37,8 @@ struct TelemetryWorkerConfig {
   /// The control thread's answers to operator commands (null: none): each one becomes an
   /// event (the acknowledgement) and a line on stderr.
   rt::SpscQueue<CommandOutcome>* operator_outcomes = nullptr;
+  /// The predictor's latency and the measured one, for the status line (null: not shown).
+  const PredictionLatency* prediction_latency = nullptr;
 };
 
 class TelemetryWorker {
@@ -66,6 +69,8 @@ class TelemetryWorker {
   void consume(const StateSample& s);
   void derive_events(const StateSample& s);
   void print_status(bool final_line);
+  /// "  latency 10.0 ms auto (measured 9.6)" for the status line, or empty.
+  [[nodiscard]] std::string latency_text() const;
   void take_link_status(const hal::LinkStatus& s);
   void take_outcome(const CommandOutcome& o);
   /// Calls `send(sink)` unless the sink was given up; an exception gives it up for the rest

@@ -149,6 +149,11 @@ struct Scenario {
   /// which set_control_rate_hz() keeps true at any rate (tracking.prediction.latency_s is
   /// then this over the rate). Empty when the file gives latency_s in seconds.
   std::optional<int> prediction_latency_periods;
+  /// `controller.prediction.latency_s: auto`: `ddmr run` measures the command latency and the
+  /// prediction takes it once the run has settled (lib/runtime/.../prediction_latency.hpp);
+  /// until then it is one period (prediction_latency_periods is 1). `ddmr sim` takes the
+  /// simulated plant's (plant.command_latency_steps periods), which it knows.
+  bool prediction_latency_auto = false;
   PlantKind plant = PlantKind::kIdeal;
   plant::RealisticPlantParams realistic;
   estimation::EstimatorConfig estimator;
