@@ -248,6 +248,26 @@ TEST(ScenarioLoader, PredictionLatencyInPeriodsFollowsTheControlRate) {
             "most 0.5 s");
 }
 
+TEST(ScenarioLoader, PredictionLatencyAutoStartsAtOnePeriodAtAnyRate) {
+  scenario::Scenario s = parse_scenario(
+      "control_rate_hz: 50\n" + kMinimal + "controller:\n  prediction:\n    latency_s: auto\n",
+      "test.yaml");
+  EXPECT_TRUE(s.prediction_latency_auto);
+  EXPECT_DOUBLE_EQ(s.tracking.prediction.latency_s, 1.0 / 50.0);
+  s.set_control_rate_hz(20.0);
+  EXPECT_DOUBLE_EQ(s.tracking.prediction.latency_s, 1.0 / 20.0);
+  EXPECT_FALSE(parse_scenario(kMinimal, "test.yaml").prediction_latency_auto);
+  EXPECT_EQ(error_of(kMinimal +
+                     "controller:\n  prediction:\n    latency_periods: 1\n    latency_s: auto\n"),
+            "test.yaml:8:5: controller.prediction: set either "
+            "controller.prediction.latency_periods or latency_s, not both: latency_periods "
+            "keeps the prediction true at any control rate");
+  EXPECT_EQ(
+      error_of(kMinimal + "controller:\n  prediction:\n    latency_s: automatic\n"),
+      "test.yaml:8:16: controller.prediction.latency_s: expected a number of seconds or auto, got "
+      "'automatic'");
+}
+
 TEST(ScenarioLoader, TheEstimatorsKindAndTheFiltersNoises) {
   EXPECT_EQ(parse_scenario(kMinimal, "t.yaml").estimator.kind,
             estimation::EstimatorConfig::Kind::kComplementary);

@@ -327,10 +327,14 @@ void read_controller(YamlMapReader r, control::ControllerConfig& c, loop::Tracki
       }
       latency_periods = static_cast<int>(p.integer("latency_periods", 0, 0, 8));
     }
-    if (p.has("latency_s") && p.node("latency_s", true).IsScalar() &&
-        p.node("latency_s", true).Scalar() == "auto") {
+    const YAML::Node latency = p.has("latency_s") ? p.node("latency_s", true) : YAML::Node();
+    double seconds = 0.0;
+    if (latency.IsScalar() && latency.Scalar() == "auto") {
       latency_auto = true;  // measured by ddmr run; one period until then
       latency_periods = 1;
+    } else if (latency.IsScalar() && !YAML::convert<double>::decode(latency, seconds)) {
+      p.fail(latency, p.key_path("latency_s"),
+             "expected a number of seconds or auto, got '" + echoed(latency.Scalar()) + "'");
     } else {
       t.prediction.latency_s = p.number("latency_s", t.prediction.latency_s, {0.0, 0.5});
     }
