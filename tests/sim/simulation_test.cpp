@@ -126,6 +126,27 @@ TEST(Simulation, APredictionOffThePlantsLatencyIsAWarning) {
   EXPECT_TRUE(warned(run_simulation(s)));
 }
 
+// latency_s: auto in the simulator: what ddmr run would measure, the plant's latency, which the
+// simulator knows: the same run as the prediction matched by hand, and no warning.
+TEST(Simulation, AutoPredictionTakesThePlantsLatency) {
+  Scenario s = paper();
+  s.plant = PlantKind::kRealistic;
+  s.realistic.command_latency_steps = 3;
+  s.tracking.prediction.motor_time_constant_s = 0.05;
+  s.prediction_latency_periods = 3;
+  s.set_control_rate_hz(100.0);
+  const SimulationResult matched = run_simulation(s);
+  s.prediction_latency_periods = 1;  // auto's first guess, which the simulator replaces
+  s.prediction_latency_auto = true;
+  s.set_control_rate_hz(100.0);
+  const SimulationResult automatic = run_simulation(s);
+  EXPECT_EQ(automatic.summary.e_max_m, matched.summary.e_max_m);
+  EXPECT_EQ(automatic.summary.saturated_steps, matched.summary.saturated_steps);
+  for (const std::string& w : automatic.warnings) {
+    EXPECT_EQ(w.find("latency_s"), std::string::npos) << w;
+  }
+}
+
 // The lead is the tracking step's (Scenario::tracking), whichever controller runs.
 TEST(Simulation, FeedforwardLeadShapesTheReferenceOfEveryController) {
   for (const std::string controller : {"kanayama", "feedforward"}) {
