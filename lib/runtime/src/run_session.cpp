@@ -77,11 +77,18 @@ PredictionLatencyConfig prediction_latency_config(const scenario::Scenario& s) {
 }
 
 /// The measured command latency into the comparison (the main thread's, every half second:
-/// the median is O(buckets)); a line to say goes to `out`, prefixed with "ddmr run: ".
-void update_prediction_latency(Latencies& lat, double trajectory_s, std::FILE* out) {
+/// the median is O(buckets)); a line to say goes to `out`, prefixed with "ddmr run: ". At the
+/// run's `end`, auto's latency is no longer taken (the summary says what was used); a fixed
+/// one is still compared.
+void update_prediction_latency(Latencies& lat, double trajectory_s, std::FILE* out,
+                               bool end = false) {
   const rt::LatencyHistogram& h = lat.command.histogram();
-  const std::string line =
-      lat.prediction.update(trajectory_s, h.percentile_us(0.5) * 1e-6, h.count());
+  const double measured_s = h.percentile_us(0.5) * 1e-6;
+  if (end && lat.prediction.automatic()) {
+    lat.prediction.note(measured_s, h.count());
+    return;
+  }
+  const std::string line = lat.prediction.update(trajectory_s, measured_s, h.count());
   if (!line.empty() && out != nullptr) {
     std::fprintf(out, "ddmr run: %s\n", line.c_str());
     std::fflush(out);
@@ -546,7 +553,7 @@ RunOutcome run_session(const scenario::Scenario& scenario, const RunOptions& opt
               std::move(warning), on_warning, outcome, io_failure, telemetry_failure);
 
   // The outcome.
-  update_prediction_latency(latencies, cycle.trajectory_time_s(), options.notice_out);
+  update_prediction_latency(latencies, cycle.trajectory_time_s(), options.notice_out, true);
   outcome.link_status = link->status(rt::monotonic_ns());
   link->close();
   finish_run(outcome, *link, cycle, telemetry, stack, scenario, report(), loop, options, io_failure,

@@ -37,6 +37,12 @@ class PredictionLatency {
   /// The measurement so far (its median, of `samples` commands) at `trajectory_s`: returns a
   /// line to print (a mismatch's warning, auto's adoption), else empty. One thread (main).
   std::string update(double trajectory_s, double measured_s, std::uint64_t samples);
+  /// The measurement at the run's end, for the summary: recorded, never taken (the
+  /// prediction is over). One thread (main).
+  void note(double measured_s, std::uint64_t samples) noexcept {
+    measured_s_.store(measured_s, std::memory_order_relaxed);
+    samples_.store(samples, std::memory_order_relaxed);
+  }
 
   /// What the prediction uses now. Any thread; real-time safe.
   [[nodiscard]] double used_s() const noexcept { return used_s_.load(std::memory_order_relaxed); }
