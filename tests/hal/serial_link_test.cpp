@@ -43,9 +43,11 @@ class Board {
     seq_ = 0;  // every HELLO starts the board's sequence again
     send(kMsgHello, p, pack_hello(h, p), seq_++);
   }
-  void report(std::uint32_t t_us, std::int32_t left, std::int32_t right, std::uint16_t seq) {
+  /// `taken`: the frame sequence of the last command taken (last_command_seq).
+  void report(std::uint32_t t_us, std::int32_t left, std::int32_t right, std::uint16_t seq,
+              std::uint16_t taken = 0) {
     SensorReportMsg r{t_us, left,          right, 1'000'000,
-                      0,    kStatImuValid, 0,     static_cast<std::uint16_t>(kBootId)};
+                      0,    kStatImuValid, taken, static_cast<std::uint16_t>(kBootId)};
     std::uint8_t p[kSensorReportBytes];
     send(kMsgSensorReport, p, pack_sensor_report(r, p), seq);
   }
@@ -72,12 +74,14 @@ class Board {
       WheelCommandMsg m{};
       if (d.feed(b) == kDecodeFrame && d.frame().type == kMsgWheelCommand &&
           unpack_wheel_command(d.frame().payload, d.frame().length, &m)) {
+        command_frame_sequence = d.frame().sequence;
         return m;
       }
     }
     ADD_FAILURE() << "the port closed before a command came";
     return {};
   }
+  std::uint16_t command_frame_sequence = 0;  ///< of the last command next_command() read
 
  private:
   int master_ = -1;
@@ -266,6 +270,38 @@ TEST(SerialLink, ACommandPastItsReportsValidityGoesOutAsZero) {
   c.valid_until_ns = 0;  // no limit
   ASSERT_TRUE(link.write_command(c));
   EXPECT_EQ(board.next_command().left_mrad_s, 1500);
+}
+
+// The board echoes a command's frame sequence (the host's frame counter); the link gives the
+// host's own number of that command back, which the command latency is matched by.
+TEST(SerialLink, AReportNamesTheCommandItsBoardTookByTheHostsNumber) {
+  Board board;
+  SerialLink link(config_for(board));
+  std::atomic<bool> stop{false};
+  std::thread t([&] { board.answer_hello_requests(kProtocolVersion, stop); });
+  std::string error;
+  ASSERT_TRUE(link.open(error)) << error;
+  t.join();
+  WheelCommand c;
+  c.sequence = 41;
+  ASSERT_TRUE(link.write_command(c));
+  (void)board.next_command();
+  const std::uint16_t first = board.command_frame_sequence;
+  c.sequence = 42;
+  ASSERT_TRUE(link.write_command(c));
+  (void)board.next_command();
+  const std::uint16_t second = board.command_frame_sequence;
+  EXPECT_NE(first, second);
+  board.report(1000, 0, 0, 1, first);
+  board.report(2000, 0, 0, 2, second);
+  board.report(3000, 0, 0, 3, static_cast<std::uint16_t>(second + 7));  // never sent
+  SensorFrame f1, f2, f3;
+  ASSERT_TRUE(link.read_sensor(f1, 500'000'000));
+  ASSERT_TRUE(link.read_sensor(f2, 500'000'000));
+  ASSERT_TRUE(link.read_sensor(f3, 500'000'000));
+  EXPECT_EQ(f1.last_command_sequence, 41u);
+  EXPECT_EQ(f2.last_command_sequence, 42u);
+  EXPECT_EQ(f3.last_command_sequence, 0u);
 }
 
 TEST(SerialLink, RefusesAnotherProtocolVersion) {
