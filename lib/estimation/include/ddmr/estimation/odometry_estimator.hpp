@@ -9,9 +9,9 @@
 #include <cstdint>
 
 #include "ddmr/estimation/dead_reckoning_covariance.hpp"
-#include "ddmr/estimation/pose_covariance.hpp"
 #include "ddmr/estimation/estimate_health.hpp"
 #include "ddmr/estimation/innovation_monitor.hpp"
+#include "ddmr/estimation/pose_covariance.hpp"
 #include "ddmr/estimation/pose_filter.hpp"
 #include "ddmr/kinematics/diff_drive.hpp"
 #include "ddmr/kinematics/pose.hpp"
@@ -50,7 +50,7 @@ struct EstimatedState {
   /// Of `pose`, every update: the filter's own (kind: filter), else dead reckoning's
   /// (dead_reckoning_covariance.hpp). Zero at reset (a known start) but for the quantisation.
   PoseCovariance pose_covariance;
-  EstimateHealth health;                 ///< kind: filter; always ok for the complementary
+  EstimateHealth health;  ///< kind: filter; always ok for the complementary
 };
 
 class OdometryEstimator {
