@@ -120,6 +120,35 @@ TEST(InnovationMonitor, APushIsReportedWithinHalfASecondAndTheHeadingFollowsTheI
   EXPECT_NEAR(est.state().pose.theta_rad, robot.truth.theta_rad, 0.01);
 }
 
+// A control period without a fresh frame hands the estimator the last reading again (same
+// t_s): it corrects nothing. An outlier yaw repeated so is still one reading, not three that
+// agree (a "push"), and a good one repeated does not shrink the covariance.
+TEST(InnovationMonitor, ARepeatedReadingIsOneMeasurement) {
+  OdometryEstimator est = filter();
+  Robot robot;
+  est.reset({}, robot.reading());
+  ASSERT_LT(robot.drive(est, 6.0, 6.0, 5.0), 0.0);
+  robot.step(6.0, 6.0);
+  EstimatorInput outlier = robot.reading();
+  outlier.imu_yaw_rad += 0.3;
+  (void)est.update(outlier);
+  const double theta_variance = est.state().pose_covariance.theta_theta_rad2;
+  for (int i = 0; i < 10; ++i) {
+    (void)est.update(outlier);
+  }
+  EXPECT_EQ(est.state().health.level, EstimateLevel::kOk);
+  EXPECT_EQ(est.state().pose_covariance.theta_theta_rad2, theta_variance);
+  robot.step(6.0, 6.0);
+  const EstimatorInput good = robot.reading();
+  (void)est.update(good);
+  const double after_one = est.state().pose_covariance.theta_theta_rad2;
+  for (int i = 0; i < 10; ++i) {
+    (void)est.update(good);
+  }
+  EXPECT_EQ(est.state().pose_covariance.theta_theta_rad2, after_one);
+  EXPECT_EQ(est.state().health.level, EstimateLevel::kOk);
+}
+
 // Slip: each wheel's ground distance off its turn by 3 % (std, each period) while driving
 // straight, 15 times the configured slip (0.2 %): the gyro sees the robot turn, the encoders
 // do not. Degraded (the wheels' noise seen at about 15 times the configured), and the heading

@@ -147,6 +147,20 @@ TEST(Simulation, AutoPredictionTakesThePlantsLatency) {
   }
 }
 
+// auto on the ideal plant, which has no latency: no prediction ahead, the same run as
+// latency 0 (not auto's first guess of a period).
+TEST(Simulation, AutoPredictionOnTheIdealPlantIsNone) {
+  Scenario s = paper();
+  s.tracking.prediction.motor_time_constant_s = 0.05;
+  s.tracking.prediction.latency_s = 0.0;
+  const SimulationResult none = run_simulation(s);
+  s.prediction_latency_periods = 1;
+  s.prediction_latency_auto = true;
+  s.set_control_rate_hz(s.control_rate_hz);
+  const SimulationResult automatic = run_simulation(s);
+  EXPECT_EQ(automatic.summary.e_max_m, none.summary.e_max_m);
+}
+
 // The lead is the tracking step's (Scenario::tracking), whichever controller runs.
 TEST(Simulation, FeedforwardLeadShapesTheReferenceOfEveryController) {
   for (const std::string controller : {"kanayama", "feedforward"}) {

@@ -149,6 +149,19 @@ TEST(SampleCheck, ACovarianceMustBeFiniteAndPositiveSemiDefinite) {
   s.cov_xy_m2(2e-6);
   s.cov_x_theta_m_rad(0.0);
   EXPECT_EQ(sample_problem(s, kNow), "");
+  // Huge and tiny variances: a correlation of 2 at 1e300 each (whose product overflows) is
+  // refused; a correlation of 0.5 at 1e-170 each (whose product underflows) passes.
+  s = good_state();
+  s.cov_xx_m2(1e300);
+  s.cov_yy_m2(1e300);
+  s.cov_xy_m2(2e300);
+  EXPECT_EQ(sample_problem(s, kNow),
+            "covariance: not positive semi-definite (an entry beyond its two variances)");
+  s = good_state();
+  s.cov_xx_m2(1e-170);
+  s.cov_yy_m2(1e-170);
+  s.cov_xy_m2(0.5e-170);
+  EXPECT_EQ(sample_problem(s, kNow), "");
 }
 
 }  // namespace

@@ -62,7 +62,12 @@ void OdometryEstimator::update_filter(const EstimatorInput& in, double d_left_ra
                                       double d_right_rad) noexcept {
   const double dt = in.t_s - last_.t_s;
   filter_.predict(d_left_rad, d_right_rad, dt > 0.0 ? dt : 0.0, monitor_.slip_scale());
-  correct_filter(in, dt);
+  // Only a new reading corrects: a control period without a fresh frame hands the last one
+  // again, and applying its yaw twice would count one measurement as two (a covariance that
+  // shrinks on nothing) or let one outlier repeat into an agreeing "jump".
+  if (dt > 0.0) {
+    correct_filter(in, dt);
+  }
   state_.pose = filter_.pose();
   report_covariance();
   if (dt > 0.0) {

@@ -67,10 +67,15 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
   }
   scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
-  if (scenario.prediction_latency_auto && scenario.plant == scenario::PlantKind::kRealistic) {
-    // latency_s: auto: what ddmr run measures, the simulator knows: the plant's latency.
-    tracking.set_prediction_latency_s(scenario.realistic.command_latency_steps /
-                                      scenario.control_rate_hz);
+  if (scenario.prediction_latency_auto) {
+    // latency_s: auto: what ddmr run measures, the simulator knows: the realistic plant's
+    // latency, within the predictor's 0.5 s as ddmr run clamps it; the ideal plant has none.
+    constexpr double kMaxPredictionLatency_s = 0.5;
+    tracking.set_prediction_latency_s(
+        scenario.plant == scenario::PlantKind::kRealistic
+            ? std::min(scenario.realistic.command_latency_steps / scenario.control_rate_hz,
+                       kMaxPredictionLatency_s)
+            : 0.0);
   }
   // The plant's clock runs through the rest before the motion: a push stays at its
   // trajectory time.

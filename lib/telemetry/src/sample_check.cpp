@@ -67,7 +67,8 @@ std::string covariance_problem(const RobotState& s) {
   const double largest = std::fmax(std::fmax(var[0], var[1]), var[2]);
   double r[3] = {0.0, 0.0, 0.0};
   for (int k = 0; k < 3; ++k) {
-    const double scale = std::sqrt(var[pair[k][0]] * var[pair[k][1]]);
+    // The product of the roots: the root of the product overflows (1e300 each) or underflows.
+    const double scale = std::sqrt(var[pair[k][0]]) * std::sqrt(var[pair[k][1]]);
     const bool degenerate = scale == 0.0;
     r[k] = degenerate ? 0.0 : cov[k] / scale;
     if ((degenerate && std::abs(cov[k]) > kCovarianceSlack * largest) ||
