@@ -42,6 +42,10 @@ run:
   status_period_s: 0.5
   settle_s: 0.1
   cycle: sensor
+  # A loaded machine must not lose the simulated link: a recovered loss adds a result line
+  # ("completed after N link losses") whose count this test's table does not list.
+  link_degraded_s: 1.0
+  link_timeout_s: 5.0
 """
 UNITS = r"(us|ms|s|mm|m|deg|rad|rad/s|Hz|%)"
 UNIT_SUFFIX = re.compile(r"_(m|s|ns|us|ms|hz|rad|rad_s|rad_s2|m_s|deg)$")

@@ -17,6 +17,7 @@
 
 #include "ddmr/web/foxglove_queue.hpp"
 #include "ddmr/web/same_origin.hpp"
+#include "ddmr/web/server_io.hpp"
 
 namespace ddmr::web {
 
@@ -368,33 +369,9 @@ FoxgloveServer::FoxgloveServer(const FoxgloveServerConfig& config)
   s.host_names = own_host_names();
   s.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch() /
                                 std::chrono::milliseconds(1));
-  const std::string& a = config.listen.address;
-  const std::string where = (a.find(':') != std::string::npos ? "[" + a + "]" : a) + ":" +
-                            std::to_string(config.listen.port);
-  beast::error_code ec;
-  const auto address = net::ip::make_address(a, ec);
-  if (ec)
-    throw WebError("bad address " + a);
-  const tcp::endpoint endpoint(address, config.listen.port);
-  if (s.acceptor.open(endpoint.protocol(), ec); ec)
-    throw WebError("cannot open a socket for " + where + ": " + ec.message());
-  s.acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (s.acceptor.bind(endpoint, ec); ec)
-    throw WebError("cannot listen on " + where + ": " + ec.message());
-  if (s.acceptor.listen(net::socket_base::max_listen_connections, ec); ec)
-    throw WebError("cannot listen on " + where + ": " + ec.message());
-  s.port = s.acceptor.local_endpoint().port();
+  s.port = listen_on(s.acceptor, config.listen);
   s.do_accept();
-  s.thread = std::thread([&s] {
-    for (;;) {
-      try {
-        s.ioc.run();
-        return;
-      } catch (const std::exception& e) {  // one client's trouble, not the server's
-        std::fprintf(stderr, "ddmr monitor: foxglove server: %s\n", e.what());
-      }
-    }
-  });
+  s.thread = start_io_thread(s.ioc, "foxglove server");
 }
 
 FoxgloveServer::~FoxgloveServer() {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "ddmr/web/same_origin.hpp"
+#include "ddmr/web/server_io.hpp"
 
 namespace ddmr::web {
 
@@ -335,38 +336,9 @@ WebServer::WebServer(const WebServerConfig& config, std::span<const Asset> asset
   s.config = config;
   s.assets = assets;
   s.host_names = own_host_names();
-  const std::string where =
-      (config.listen.address.find(':') != std::string::npos ? "[" + config.listen.address + "]"
-                                                            : config.listen.address) +
-      ":" + std::to_string(config.listen.port);
-  beast::error_code ec;
-  const auto address = net::ip::make_address(config.listen.address, ec);
-  if (ec) {
-    throw WebError("bad address " + config.listen.address);
-  }
-  const tcp::endpoint endpoint(address, config.listen.port);
-  if (s.acceptor.open(endpoint.protocol(), ec); ec) {
-    throw WebError("cannot open a socket for " + where + ": " + ec.message());
-  }
-  s.acceptor.set_option(net::socket_base::reuse_address(true), ec);
-  if (s.acceptor.bind(endpoint, ec); ec) {
-    throw WebError("cannot listen on " + where + ": " + ec.message());
-  }
-  if (s.acceptor.listen(net::socket_base::max_listen_connections, ec); ec) {
-    throw WebError("cannot listen on " + where + ": " + ec.message());
-  }
-  s.port = s.acceptor.local_endpoint().port();
+  s.port = listen_on(s.acceptor, config.listen);
   s.do_accept();
-  s.thread = std::thread([&s] {
-    for (;;) {
-      try {
-        s.ioc.run();
-        return;
-      } catch (const std::exception& e) {  // one client's trouble, not the server's
-        std::fprintf(stderr, "ddmr monitor: web server: %s\n", e.what());
-      }
-    }
-  });
+  s.thread = start_io_thread(s.ioc, "web server");
 }
 
 WebServer::~WebServer() {
