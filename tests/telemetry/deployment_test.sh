@@ -25,9 +25,11 @@ cfg() {  # cfg ROBOT_ID SLOW(0|1) EXTRA_TELEMETRY_LINES > FILE
 cfg lo1 0 "\n  profile_file: $lo" >"$work/lo.yaml"
 grep -q "profile_file: $lo" "$work/lo.yaml" || fail "tests/data/short-run.yaml changed shape"
 command -v tcpdump >/dev/null || fail "tcpdump is missing (scripts/install-deps installs it)"
-# Only this domain's ports (RTPS: 7400 + 250 domain + 0..249): other tests run beside this one.
+# Only this domain's ports (RTPS: 7400 + 250 domain + 0..249): other tests run beside this one;
+# not DNS (port 53), whose queries from other programs may take an ephemeral port in the range
+# (CI, 2026-12-21: one query of 192.0.2.2 to its resolver 10.255.255.53 failed this test).
 ports="$((7400 + 250 * domain))-$((7400 + 250 * domain + 249))"
-tcpdump -Z root -i any --immediate-mode -U -w "$work/lo.pcap" udp portrange $ports >"$work/tcpdump.log" 2>&1 & cap=$!
+tcpdump -Z root -i any --immediate-mode -U -w "$work/lo.pcap" "udp portrange $ports and not port 53" >"$work/tcpdump.log" 2>&1 & cap=$!
 bg_pids+=($cap)
 wait_until 20 grep -q "listening on" "$work/tcpdump.log" || fail "tcpdump did not start"
 "$ddmr" monitor --domain $domain --profile "$lo" --robot lo1 --timeout 30 >"$work/lo_mon.txt" 2>&1 & mon=$!

@@ -45,6 +45,37 @@ void warn_on_prediction_mismatch(const scenario::Scenario& s, std::vector<std::s
   }
 }
 
+// latency_s: auto: what ddmr run measures, the simulator knows: the realistic plant's
+// latency, within the predictor's 0.5 s as ddmr run clamps it; the ideal plant has none.
+double known_latency_s(const scenario::Scenario& scenario) {
+  constexpr double kMaxPredictionLatency_s = 0.5;
+  return scenario.plant == scenario::PlantKind::kRealistic
+             ? std::min(scenario.realistic.command_latency_steps / scenario.control_rate_hz,
+                        kMaxPredictionLatency_s)
+             : 0.0;
+}
+
+// Throws std::invalid_argument when `run_s` at `dt` needs more steps than the simulation (or
+// the realistic plant's integration) is sized for.
+void check_run_size(const scenario::Scenario& scenario, double run_s, double dt) {
+  if (!(run_s / dt <= kMaxSimSteps)) {
+    std::ostringstream why;
+    why << "the simulation would take " << run_s / dt << " control steps (" << run_s << " s at "
+        << scenario.control_rate_hz << " Hz), more than the " << kMaxSimSteps
+        << " it is sized for: raise profile.v_max_m_s, or lower control_rate_hz or sim.settle_s";
+    throw std::invalid_argument(why.str());
+  }
+  // The realistic plant integrates each period in sub-steps of plant.integration_step_s.
+  if (const double substeps = run_s / std::min(dt, scenario.realistic.integration_step_s);
+      scenario.plant == scenario::PlantKind::kRealistic && !(substeps <= kMaxPlantSubsteps)) {
+    std::ostringstream why;
+    why << "the realistic plant would take " << substeps << " integration steps (" << run_s
+        << " s every " << scenario.realistic.integration_step_s << " s), more than the "
+        << kMaxPlantSubsteps << " it is sized for: raise plant.integration_step_s";
+    throw std::invalid_argument(why.str());
+  }
+}
+
 }  // namespace
 
 SimulationResult run_simulation(const scenario::Scenario& scenario,
@@ -68,14 +99,7 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
   scenario::ControlStack stack(scenario, reference);
   loop::TrackingStep& tracking = stack.tracking();
   if (scenario.prediction_latency_auto) {
-    // latency_s: auto: what ddmr run measures, the simulator knows: the realistic plant's
-    // latency, within the predictor's 0.5 s as ddmr run clamps it; the ideal plant has none.
-    constexpr double kMaxPredictionLatency_s = 0.5;
-    tracking.set_prediction_latency_s(
-        scenario.plant == scenario::PlantKind::kRealistic
-            ? std::min(scenario.realistic.command_latency_steps / scenario.control_rate_hz,
-                       kMaxPredictionLatency_s)
-            : 0.0);
+    tracking.set_prediction_latency_s(known_latency_s(scenario));
   }
   // The plant's clock runs through the rest before the motion: a push stays at its
   // trajectory time.
@@ -101,22 +125,7 @@ runlog::RunSummary run_simulation(const scenario::Scenario& scenario,
     (void)tracking.observe(to_input(robot->read_sensors()));
   }
   const double run_s = reference.duration_s() + std::max(0.0, scenario.sim.settle_s);
-  if (!(run_s / dt <= kMaxSimSteps)) {
-    std::ostringstream why;
-    why << "the simulation would take " << run_s / dt << " control steps (" << run_s << " s at "
-        << scenario.control_rate_hz << " Hz), more than the " << kMaxSimSteps
-        << " it is sized for: raise profile.v_max_m_s, or lower control_rate_hz or sim.settle_s";
-    throw std::invalid_argument(why.str());
-  }
-  // The realistic plant integrates each period in sub-steps of plant.integration_step_s.
-  if (const double substeps = run_s / std::min(dt, scenario.realistic.integration_step_s);
-      scenario.plant == scenario::PlantKind::kRealistic && !(substeps <= kMaxPlantSubsteps)) {
-    std::ostringstream why;
-    why << "the realistic plant would take " << substeps << " integration steps (" << run_s
-        << " s every " << scenario.realistic.integration_step_s << " s), more than the "
-        << kMaxPlantSubsteps << " it is sized for: raise plant.integration_step_s";
-    throw std::invalid_argument(why.str());
-  }
+  check_run_size(scenario, run_s, dt);
   const auto steps = static_cast<long>(std::ceil(run_s / dt - 1e-9));
   runlog::RunMetrics metrics(curve, reference.duration_s(), reference.length_m(),
                              scenario.sim.contour_error);
