@@ -101,7 +101,10 @@ async function checkSim(file, csvFile, robot) {
       diff = differences(msg, Object.fromEntries(header.map((h) => [h, row[h]])), 0);
     } else if (fromRow[s]) {
       diff = differences(msg, fromRow[s](row), 1e-8);
-      if (s === "state" && !(Math.abs(msg.t_s - row.t) <= 5e-7)) diff.push(`t_s: ${msg.t_s}, expected ${row.t}`);
+      // Half the CSV's last decimal, and the rounding of that difference itself: 1.3601995
+      // prints as 1.360200, and |1.3601995 - 1.3602| is a hair over 5e-7 in doubles (CI,
+      // 2026-12-22).
+      if (s === "state" && !(Math.abs(msg.t_s - row.t) <= 5e-7 + 1e-12)) diff.push(`t_s: ${msg.t_s}, expected ${row.t}`);
     } else {
       continue;
     }
