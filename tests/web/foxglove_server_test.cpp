@@ -17,6 +17,8 @@
 #include <thread>
 #include <vector>
 
+#include "../support/wait_until.hpp"
+
 namespace ddmr::web {
 namespace {
 
@@ -28,16 +30,7 @@ using tcp = net::ip::tcp;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-template <typename F>
-bool wait_until(std::chrono::seconds limit, F done) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline)
-      return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using test::wait_until;
 
 FoxgloveServerConfig loopback(std::size_t depth = 1024) {
   FoxgloveServerConfig c;

@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "../support/wait_until.hpp"
+
 namespace ddmr::web {
 namespace {
 
@@ -27,18 +29,7 @@ namespace net = boost::asio;
 using tcp = net::ip::tcp;
 using namespace std::chrono_literals;
 
-// Polls `done` until it holds or `limit` passes: a condition with a generous deadline.
-template <typename F>
-bool wait_until(std::chrono::seconds limit, F done) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      return false;
-    }
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using test::wait_until;
 
 WebServerConfig loopback(std::size_t depth = 256, std::chrono::milliseconds idle = 60s) {
   WebServerConfig c;
