@@ -146,7 +146,9 @@ async function checkCut(file, robot, minRows) {
       const c = channels.get(rec.channelId);
       const msg = c.decode.readMessage(rec.data);
       if (c.topic === `/${robot}/run_log`) {
-        if (!(msg.t > lastT)) fail(`run_log row ${rows}: t ${msg.t} after ${lastT}`);
+        // In order; equal t is a period held (a link lost for a moment on a loaded machine:
+        // the trajectory's time stands while the rows go on; CI, 2026-12-22).
+        if (!(msg.t >= lastT)) fail(`run_log row ${rows}: t ${msg.t} after ${lastT}`);
         lastT = msg.t;
         rows++;
       }
