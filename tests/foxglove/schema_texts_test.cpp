@@ -21,11 +21,15 @@ TEST(SchemaTexts, TheIdlIsTheProjectsFileByteForByte) {
 TEST(SchemaTexts, Ros2msgSchemasStartWithTheMessageAndListWhatItUses) {
   const std::string odom(ros2msg_schema("nav_msgs/msg/Odometry"));
   EXPECT_EQ(odom.rfind("std_msgs/Header header\nstring child_frame_id\n", 0), 0u);
-  const std::string separator = std::string(80, '=') + "\nMSG: ";
   for (const char* used :
        {"std_msgs/Header", "builtin_interfaces/Time", "geometry_msgs/PoseWithCovariance",
-        "geometry_msgs/Quaternion", "geometry_msgs/Vector3"})
-    EXPECT_NE(odom.find(separator + used + "\n"), std::string::npos) << used;
+        "geometry_msgs/Quaternion", "geometry_msgs/Vector3"}) {
+    // Built by a stream: GCC 12's -Warray-bounds misreads `string + const char*` here under
+    // the asan preset's -O1 (a false positive that -Werror made a failed build).
+    std::ostringstream needle;
+    needle << std::string(80, '=') << "\nMSG: " << used << "\n";
+    EXPECT_NE(odom.find(needle.str()), std::string::npos) << used;
+  }
   EXPECT_NE(ros2msg_schema("diagnostic_msgs/msg/DiagnosticArray").find("byte level\n"),
             std::string::npos);
 }
